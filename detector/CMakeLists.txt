@@ -1,0 +1,1 @@
+# The detector: OpenCV DNN detection, late fusion, cp-detect and cp-eval.

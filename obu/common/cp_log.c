@@ -1,0 +1,49 @@
+#define _POSIX_C_SOURCE 200809L
+#include "cp_log.h"
+#include "cp_time.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+int cp_log_level = CP_LOG_INFO;
+const char *cp_log_component = "cp";
+uint64_t cp_log_count[4];
+int cp_log_last_event;
+
+static const char *const level_names[4] = {"ERROR", "WARN", "INFO", "DEBUG"};
+
+void cp_log_init(const char *component, int level)
+{
+    cp_log_component = component;
+    cp_log_level = level;
+}
+
+int cp_log_parse_level(const char *s)
+{
+    static const char *const names[4] = {"error", "warn", "info", "debug"};
+    for (int i = 0; i < 4; i++)
+        if (strcmp(s, names[i]) == 0)
+            return i;
+    if (s[0] >= '0' && s[0] <= '3' && s[1] == '\0')
+        return s[0] - '0';
+    return -1;
+}
+
+void cp_log_emit(int level, int event, const char *fmt, ...)
+{
+    if (level < 0)
+        level = 0;
+    if (level > 3)
+        level = 3;
+    cp_log_count[level]++;
+    cp_log_last_event = event;
+    char line[512];
+    va_list ap;
+    va_start(ap, fmt);
+    (void)vsnprintf(line, sizeof line, fmt, ap);
+    va_end(ap);
+    double t = (double)cp_mono_now() / 1e9;
+    (void)fprintf(stderr, "%.6f %s %s[%d] %s\n", t, level_names[level], cp_log_component, event,
+                  line);
+}
