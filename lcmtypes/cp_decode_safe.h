@@ -22,6 +22,15 @@ extern "C" {
 int cp_camera_frame_t_decode_safe(const void *buf, int len, cp_camera_frame_t *msg);
 int cp_helper_frame_t_decode_safe(const void *buf, int len, cp_helper_frame_t *msg);
 
+/* Zero-copy, zero-heap views for steady-state loops: decode every field
+ * but the JPEG into msg (msg->jpeg = NULL, msg->jpeg_size = its length) and
+ * point *jpeg into buf. Same checks and return values as above; nothing to
+ * clean up. buf must outlive the use of *jpeg. */
+int cp_camera_frame_t_decode_view(const void *buf, int len, cp_camera_frame_t *msg,
+                                  const uint8_t **jpeg);
+int cp_helper_frame_t_decode_view(const void *buf, int len, cp_helper_frame_t *msg,
+                                  const uint8_t **jpeg);
+
 #ifdef __cplusplus
 }
 #endif

@@ -9,7 +9,7 @@
 #define CP_MAX_HELPERS       16   /* helpers in one grant                     */
 #define CP_MAX_FRAGMENTS    256   /* fragments of one helper frame            */
 #define CP_FRAG_MAX_PAYLOAD 1200  /* JPEG bytes in one fragment               */
-#define CP_OTA_MAX_BYTES    1400  /* encoded inner message in one OTA packet  */
+#define CP_OTA_MAX_BYTES    1500  /* encoded inner message in one OTA packet  */
 #define CP_MAX_DETECTIONS    64   /* detections in one frame                  */
 #define CP_MAX_FUSED         64   /* fused objects in one cycle               */
 #define CP_MAX_PEDESTRIANS   64   /* ground-truth pedestrians per camera      */

@@ -36,7 +36,7 @@ _Static_assert(CP_MAX_CANDIDATES == CP_EGO_CYCLE_T_MAX_CANDIDATES, "candidates")
 _Static_assert(CP_MAX_HELPERS == CP_EGO_CYCLE_T_MAX_HELPERS, "cycle helpers");
 _Static_assert(CP_DIM(((cp_ego_cycle_t *)0)->candidate_ids) == CP_MAX_CANDIDATES, "cand array");
 /* An encoded fragment must fit in one OTA envelope. */
-_Static_assert(CP_FRAG_MAX_PAYLOAD + 128 <= CP_OTA_MAX_BYTES, "fragment fits OTA");
+_Static_assert(CP_FRAG_MAX_PAYLOAD + 256 <= CP_OTA_MAX_BYTES, "fragment fits OTA");
 
 /* Keeps the translation unit non-empty for -Wpedantic. */
 int cp_limits_checked(void) { return 1; }

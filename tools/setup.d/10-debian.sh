@@ -6,7 +6,7 @@ PKGS=(
   liblcm-dev liblcm-bin liblcm-java libglib2.0-dev      # LCM 1.3.1 (lcm.pc needs glib)
   openjdk-17-jdk-headless openjdk-17-jre libjchart2d-java # types jar, lcm-spy GUI + decoder
   cyclonedds-dev cyclonedds-tools                      # DDS bridge, idlc
-  libcmocka-dev libopencv-dev libeigen3-dev libcjson-dev
+  libcmocka-dev libopencv-dev libeigen3-dev libcjson-dev libturbojpeg0-dev
   iproute2 util-linux procps                           # netns.sh
   xvfb x11-utils xdotool imagemagick                   # headless lcm-spy checks
   python3 python3-venv python3-dev

@@ -1,0 +1,13 @@
+# The OBU core (protocol, fragmentation, reassembly, link estimation) and the
+# cp-obu daemon, a thin main over it.
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+add_library(cp_obu STATIC
+  ego.c helper.c instance_dump.c jpeg_codec.c link_est.c obu.c obu_config.c ota.c
+  reassembly.c stripes.c)
+target_include_directories(cp_obu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cp_obu PUBLIC cp_common cp_lcmtypes cp_select cp_sidelink PkgConfig::TURBOJPEG m)
+cp_warnings(cp_obu)
+
+add_executable(cp-obu main.c)
+target_link_libraries(cp-obu PRIVATE cp_obu)
+cp_warnings(cp-obu)

@@ -1,0 +1,402 @@
+#include "ego.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "cp_channels.h"
+#include "cp_err.h"
+#include "cp_help_request_t.h"
+#include "cp_lcm.h"
+#include "cp_log.h"
+#include "instance_dump.h"
+#include "obu.h"
+
+static int64_t clock_now(obu_t *o) { return o->clock(o->clock_ctx); }
+
+static int64_t solver_clock(void *ctx)
+{
+    obu_t *o = ctx;
+    return clock_now(o);
+}
+
+/* Rows of a missing fragment are those no received stripe covers; the
+ * helper cuts stripes top to bottom, so a run of missing indices owns the
+ * gap between its received neighbours (split evenly within the run). */
+static void fill_missing_geometry(cp_helper_frame_t *hf, const reasm_frame_t *f)
+{
+    int k = 0;
+    while (k < f->frag_count) {
+        if (f->received[k]) {
+            hf->stripe_y[k] = f->stripe_y[k];
+            hf->stripe_h[k] = f->stripe_h[k];
+            k++;
+            continue;
+        }
+        int run_end = k;
+        while (run_end < f->frag_count && !f->received[run_end])
+            run_end++;
+        int top = 0;
+        for (int j = k - 1; j >= 0; j--)
+            if (f->received[j]) {
+                top = f->stripe_y[j] + f->stripe_h[j];
+                break;
+            }
+        int bottom = run_end < f->frag_count ? f->stripe_y[run_end] : f->height;
+        int n = run_end - k, rows = bottom - top > 0 ? bottom - top : 0;
+        for (int j = 0; j < n; j++) {
+            int y0 = top + rows * j / n, y1 = top + rows * (j + 1) / n;
+            hf->stripe_y[k + j] = (int16_t)y0;
+            hf->stripe_h[k + j] = (int16_t)(y1 - y0);
+        }
+        k = run_end;
+    }
+}
+
+static void on_frame_done(void *ctx, const reasm_frame_t *f, int64_t now_ns)
+{
+    obu_t *o = ctx;
+    ego_t *e = &o->ego;
+    (void)now_ns;
+    cp_helper_frame_t *hf = &e->hf;
+    memset(hf, 0, offsetof(cp_helper_frame_t, jpeg));
+    hf->utime = o->now.wall_us;
+    hf->seq = e->hf_seq;
+    hf->ego_id = o->id;
+    hf->helper_id = f->helper_id;
+    hf->frame_id = f->frame_id;
+    hf->capture_utime = f->capture_utime;
+    hf->complete_utime = o->now.wall_us;
+    hf->camera = f->camera;
+    hf->frag_count = (int16_t)f->frag_count;
+    hf->n_missing = (int16_t)(f->frag_count - f->n_received);
+    for (int k = 0; k < f->frag_count; k++)
+        hf->missing[k] = (uint8_t)!f->received[k];
+    fill_missing_geometry(hf, f);
+    hf->missing_fraction = (float)reasm_missing_fraction(f);
+    int len = jpeg_encode(&o->codec, f->rgb, f->width, f->width * 3, f->height,
+                          (int)o->cfg.out_jpeg_quality, e->hf_jpeg, (int)sizeof e->hf_jpeg);
+    if (len < 0) {
+        CP_WARN(OBU_EV_ENCODE_FAIL, "re-encoding frame %lld of helper %d: %s", (long long)f->frame_id,
+                f->helper_id, cp_strerror(len));
+        return;
+    }
+    hf->jpeg_size = len;
+    hf->jpeg = e->hf_jpeg;
+    char ch[CP_CHANNEL_MAX];
+    int rc = CP_PUBLISH(o->lc, cp_channel(ch, CP_CH_HELPER_FRAME, o->id), cp_helper_frame_t, hf,
+                        e->hf_buf, sizeof e->hf_buf);
+    hf->jpeg = NULL;
+    if (rc != CP_OK) {
+        CP_WARN(OBU_EV_FRAME_DONE, "publishing helper frame: %s", cp_strerror(rc));
+        return;
+    }
+    e->hf_seq++;
+    e->frames_published++;
+    if (hf->n_missing == 0)
+        e->frames_whole++;
+    else
+        e->frames_partial++;
+    CP_DEBUG(OBU_EV_FRAME_DONE, "helper %d frame %lld: %d/%d fragments, %.0f%% rows missing", f->helper_id,
+             (long long)f->frame_id, f->n_received, f->frag_count, 100.0 * hf->missing_fraction);
+}
+
+int ego_init(obu_t *o)
+{
+    ego_t *e = &o->ego;
+    e->phase = EGO_IDLE;
+    e->cycle = 0;
+    e->request_id = 0;
+    e->next_cycle_ns = o->now.mono_ns + o->cfg.cycle_ms * CP_NS_PER_MS;
+    e->n_acks = 0;
+    e->own_persons = -1;
+    reasm_init(&e->reasm, &o->codec, o->cfg.frame_timeout_ms * CP_NS_PER_MS, on_frame_done, o);
+
+    sl_analytical_cfg_t sl;
+    sl_analytical_cfg_default(&sl);
+    sl.density_veh_per_m = o->cfg.sl_density;
+    sl.rate_hz = o->cfg.sl_rate_hz;
+    sl.tx_power_dbm = o->cfg.tx_power_dbm;
+    sl.subchannels = (int)o->cfg.sl_subchannels;
+    int rc = sl_analytical_table_init(&e->prior, &sl);
+    if (rc != CP_OK) {
+        CP_ERROR(OBU_EV_START, "analytical sidelink prior: %s", cp_strerror(rc));
+        return rc;
+    }
+    sel_params_defaults(&e->params);
+    e->params.algo = (sel_algo_t)o->rs.algo;
+    e->params.alloc = (sel_alloc_t)o->rs.alloc;
+    e->params.seed = (uint64_t)o->cfg.seed;
+    e->params.pop = (int)o->cfg.ga_pop;
+    e->params.generations = (int)o->cfg.ga_generations;
+    e->params.now_ns = solver_clock;
+    e->params.clock_ctx = o;
+    CP_INFO(OBU_EV_START, "ego: cycle %lld ms, window %lld ms, deadline %lld us, M %lld, %s/%s, PER prior at 100/300 m %.3f/%.3f",
+            o->cfg.cycle_ms, o->cfg.ack_window_ms, o->cfg.deadline_us, o->cfg.max_helpers,
+            sel_algo_name(e->params.algo), sel_alloc_name(e->params.alloc),
+            sl_analytical_table_per(&e->prior, 100.0), sl_analytical_table_per(&e->prior, 300.0));
+    return CP_OK;
+}
+
+void ego_on_ack(obu_t *o, const cp_beacon_t *b)
+{
+    ego_t *e = &o->ego;
+    if (e->phase != EGO_COLLECT || b->request_id != e->request_id || !b->volunteer)
+        return;
+    for (int i = 0; i < e->n_acks; i++)
+        if (e->acks[i].id == b->vehicle_id) {
+            e->acks[i].ack = *b;             /* a repeated Ack refreshes */
+            return;
+        }
+    if (e->n_acks >= CP_MAX_CANDIDATES) {
+        e->acks_dropped++;
+        return;
+    }
+    e->acks[e->n_acks].id = b->vehicle_id;
+    e->acks[e->n_acks].ack = *b;
+    e->acks[e->n_acks].rx_ns = o->now.mono_ns;
+    e->n_acks++;
+}
+
+void ego_on_fragment(obu_t *o, const cp_frame_fragment_t *f)
+{
+    reasm_status_t st = reasm_fragment(&o->ego.reasm, f, o->now.mono_ns);
+    if (st == REASM_INVALID || st == REASM_CORRUPT)
+        CP_WARN(OBU_EV_FRAGMENT_BAD, "fragment %d/%d of frame %lld from %d rejected: %s", f->frag_index,
+                f->frag_count, (long long)f->frame_id, f->src_id,
+                st == REASM_INVALID ? "invalid geometry or count" : "stripe does not decode");
+}
+
+void ego_on_own_persons(obu_t *o, int persons)
+{
+    o->ego.own_persons = persons;
+    o->ego.own_det_ns = o->now.mono_ns;
+}
+
+static int needs_help(const obu_t *o)
+{
+    switch (o->rs.help_mode) {
+    case OBU_HELP_ALWAYS:
+        return 1;
+    case OBU_HELP_VISIBILITY:
+        return obu_visual_range(o) < o->cfg.help_visibility_m;
+    case OBU_HELP_DETECTIONS:
+        /* no recent own detections counts as seeing nothing */
+        return o->ego.own_persons < o->cfg.help_min_detections ||
+               o->now.mono_ns - o->ego.own_det_ns > 2 * o->cfg.cycle_ms * CP_NS_PER_MS;
+    }
+    return 1;
+}
+
+static int acked(const ego_t *e, int32_t id)
+{
+    for (int i = 0; i < e->n_acks; i++)
+        if (e->acks[i].id == id)
+            return 1;
+    return 0;
+}
+
+/* Builds the selection instance from what the ego heard: every live
+ * neighbour occludes; the volunteers that answered this request are the
+ * candidates. Positions are projected on the ego's heading. */
+static void build_instance(obu_t *o)
+{
+    ego_t *e = &o->ego;
+    sel_instance_t *in = &e->inst;
+    sel_instance_defaults(in);
+    in->M = (int)o->cfg.max_helpers;
+    in->visibility_m = obu_visual_range(o);
+    in->decay_per_m = o->cfg.decay_per_m;
+    in->coverage = (sel_coverage_t)o->rs.coverage;
+    in->channel_aware = o->cfg.channel_aware;
+    in->max_delay_ms = o->cfg.max_delay_ms;
+    in->ego_lane = o->self.lane;
+    in->ego_speed_mps = o->self.speed_mps;
+    in->rb.slots = (int32_t)o->cfg.rb_slots;
+    in->rb.slot_bits = (double)o->cfg.slot_bits;
+    in->rb.slot_s = 0.001;
+    in->rb.period_s = (double)o->cfg.grant_period_ms / 1000.0;
+    double ch = cos(o->self.heading_rad), sh = sin(o->self.heading_rad);
+    cp_ego_cycle_t *r = &e->report;
+    r->n_candidates = 0;
+    in->n_vehicles = 0;
+    for (int i = 0; i < OBU_MAX_NEIGHBOURS && in->n_vehicles < SEL_MAX_VEHICLES; i++) {
+        const obu_neighbour_t *n = &o->nb[i];
+        if (n->id < 0 || o->now.mono_ns - n->last_rx_ns > o->cfg.silent_ms * CP_NS_PER_MS)
+            continue;
+        const cp_beacon_t *b = &n->last;
+        double dx = b->x - o->self.x, dy = b->y - o->self.y;
+        sel_vehicle_t *v = &in->vehicles[in->n_vehicles++];
+        sel_vehicle_defaults(v, n->id, dx * ch + dy * sh);
+        v->y = -dx * sh + dy * ch;
+        v->lane = b->lane;
+        v->speed_mps = b->speed_mps >= 0.0 ? b->speed_mps : 0.0;
+        double dist = sqrt(dx * dx + dy * dy);
+        v->beta = link_est_per(&o->links, link_est_find(&o->links, n->id),
+                               sl_analytical_table_per(&e->prior, dist));
+        v->mean_delay_ms = b->mean_delay_ms >= 0.0 ? b->mean_delay_ms : 0.0;
+        v->tx_power_dbm = b->tx_power_dbm;
+        v->demand_bits = b->demand_bits > 0 ? b->demand_bits : 0;
+        v->candidate = acked(e, n->id);
+        if (b->visual_range_m > 0.0) {
+            v->has_visibility = 1;
+            v->visibility_m = b->visual_range_m;
+        }
+        if (v->candidate && r->n_candidates < CP_MAX_CANDIDATES) {
+            r->candidate_ids[r->n_candidates] = n->id;
+            r->per_est[r->n_candidates] = (float)v->beta;
+            r->n_candidates++;
+        }
+    }
+}
+
+static void publish_report(obu_t *o)
+{
+    ego_t *e = &o->ego;
+    char ch[CP_CHANNEL_MAX];
+    e->report.utime = o->now.wall_us;
+    e->report.ego_id = o->id;
+    e->report.misses = e->misses;
+    e->report.slips = e->slips;
+    e->report.max_total_us = e->max_total_us;
+    (void)CP_PUBLISH(o->lc, cp_channel(ch, CP_CH_EGO_CYCLE, o->id), cp_ego_cycle_t, &e->report,
+                     e->report_buf, sizeof e->report_buf);
+}
+
+static void start_cycle(obu_t *o)
+{
+    ego_t *e = &o->ego;
+    int64_t period = o->cfg.cycle_ms * CP_NS_PER_MS;
+    int64_t late = o->now.mono_ns - e->next_cycle_ns;
+    e->cycle_start_ns = o->now.mono_ns;
+    e->next_cycle_ns += period;
+    if (late >= period) {                  /* woke more than a cycle late: skip ahead */
+        e->slips++;
+        e->next_cycle_ns += (late / period) * period;
+    }
+    e->cycle++;
+    memset(&e->report, 0, sizeof e->report);
+    e->report.seq = e->cycle;
+    e->report.deadline_us = (int32_t)o->cfg.deadline_us;
+    if (!o->have_self) {
+        CP_WARN(OBU_EV_NO_STATE, "cycle %lld: no own vehicle state yet, not asking", (long long)e->cycle);
+        publish_report(o);
+        return;
+    }
+    if (!needs_help(o)) {
+        e->cycles_skipped++;
+        publish_report(o);
+        return;
+    }
+    e->request_id++;
+    e->n_acks = 0;
+    cp_help_request_t req;
+    memset(&req, 0, sizeof req);
+    req.utime = o->now.wall_us;
+    req.request_id = e->request_id;
+    req.ego_id = o->id;
+    req.x = o->self.x;
+    req.y = o->self.y;
+    req.speed_mps = o->self.speed_mps;
+    req.lane = o->self.lane;
+    req.visibility_m = obu_visual_range(o);
+    req.ack_window_ms = (int32_t)o->cfg.ack_window_ms;
+    req.max_helpers = (int32_t)o->cfg.max_helpers;
+    int len = cp_help_request_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, &req);
+    if (len < 0 || obu_send_ota(o, CP_OTA_PACKET_T_BROADCAST, o->inner_buf, len, len, 0, 0) != CP_OK) {
+        CP_WARN(OBU_EV_REQUEST, "cycle %lld: sending the help request failed", (long long)e->cycle);
+        publish_report(o);
+        return;
+    }
+    e->report.request_id = e->request_id;
+    e->report.needed_help = 1;
+    e->phase = EGO_COLLECT;
+    e->window_end_ns = o->now.mono_ns + o->cfg.ack_window_ms * CP_NS_PER_MS;
+    CP_DEBUG(OBU_EV_REQUEST, "cycle %lld: request %lld", (long long)e->cycle, (long long)e->request_id);
+}
+
+static void decide(obu_t *o)
+{
+    ego_t *e = &o->ego;
+    cp_ego_cycle_t *r = &e->report;
+    e->phase = EGO_IDLE;
+    r->collect_us = (int32_t)((o->now.mono_ns - e->cycle_start_ns) / CP_NS_PER_US);
+    int64_t t0 = clock_now(o);
+    build_instance(o);
+    int64_t t1 = clock_now(o);
+    e->params.deadline_ns = t0 + o->cfg.solver_budget_us * CP_NS_PER_US;
+    int rc = sel_solve(&e->inst, &e->params, &e->ws, &e->res);
+    int64_t t2 = clock_now(o);
+    cp_grant_t *g = &e->grant;
+    memset(g, 0, sizeof *g);
+    if (rc != CP_OK) {
+        char why[160] = "";
+        (void)sel_validate(&e->inst, why, sizeof why);
+        CP_ERROR(OBU_EV_SELECT_FAIL, "cycle %lld: selection failed: %s %s", (long long)e->cycle,
+                 cp_strerror(rc), why);
+        memset(&e->res, 0, sizeof e->res);
+    }
+    g->utime = o->now.wall_us;
+    g->seq = e->cycle;
+    g->ego_id = o->id;
+    g->request_id = e->request_id;
+    g->n_helpers = (int16_t)e->res.n_selected;
+    for (int k = 0; k < e->res.n_selected; k++) {
+        g->helper_ids[k] = e->res.selected[k];
+        g->slots[k] = e->res.slots[k];
+    }
+    g->slot_bits = (int32_t)o->cfg.slot_bits;
+    g->period_ms = (int32_t)o->cfg.grant_period_ms;
+    g->valid_from_utime = o->now.wall_us;
+    g->valid_until_utime = o->now.wall_us + o->cfg.grant_validity_ms * 1000;
+    int len = cp_grant_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, g);
+    if (len < 0 || obu_send_ota(o, CP_OTA_PACKET_T_BROADCAST, o->inner_buf, len, len, 0, 0) != CP_OK)
+        CP_WARN(OBU_EV_DECISION, "cycle %lld: sending the grant failed", (long long)e->cycle);
+    int64_t t3 = clock_now(o);
+
+    r->estimate_us = (int32_t)((t1 - t0) / CP_NS_PER_US);
+    r->solve_us = (int32_t)((t2 - t1) / CP_NS_PER_US);
+    r->grant_us = (int32_t)((t3 - t2) / CP_NS_PER_US);
+    r->total_us = (int32_t)((t3 - t0) / CP_NS_PER_US);
+    r->deadline_hit = (int8_t)e->res.deadline_hit;
+    r->missed = (int8_t)(r->total_us > o->cfg.deadline_us);
+    if (r->missed) {
+        e->misses++;
+        CP_WARN(OBU_EV_MISS, "cycle %lld: decision took %d us, deadline %lld us", (long long)e->cycle,
+                r->total_us, o->cfg.deadline_us);
+    }
+    if (r->total_us > e->max_total_us)
+        e->max_total_us = r->total_us;
+    r->evaluations = (int32_t)e->res.evaluations;
+    r->F1 = e->res.F1;
+    r->F2 = e->res.F2;
+    r->n_selected = (int16_t)e->res.n_selected;
+    for (int k = 0; k < e->res.n_selected; k++) {
+        r->selected_ids[k] = e->res.selected[k];
+        r->slots[k] = e->res.slots[k];
+    }
+    e->cycles_helped++;
+    publish_report(o);
+    CP_INFO(OBU_EV_DECISION, "cycle %lld: %d Acks of %d vehicles, selected %d (F1 %.4f F2 %.4f, %d us%s)",
+            (long long)e->cycle, e->n_acks, e->inst.n_vehicles, e->res.n_selected, e->res.F1, e->res.F2,
+            r->total_us, e->res.deadline_hit ? ", solver budget hit" : "");
+    if (o->cfg.instance_dir[0])      /* after the deadline-bound work */
+        (void)instance_dump(o->cfg.instance_dir, e->cycle, &e->inst, &e->params, &e->res);
+}
+
+void ego_tick(obu_t *o)
+{
+    ego_t *e = &o->ego;
+    reasm_poll(&e->reasm, o->now.mono_ns);
+    if (e->phase == EGO_COLLECT && o->now.mono_ns >= e->window_end_ns)
+        decide(o);
+    if (e->phase == EGO_IDLE && o->now.mono_ns >= e->next_cycle_ns)
+        start_cycle(o);
+}
+
+int64_t ego_next_wakeup(const obu_t *o)
+{
+    const ego_t *e = &o->ego;
+    int64_t t = e->phase == EGO_COLLECT ? e->window_end_ns : e->next_cycle_ns;
+    int64_t r = reasm_next_deadline(&e->reasm);
+    return r < t ? r : t;
+}

@@ -1,0 +1,75 @@
+/* Ego role: once per cycle decides whether it needs help, broadcasts a help
+ * request, collects Acks for a window, estimates each volunteer's packet
+ * error rate, selects helpers and allocates slots within the decision
+ * deadline (selector library, fixed memory), broadcasts the grant and a
+ * cycle report; all along it reassembles arriving helper frames and hands
+ * them to cp-detect on HELPER_FRAME_<id>. */
+#ifndef OBU_EGO_H
+#define OBU_EGO_H
+
+#include <stdint.h>
+
+#include "cp_beacon_t.h"
+#include "cp_ego_cycle_t.h"
+#include "cp_frame_fragment_t.h"
+#include "cp_grant_t.h"
+#include "cp_helper_frame_t.h"
+#include "reassembly.h"
+#include "select.h"
+#include "sl_analytical.h"
+
+struct obu;
+
+typedef enum { EGO_IDLE = 0, EGO_COLLECT } ego_phase_t;
+
+typedef struct {
+    int32_t id;
+    cp_beacon_t ack;
+    int64_t rx_ns;
+} ego_ack_t;
+
+typedef struct {
+    ego_phase_t phase;
+    int64_t cycle;              /* cycles started */
+    int64_t request_id;
+    int64_t next_cycle_ns;
+    int64_t cycle_start_ns;
+    int64_t window_end_ns;
+    int n_acks;
+    ego_ack_t acks[CP_MAX_CANDIDATES];
+    int64_t acks_dropped;       /* Acks beyond the capacity */
+
+    sel_instance_t inst;
+    sel_params_t params;
+    sel_workspace_t ws;
+    sel_result_t res;
+    sl_analytical_table_t prior;
+
+    reasm_t reasm;
+    cp_grant_t grant;
+    cp_ego_cycle_t report;
+
+    int64_t own_persons;        /* persons in the newest own-camera detections */
+    int64_t own_det_ns;
+
+    /* accounting */
+    int64_t misses, slips, cycles_helped, cycles_skipped;
+    int32_t max_total_us;
+    int64_t frames_published, frames_whole, frames_partial;
+
+    /* reassembled-frame output */
+    cp_helper_frame_t hf;
+    uint8_t hf_jpeg[CP_MAX_JPEG_BYTES];
+    uint8_t hf_buf[CP_MAX_JPEG_BYTES + 4096];
+    uint8_t report_buf[4096];
+    int64_t hf_seq;
+} ego_t;
+
+int ego_init(struct obu *o);
+void ego_on_ack(struct obu *o, const cp_beacon_t *b);
+void ego_on_fragment(struct obu *o, const cp_frame_fragment_t *f);
+void ego_on_own_persons(struct obu *o, int persons);
+void ego_tick(struct obu *o);
+int64_t ego_next_wakeup(const struct obu *o);
+
+#endif

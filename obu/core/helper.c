@@ -1,0 +1,216 @@
+#include "helper.h"
+
+#include <string.h>
+
+#include "cp_err.h"
+#include "cp_log.h"
+#include "obu.h"
+
+/* Bytes of a fragment message besides its payload (LCM encoding of the fixed
+ * fields, the fingerprint included): what a fragment costs on the air. */
+static int fragment_header_bytes(void)
+{
+    cp_frame_fragment_t f;
+    memset(&f, 0, sizeof f);
+    return cp_frame_fragment_t_encoded_size(&f) - CP_FRAG_MAX_PAYLOAD;
+}
+
+void helper_init(obu_t *o)
+{
+    helper_t *h = &o->helper;
+    memset(h, 0, offsetof(helper_t, stripes));
+    h->ego_id = -1;
+    h->last_request_id = -1;
+    h->quality = (int)o->cfg.stream_quality;
+    h->camera_hz = 0.0;
+    h->last_frame_bits = 0;
+}
+
+int64_t helper_demand_bits(const obu_t *o)
+{
+    const helper_t *h = &o->helper;
+    if (h->last_frame_bits <= 0 || h->camera_hz <= 0.0)
+        return o->cfg.demand_bits;
+    /* bits per grant period = bits per frame * frames per period */
+    double per_period = (double)h->last_frame_bits * h->camera_hz * (double)o->cfg.grant_period_ms / 1000.0;
+    return (int64_t)per_period;
+}
+
+void helper_on_request(obu_t *o, const cp_help_request_t *req)
+{
+    helper_t *h = &o->helper;
+    if (!o->cfg.volunteer || !o->have_self || req->request_id == h->last_request_id)
+        return;
+    h->last_request_id = req->request_id;
+    h->ego_id = req->ego_id;
+    if (obu_send_beacon(o, req->request_id) == CP_OK)
+        h->requests_answered++;
+}
+
+void helper_on_grant(obu_t *o, const cp_grant_t *g)
+{
+    helper_t *h = &o->helper;
+    int k = -1;
+    int n = g->n_helpers < 0 ? 0 : (g->n_helpers > CP_MAX_HELPERS ? CP_MAX_HELPERS : g->n_helpers);
+    for (int i = 0; i < n; i++)
+        if (g->helper_ids[i] == o->id)
+            k = i;
+    if (k < 0) {
+        if (h->granted && g->ego_id == h->ego_id) {   /* a newer grant left us out */
+            h->granted = 0;
+            CP_INFO(OBU_EV_GRANT_END, "grant %lld from ego %d does not name us: stop streaming",
+                    (long long)g->seq, g->ego_id);
+        }
+        return;
+    }
+    if (g->slots[k] <= 0 || g->slot_bits <= 0 || g->period_ms <= 0 || g->period_ms > 10000)
+        return;
+    int was = h->granted;
+    h->granted = 1;
+    h->ego_id = g->ego_id;
+    h->grant_seq = g->seq;
+    h->slots = g->slots[k];
+    h->slot_bits = g->slot_bits;
+    h->period_ns = (int64_t)g->period_ms * CP_NS_PER_MS;
+    /* The validity window is wall clock (shared across vehicles); convert
+     * its remaining length to our monotonic clock once, here. */
+    int64_t left_us = g->valid_until_utime - o->now.wall_us;
+    if (left_us < 0)
+        left_us = 0;
+    if (left_us > 60LL * 1000000)
+        left_us = 60LL * 1000000;
+    h->valid_until_ns = o->now.mono_ns + left_us * CP_NS_PER_US;
+    if (!was)
+        h->next_period_ns = o->now.mono_ns;
+    h->grants++;
+    CP_INFO(OBU_EV_GRANTED, "grant %lld from ego %d: %d slots of %d bits per %d ms", (long long)g->seq,
+            g->ego_id, g->slots[k], g->slot_bits, g->period_ms);
+}
+
+void helper_on_camera(obu_t *o, int64_t frame_id, int64_t capture_utime,
+                      const cp_camera_model_t *camera, const uint8_t *jpeg, int len)
+{
+    helper_t *h = &o->helper;
+    if (h->last_camera_ns > 0) {
+        double dt = (double)(o->now.mono_ns - h->last_camera_ns) / 1e9;
+        if (dt > 0.0) {
+            double hz = 1.0 / dt;
+            h->camera_hz = h->camera_hz > 0.0 ? 0.8 * h->camera_hz + 0.2 * hz : hz;
+        }
+    }
+    h->last_camera_ns = o->now.mono_ns;
+    if (!h->granted)
+        return;
+    if (h->have_frame) {             /* the newest frame wins over an unsent old one */
+        h->frames_dropped++;
+        CP_DEBUG(OBU_EV_FRAME_DROP, "frame %lld dropped with %d of %d fragments unsent",
+                 (long long)h->frame_id, h->stripes.n - h->next_stripe, h->stripes.n);
+    }
+    int w = 0, hh = 0;
+    int rc = jpeg_decode(&o->codec, jpeg, len, (int)o->cfg.stream_scale, h->rgb, OBU_MAX_FRAME_W,
+                         OBU_MAX_FRAME_H, &w, &hh);
+    if (rc == CP_OK)
+        rc = stripes_build(&h->stripes, &o->codec, h->rgb, w, hh, (int)o->cfg.stripe_rows, h->quality);
+    if (rc != CP_OK) {
+        h->encode_failures++;
+        h->have_frame = 0;
+        CP_WARN(OBU_EV_ENCODE_FAIL, "camera frame %lld: %s", (long long)frame_id, cp_strerror(rc));
+        return;
+    }
+    h->have_frame = 1;
+    h->next_stripe = 0;
+    h->frame_id = frame_id;
+    h->capture_utime = capture_utime;
+    h->camera = *camera;                 /* intrinsics follow the streamed scale */
+    double s = (double)w / (camera->width > 0 ? camera->width : w);
+    h->camera.width = w;
+    h->camera.height = hh;
+    h->camera.fx *= s;
+    h->camera.fy *= s;
+    h->camera.cx *= s;
+    h->camera.cy *= s;
+    h->camera.pixel_m /= s;
+    int64_t bits = (int64_t)(h->stripes.total_bytes + h->stripes.n * fragment_header_bytes()) * 8;
+    h->last_frame_bits = bits;
+    /* Rate control: a frame should fit the budget of the periods until the
+     * next frame; step the quality toward that. */
+    if (h->camera_hz > 0.0 && h->period_ns > 0) {
+        double periods = 1e9 / h->camera_hz / (double)h->period_ns;
+        double budget = (double)h->slots * h->slot_bits * periods;
+        if ((double)bits > budget && h->quality > 20)
+            h->quality -= 5;
+        else if ((double)bits < 0.7 * budget && h->quality < (int)o->cfg.stream_quality)
+            h->quality += 5;
+    }
+}
+
+/* Sends the fragments that fit this period's budget. */
+static void send_period(obu_t *o)
+{
+    helper_t *h = &o->helper;
+    int64_t budget_bits = (int64_t)h->slots * h->slot_bits;
+    int hdr = fragment_header_bytes();
+    static cp_frame_fragment_t f;
+    while (h->have_frame && h->next_stripe < h->stripes.n) {
+        int k = h->next_stripe;
+        int air = hdr + h->stripes.len[k];
+        if ((int64_t)air * 8 > budget_bits)
+            break;
+        memset(&f, 0, offsetof(cp_frame_fragment_t, payload));
+        f.utime = o->now.wall_us;
+        f.src_id = o->id;
+        f.dst_id = h->ego_id;
+        f.grant_seq = h->grant_seq;
+        f.frame_id = h->frame_id;
+        f.capture_utime = h->capture_utime;
+        f.camera = h->camera;
+        f.frag_index = (int16_t)k;
+        f.frag_count = (int16_t)h->stripes.n;
+        f.width = (int16_t)h->stripes.width;
+        f.height = (int16_t)h->stripes.height;
+        f.stripe_y = h->stripes.y[k];
+        f.stripe_h = h->stripes.h[k];
+        f.payload_len = h->stripes.len[k];
+        memcpy(f.payload, h->stripes.data[k], (size_t)h->stripes.len[k]);
+        int len = cp_frame_fragment_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, &f);
+        if (len < 0 || obu_send_ota(o, h->ego_id, o->inner_buf, len, air, h->slots,
+                                    (int)(h->period_ns / CP_NS_PER_MS)) != CP_OK)
+            break;
+        budget_bits -= (int64_t)air * 8;
+        h->fragments_sent++;
+        h->next_stripe++;
+    }
+    if (h->have_frame && h->next_stripe >= h->stripes.n) {
+        h->have_frame = 0;
+        h->frames_sent++;
+    } else if (h->have_frame) {
+        h->budget_exhausted++;
+    }
+}
+
+void helper_tick(obu_t *o)
+{
+    helper_t *h = &o->helper;
+    if (!h->granted)
+        return;
+    if (o->now.mono_ns >= h->valid_until_ns) {
+        h->granted = 0;
+        h->have_frame = 0;
+        CP_INFO(OBU_EV_GRANT_END, "grant %lld expired", (long long)h->grant_seq);
+        return;
+    }
+    if (o->now.mono_ns >= h->next_period_ns) {
+        send_period(o);
+        h->next_period_ns += h->period_ns;
+        if (h->next_period_ns <= o->now.mono_ns)
+            h->next_period_ns = o->now.mono_ns + h->period_ns;
+    }
+}
+
+int64_t helper_next_wakeup(const obu_t *o)
+{
+    const helper_t *h = &o->helper;
+    if (!h->granted)
+        return INT64_MAX;
+    return h->next_period_ns < h->valid_until_ns ? h->next_period_ns : h->valid_until_ns;
+}

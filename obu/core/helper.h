@@ -1,0 +1,53 @@
+/* Helper role: answers help requests, and while granted streams its camera
+ * frames as stripe fragments within the granted slots per period. */
+#ifndef OBU_HELPER_H
+#define OBU_HELPER_H
+
+#include <stdint.h>
+
+#include "cp_camera_model_t.h"
+#include "cp_frame_fragment_t.h"
+#include "cp_grant_t.h"
+#include "cp_help_request_t.h"
+#include "stripes.h"
+
+struct obu;
+
+typedef struct {
+    int granted;                /* a grant naming us is valid */
+    int32_t ego_id;
+    int64_t grant_seq;
+    int32_t slots;              /* granted slots per period */
+    int32_t slot_bits;
+    int64_t period_ns;
+    int64_t valid_until_ns;     /* monotonic, converted from the wall-clock window */
+    int64_t next_period_ns;
+    int64_t last_request_id;
+    /* stream */
+    int quality;                /* current JPEG quality (rate control) */
+    int have_frame;             /* stripes holds a frame not yet fully sent */
+    int next_stripe;
+    int64_t frame_id, capture_utime;
+    cp_camera_model_t camera;   /* of the frame being sent, scaled to its size */
+    int64_t last_frame_bits;    /* size of the newest encoded frame */
+    double camera_hz;           /* measured camera rate */
+    int64_t last_camera_ns;
+    stripe_set_t stripes;
+    uint8_t rgb[OBU_MAX_FRAME_W * OBU_MAX_FRAME_H * 3];
+    /* counters */
+    int64_t grants, frames_sent, frames_dropped, fragments_sent, encode_failures, requests_answered;
+    int64_t budget_exhausted;   /* periods that ended with fragments left */
+} helper_t;
+
+void helper_init(struct obu *o);
+void helper_on_request(struct obu *o, const cp_help_request_t *req);
+void helper_on_grant(struct obu *o, const cp_grant_t *g);
+/* A camera frame of this vehicle (jpeg points into the receive buffer). */
+void helper_on_camera(struct obu *o, int64_t frame_id, int64_t capture_utime,
+                      const cp_camera_model_t *camera, const uint8_t *jpeg, int len);
+void helper_tick(struct obu *o);
+int64_t helper_next_wakeup(const struct obu *o);
+/* Bits per grant period the stream needs at the measured camera rate. */
+int64_t helper_demand_bits(const struct obu *o);
+
+#endif

@@ -1,0 +1,15 @@
+/* Writes the instance an ego cycle solved in cp-select's JSON format
+ * (specs/selection.md section 1), plus the decision taken, so any cycle can
+ * be re-solved offline and compared: <dir>/cycle_<n>.json and
+ * <dir>/cycle_<n>.decision.json. Called after the deadline-bound work. */
+#ifndef OBU_INSTANCE_DUMP_H
+#define OBU_INSTANCE_DUMP_H
+
+#include <stdint.h>
+
+#include "select.h"
+
+int instance_dump(const char *dir, int64_t cycle, const sel_instance_t *in, const sel_params_t *p,
+                  const sel_result_t *res);
+
+#endif

@@ -1,0 +1,107 @@
+#include "obu_config.h"
+
+#include <stdio.h>
+#include <string.h>
+
+#include "cp_err.h"
+#include "cp_log.h"
+#include "select.h"
+
+#define F(field) offsetof(obu_config_t, field)
+
+const cp_cfg_entry_t obu_config_table[] = {
+    {"log_level", CP_CFG_STRING, F(log_level), 0, 0, "info", "error, warn, info or debug"},
+    {"beacon_period_ms", CP_CFG_INT, F(beacon_period_ms), 10, 1000, "100", "Ack/CAM beacon period"},
+    {"tx_power_dbm", CP_CFG_DOUBLE, F(tx_power_dbm), -10, 33, "20", "transmit power reported and used"},
+    {"visual_range_m", CP_CFG_DOUBLE, F(visual_range_m), 1, 1000, "60", "visual range estimate without a fog sensor"},
+    {"visibility_from_gt", CP_CFG_BOOL, F(visibility_from_gt), 0, 0, "true", "read GT_<id>.visibility_m as the fog sensor"},
+    {"silent_ms", CP_CFG_INT, F(silent_ms), 100, 10000, "600", "a neighbour unheard this long is not a candidate"},
+    {"seed", CP_CFG_INT, F(seed), 0, 4e18, "1", "PRNG seed (logged)"},
+    {"volunteer", CP_CFG_BOOL, F(volunteer), 0, 0, "true", "helper: offer help when asked"},
+    {"stream_quality", CP_CFG_INT, F(stream_quality), 10, 95, "70", "helper: JPEG quality of streamed stripes"},
+    {"stream_scale", CP_CFG_INT, F(stream_scale), 1, 4, "1", "helper: stream at 1/scale of the camera size (1, 2, 4)"},
+    {"stripe_rows", CP_CFG_INT, F(stripe_rows), 8, 64, "16", "helper: rows per fragment stripe"},
+    {"base_delay_ms", CP_CFG_DOUBLE, F(base_delay_ms), 0, 1000, "20", "helper: delay estimate floor in Acks"},
+    {"demand_bits", CP_CFG_INT, F(demand_bits), 1000, 10000000, "80000", "helper: bits per period before a frame is measured"},
+    {"cycle_ms", CP_CFG_INT, F(cycle_ms), 200, 60000, "1000", "ego: selection cycle"},
+    {"ack_window_ms", CP_CFG_INT, F(ack_window_ms), 10, 5000, "250", "ego: Ack collection window"},
+    {"deadline_us", CP_CFG_INT, F(deadline_us), 100, 1000000, "10000", "ego: decision deadline after the window"},
+    {"solver_budget_us", CP_CFG_INT, F(solver_budget_us), 10, 1000000, "2000", "ego: GA budget inside the deadline"},
+    {"max_helpers", CP_CFG_INT, F(max_helpers), 0, SEL_MAX_SELECT, "3", "ego: M, helpers recruited per cycle"},
+    {"help_mode", CP_CFG_STRING, F(help_mode), 0, 0, "always", "ego: always, visibility or detections"},
+    {"help_visibility_m", CP_CFG_DOUBLE, F(help_visibility_m), 0, 1000, "100", "ego: ask when the own range is below this"},
+    {"help_min_detections", CP_CFG_INT, F(help_min_detections), 0, 64, "1", "ego: ask when the own frames show fewer persons"},
+    {"algo", CP_CFG_STRING, F(algo), 0, 0, "ga", "ego: ga, exact, greedy, random, nearest, farthest, slowest"},
+    {"alloc", CP_CFG_STRING, F(alloc), 0, 0, "exact", "ego: exact, ga, uniform, random"},
+    {"ga_pop", CP_CFG_INT, F(ga_pop), 2, SEL_MAX_POP, "32", "ego: GA population"},
+    {"ga_generations", CP_CFG_INT, F(ga_generations), 1, 100000, "40", "ego: GA generations"},
+    {"rb_slots", CP_CFG_INT, F(rb_slots), 0, 2000, "300", "ego: sub-channel slots per grant period for helpers"},
+    {"slot_bits", CP_CFG_INT, F(slot_bits), 100, 100000, "1544", "ego: bits per slot (MCS 9, 10 RBs)"},
+    {"grant_period_ms", CP_CFG_INT, F(grant_period_ms), 20, 1000, "100", "ego: grant period (the SPS RRI)"},
+    {"grant_validity_ms", CP_CFG_INT, F(grant_validity_ms), 100, 60000, "1500", "ego: grant lifetime"},
+    {"channel_aware", CP_CFG_BOOL, F(channel_aware), 0, 0, "true", "ego: weight coverage by delivery ratio"},
+    {"coverage", CP_CFG_STRING, F(coverage), 0, 0, "union", "ego: union or sum"},
+    {"decay_per_m", CP_CFG_DOUBLE, F(decay_per_m), 0, 1, "0.02", "ego: coverage decay a"},
+    {"max_delay_ms", CP_CFG_DOUBLE, F(max_delay_ms), 0, 10000, "100", "ego: feasibility bound on E[D]"},
+    {"prior_weight", CP_CFG_DOUBLE, F(prior_weight), 0, 1000, "20", "ego: beacons the analytical prior is worth"},
+    {"frame_timeout_ms", CP_CFG_INT, F(frame_timeout_ms), 10, 10000, "400", "ego: reassembly timeout"},
+    {"out_jpeg_quality", CP_CFG_INT, F(out_jpeg_quality), 10, 100, "90", "ego: quality of reassembled frames"},
+    {"instance_dir", CP_CFG_STRING, F(instance_dir), 0, 0, "", "ego: write each cycle's instance and decision (JSON) here"},
+    {"sl_density", CP_CFG_DOUBLE, F(sl_density), 0.001, 1, "0.1", "prior: vehicles per metre"},
+    {"sl_rate_hz", CP_CFG_DOUBLE, F(sl_rate_hz), 1, 100, "10", "prior: packets per second per vehicle"},
+    {"sl_subchannels", CP_CFG_INT, F(sl_subchannels), 2, 4, "4", "prior: sub-channels (2 or 4)"},
+};
+const size_t obu_config_table_len = sizeof obu_config_table / sizeof obu_config_table[0];
+
+int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size_t errlen)
+{
+    r->log_level = cp_log_parse_level(c->log_level);
+    if (r->log_level < 0) {
+        (void)snprintf(err, errlen, "log_level: '%s' is not error, warn, info or debug", c->log_level);
+        return CP_ERR_RANGE;
+    }
+    if (!strcmp(c->help_mode, "always"))
+        r->help_mode = OBU_HELP_ALWAYS;
+    else if (!strcmp(c->help_mode, "visibility"))
+        r->help_mode = OBU_HELP_VISIBILITY;
+    else if (!strcmp(c->help_mode, "detections"))
+        r->help_mode = OBU_HELP_DETECTIONS;
+    else {
+        (void)snprintf(err, errlen, "help_mode: '%s' is not always, visibility or detections", c->help_mode);
+        return CP_ERR_RANGE;
+    }
+    sel_algo_t a;
+    if (sel_algo_parse(c->algo, &a) != 0) {
+        (void)snprintf(err, errlen, "algo: unknown algorithm '%s'", c->algo);
+        return CP_ERR_RANGE;
+    }
+    r->algo = (int)a;
+    sel_alloc_t al;
+    if (sel_alloc_parse(c->alloc, &al) != 0) {
+        (void)snprintf(err, errlen, "alloc: unknown allocation '%s'", c->alloc);
+        return CP_ERR_RANGE;
+    }
+    r->alloc = (int)al;
+    if (!strcmp(c->coverage, "union"))
+        r->coverage = SEL_COVERAGE_UNION;
+    else if (!strcmp(c->coverage, "sum"))
+        r->coverage = SEL_COVERAGE_SUM;
+    else {
+        (void)snprintf(err, errlen, "coverage: '%s' is not union or sum", c->coverage);
+        return CP_ERR_RANGE;
+    }
+    if (c->stream_scale != 1 && c->stream_scale != 2 && c->stream_scale != 4) {
+        (void)snprintf(err, errlen, "stream_scale: %lld is not 1, 2 or 4", c->stream_scale);
+        return CP_ERR_RANGE;
+    }
+    if (c->sl_subchannels != 2 && c->sl_subchannels != 4) {
+        (void)snprintf(err, errlen, "sl_subchannels: %lld is not 2 or 4", c->sl_subchannels);
+        return CP_ERR_RANGE;
+    }
+    if (c->solver_budget_us > c->deadline_us) {
+        (void)snprintf(err, errlen, "solver_budget_us: %lld exceeds deadline_us %lld", c->solver_budget_us,
+                       c->deadline_us);
+        return CP_ERR_RANGE;
+    }
+    return CP_OK;
+}

@@ -1,0 +1,77 @@
+/* cp-obu configuration: one table (obu_config.c) with name, type, range,
+ * default and help for every setting; `cp-obu --help` prints it. Text
+ * settings that select behaviour are parsed once into enums (obu_config_resolve),
+ * never compared per message. */
+#ifndef OBU_CONFIG_H
+#define OBU_CONFIG_H
+
+#include <stddef.h>
+
+#include "cp_config.h"
+
+typedef enum { OBU_ROLE_HELPER = 0, OBU_ROLE_EGO = 1 } obu_role_t;
+typedef enum { OBU_HELP_ALWAYS = 0, OBU_HELP_VISIBILITY, OBU_HELP_DETECTIONS } obu_help_mode_t;
+
+typedef struct {
+    /* common */
+    char log_level[CP_CFG_STRING_MAX];
+    long long beacon_period_ms;
+    double tx_power_dbm;
+    double visual_range_m;       /* fallback visual range estimate */
+    int visibility_from_gt;      /* use GT_<id>.visibility_m as a fog sensor */
+    long long silent_ms;         /* a neighbour unheard this long is gone */
+    long long seed;
+    /* helper */
+    int volunteer;
+    long long stream_quality;    /* starting JPEG quality of streamed stripes */
+    long long stream_scale;      /* decode camera frames at 1/scale (1, 2, 4) */
+    long long stripe_rows;       /* rows per fragment stripe (halved when too big) */
+    double base_delay_ms;        /* delay estimate floor reported in Acks */
+    long long demand_bits;       /* bits per grant period, before a frame was measured */
+    /* ego */
+    long long cycle_ms;          /* selection cycle */
+    long long ack_window_ms;     /* how long Acks are collected */
+    long long deadline_us;       /* decision deadline after the window closes */
+    long long solver_budget_us;  /* GA budget inside the deadline */
+    long long max_helpers;       /* M */
+    char help_mode[CP_CFG_STRING_MAX];
+    double help_visibility_m;    /* help when the own range is below this */
+    long long help_min_detections;
+    char algo[CP_CFG_STRING_MAX];
+    char alloc[CP_CFG_STRING_MAX];
+    long long ga_pop;
+    long long ga_generations;
+    long long rb_slots;          /* sub-channel slots per grant period for helpers */
+    long long slot_bits;
+    long long grant_period_ms;
+    long long grant_validity_ms;
+    int channel_aware;
+    char coverage[CP_CFG_STRING_MAX];
+    double decay_per_m;
+    double max_delay_ms;
+    double prior_weight;         /* beacons the analytical prior is worth */
+    long long frame_timeout_ms;  /* reassembly timeout after the first fragment */
+    long long out_jpeg_quality;  /* re-encoding of reassembled frames */
+    char instance_dir[CP_CFG_STRING_MAX]; /* dump each cycle's instance here ("" = off) */
+    /* sidelink prior (analytical Mode 4 model) */
+    double sl_density;           /* vehicles per metre */
+    double sl_rate_hz;
+    long long sl_subchannels;
+} obu_config_t;
+
+extern const cp_cfg_entry_t obu_config_table[];
+extern const size_t obu_config_table_len;
+
+/* Enums resolved from the text settings. */
+typedef struct {
+    int log_level;
+    obu_help_mode_t help_mode;
+    int algo;      /* sel_algo_t */
+    int alloc;     /* sel_alloc_t */
+    int coverage;  /* sel_coverage_t */
+} obu_resolved_t;
+
+/* Returns 0, or a negative cp_err_t with a one-line reason in err. */
+int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size_t errlen);
+
+#endif

@@ -1,0 +1,70 @@
+/* Reassembly of helper frames at the ego. Fragments arrive in any order, may
+ * repeat, may never come. Each stripe is decoded into its frame's buffer on
+ * arrival (spreading the cost); a frame closes when all its fragments are
+ * in, when its timeout passes, when a newer frame of the same helper starts,
+ * or when the slot is needed for a newer frame. Rows of missing stripes stay
+ * mid-grey. Fixed pool of OBU_REASM_SLOTS frames; nothing is allocated. */
+#ifndef OBU_REASSEMBLY_H
+#define OBU_REASSEMBLY_H
+
+#include <stdint.h>
+
+#include "cp_camera_model_t.h"
+#include "cp_frame_fragment_t.h"
+#include "jpeg_codec.h"
+#include "obu_limits.h"
+
+typedef enum {
+    REASM_ACCEPTED = 0,
+    REASM_DUPLICATE,      /* fragment already received */
+    REASM_STALE,          /* fragment of a frame already closed */
+    REASM_INVALID,        /* index past count, bad geometry, count mismatch */
+    REASM_CORRUPT         /* stripe JPEG did not decode (counted as missing) */
+} reasm_status_t;
+
+typedef struct {
+    int in_use;
+    int32_t helper_id;
+    int64_t frame_id;
+    int64_t capture_utime;
+    int64_t grant_seq;
+    cp_camera_model_t camera;
+    int64_t first_rx_ns;
+    int frag_count;
+    int n_received;
+    int width, height;
+    uint8_t received[CP_MAX_FRAGMENTS];
+    int16_t stripe_y[CP_MAX_FRAGMENTS];
+    int16_t stripe_h[CP_MAX_FRAGMENTS];
+    uint8_t rgb[OBU_MAX_FRAME_W * OBU_MAX_FRAME_H * 3];
+} reasm_frame_t;
+
+typedef void (*reasm_done_fn)(void *ctx, const reasm_frame_t *f, int64_t now_ns);
+
+typedef struct {
+    int32_t helper_id;
+    int64_t last_closed;        /* highest frame id closed for this helper */
+} reasm_helper_t;
+
+typedef struct {
+    reasm_frame_t slot[OBU_REASM_SLOTS];
+    reasm_helper_t helpers[CP_MAX_VEHICLES];
+    int64_t timeout_ns;
+    reasm_done_fn done;
+    void *done_ctx;
+    jpeg_codec_t *codec;
+    uint8_t stripe_rgb[OBU_MAX_FRAME_W * 64 * 3]; /* decode scratch: one stripe */
+    /* counters */
+    int64_t accepted, duplicates, stale, invalid, corrupt, evicted, closed_whole, closed_partial;
+} reasm_t;
+
+void reasm_init(reasm_t *r, jpeg_codec_t *codec, int64_t timeout_ns, reasm_done_fn done, void *ctx);
+reasm_status_t reasm_fragment(reasm_t *r, const cp_frame_fragment_t *f, int64_t now_ns);
+/* Closes frames whose timeout passed. */
+void reasm_poll(reasm_t *r, int64_t now_ns);
+/* Earliest time a frame times out (INT64_MAX if none). */
+int64_t reasm_next_deadline(const reasm_t *r);
+/* Fraction of image rows missing in a frame. */
+double reasm_missing_fraction(const reasm_frame_t *f);
+
+#endif
