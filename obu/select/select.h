@@ -103,7 +103,8 @@ typedef enum {
     SEL_ALGO_RANDOM,          /* M feasible candidates uniformly at random */
     SEL_ALGO_NEAREST,         /* smallest x >= 0 (close-car) */
     SEL_ALGO_FARTHEST,        /* largest x (far-car) */
-    SEL_ALGO_SLOWEST          /* smallest speed (slow-car) */
+    SEL_ALGO_SLOWEST,         /* smallest speed (slow-car) */
+    SEL_ALGO_ENUM             /* exhaustive enumeration (the reference; small N) */
 } sel_algo_t;
 
 typedef enum {
@@ -152,6 +153,9 @@ typedef struct {
     int select_optimal;                 /* selection proven optimal for its objective */
     int alloc_optimal;                  /* allocation proven optimal for the selection */
 } sel_result_t;
+
+/* Exhaustive enumeration visits at most this many subsets (else CP_ERR_RANGE). */
+#define SEL_ENUM_LIMIT (1L << 22)
 
 /* Solves the instance. Returns 0, or CP_ERR_ARG (NULL pointer, bad params),
  * CP_ERR_RANGE (invalid instance, see sel_validate; exact joint too large

@@ -1,0 +1,166 @@
+/* Instance defaults, validation, visual ranges and the algorithm names
+ * (specs/selection.md sections 1 and 2). */
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "sel_priv.h"
+
+void sel_instance_defaults(sel_instance_t *inst)
+{
+    memset(inst, 0, sizeof *inst);
+    inst->M = 3;
+    inst->visibility_m = 60.0;
+    inst->decay_per_m = 0.02;
+    inst->coverage = SEL_COVERAGE_UNION;
+    inst->channel_aware = 0;
+    inst->max_delay_ms = 100.0;
+    inst->camera = (sel_camera_t){0.01, 0.004, 3.0e-6, 20.0};
+    inst->weights = (sel_weights_t){1.0, 0.3, 1.0, 0.2};
+    inst->blur_ref_speed_mps = 30.0;
+    inst->ego_lane = 0;
+    inst->ego_speed_mps = 15.0;
+    inst->n_vehicles = 0;
+    inst->rb = (sel_rb_t){400, 1544.0, 0.001, 0.1};
+}
+
+void sel_vehicle_defaults(sel_vehicle_t *v, int32_t id, double x)
+{
+    memset(v, 0, sizeof *v);
+    v->id = id;
+    v->x = x;
+    v->tx_power_dbm = 23.0;
+    v->candidate = 1;
+}
+
+static int fail(char *err, size_t errlen, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+static int fail(char *err, size_t errlen, const char *fmt, ...)
+{
+    if (err && errlen) {
+        va_list ap;
+        va_start(ap, fmt);
+        (void)vsnprintf(err, errlen, fmt, ap);
+        va_end(ap);
+    }
+    return CP_ERR_RANGE;
+}
+
+/* lo <= v < hi or lo <= v <= hi, finite. */
+static int in_range(double v, double lo, double hi, int hi_open)
+{
+    if (!isfinite(v) || v < lo)
+        return 0;
+    return hi_open ? v < hi : v <= hi;
+}
+
+#define BIG 1e12
+#define CHECK(cond, ...) do { if (!(cond)) return fail(err, errlen, __VA_ARGS__); } while (0)
+
+int sel_validate(const sel_instance_t *in, char *err, size_t errlen)
+{
+    if (err && errlen)
+        err[0] = '\0';
+    if (!in)
+        return fail(err, errlen, "instance: NULL");
+    CHECK(in->M >= 0 && in->M <= SEL_MAX_SELECT, "M: %d outside [0, %d]", in->M, SEL_MAX_SELECT);
+    CHECK(in->visibility_m > 0 && in->visibility_m <= BIG, "visibility_m: %g not in (0, %g]",
+          in->visibility_m, BIG);
+    CHECK(in_range(in->decay_per_m, 0, BIG, 0), "decay_per_m: %g negative or not finite", in->decay_per_m);
+    CHECK(in->coverage == SEL_COVERAGE_UNION || in->coverage == SEL_COVERAGE_SUM,
+          "coverage: unknown value %d", (int)in->coverage);
+    CHECK(in_range(in->max_delay_ms, 0, BIG, 0), "max_delay_ms: %g negative or not finite", in->max_delay_ms);
+    CHECK(in->camera.exposure_s > 0 && in->camera.exposure_s <= BIG, "camera.exposure_s: %g not positive", in->camera.exposure_s);
+    CHECK(in->camera.focal_m > 0 && in->camera.focal_m <= BIG, "camera.focal_m: %g not positive", in->camera.focal_m);
+    CHECK(in->camera.pixel_m > 0 && in->camera.pixel_m <= BIG, "camera.pixel_m: %g not positive", in->camera.pixel_m);
+    CHECK(in->camera.depth_m > 0 && in->camera.depth_m <= BIG, "camera.depth_m: %g not positive", in->camera.depth_m);
+    CHECK(in_range(in->weights.coverage, 0, BIG, 0), "weights.coverage: %g negative or not finite", in->weights.coverage);
+    CHECK(in_range(in->weights.blur, 0, BIG, 0), "weights.blur: %g negative or not finite", in->weights.blur);
+    CHECK(in_range(in->weights.throughput, 0, BIG, 0), "weights.throughput: %g negative or not finite", in->weights.throughput);
+    CHECK(in_range(in->weights.energy, 0, BIG, 0), "weights.energy: %g negative or not finite", in->weights.energy);
+    CHECK(in->blur_ref_speed_mps > 0 && in->blur_ref_speed_mps <= BIG, "blur_ref_speed_mps: %g not positive",
+          in->blur_ref_speed_mps);
+    CHECK(in_range(in->ego_speed_mps, 0, BIG, 0), "ego.speed_mps: %g negative or not finite", in->ego_speed_mps);
+    CHECK(in->n_vehicles >= 0 && in->n_vehicles <= SEL_MAX_VEHICLES, "vehicles: %d vehicles, capacity is %d",
+          in->n_vehicles, SEL_MAX_VEHICLES);
+    CHECK(in->rb.slots >= 0 && in->rb.slots <= 1000000, "rb.slots: %d outside [0, 1000000]", (int)in->rb.slots);
+    CHECK(in->rb.slot_bits > 0 && in->rb.slot_bits <= BIG, "rb.slot_bits: %g not positive", in->rb.slot_bits);
+    CHECK(in->rb.slot_s > 0 && in->rb.slot_s <= BIG, "rb.slot_s: %g not positive", in->rb.slot_s);
+    CHECK(in->rb.period_s > 0 && in->rb.period_s <= BIG, "rb.period_s: %g not positive", in->rb.period_s);
+    for (int i = 0; i < in->n_vehicles; i++) {
+        const sel_vehicle_t *v = &in->vehicles[i];
+        CHECK(v->id >= 0, "vehicles[%d].id: %d negative", i, (int)v->id);
+        for (int j = 0; j < i; j++)
+            CHECK(in->vehicles[j].id != v->id, "vehicles[%d].id: duplicate id %d", i, (int)v->id);
+        CHECK(in_range(v->x, -BIG, BIG, 0), "vehicles[%d].x: not finite", i);
+        CHECK(in_range(v->y, -BIG, BIG, 0), "vehicles[%d].y: not finite", i);
+        CHECK(in_range(v->speed_mps, 0, BIG, 0), "vehicles[%d].speed_mps: %g negative or not finite", i, v->speed_mps);
+        CHECK(in_range(v->beta, 0, 1, 1), "vehicles[%d].beta: %g outside [0, 1)", i, v->beta);
+        CHECK(in_range(v->mean_delay_ms, 0, BIG, 0), "vehicles[%d].mean_delay_ms: %g negative or not finite", i,
+              v->mean_delay_ms);
+        CHECK(in_range(v->tx_power_dbm, -100, 60, 0), "vehicles[%d].tx_power_dbm: %g outside [-100, 60]", i,
+              v->tx_power_dbm);
+        CHECK(in_range(v->demand_bits, 0, BIG, 0), "vehicles[%d].demand_bits: %g negative or not finite", i,
+              v->demand_bits);
+        if (v->has_visibility)
+            CHECK(v->visibility_m > 0 && v->visibility_m <= BIG, "vehicles[%d].visibility_m: %g not in (0, %g]", i,
+                  v->visibility_m, BIG);
+    }
+    return CP_OK;
+}
+
+int sel_interval(const sel_instance_t *in, int i, double *lo, double *hi)
+{
+    if (!in || i < 0 || i >= in->n_vehicles || in->n_vehicles > SEL_MAX_VEHICLES)
+        return CP_ERR_RANGE;
+    const sel_vehicle_t *v = &in->vehicles[i];
+    double gap = INFINITY;
+    if (v->lane == in->ego_lane && v->x < 0)
+        gap = -v->x;                         /* the ego occludes, at x = 0 */
+    for (int j = 0; j < in->n_vehicles; j++) {
+        const sel_vehicle_t *o = &in->vehicles[j];
+        if (o->lane == v->lane && o->x > v->x && o->x - v->x < gap)
+            gap = o->x - v->x;
+    }
+    double T = v->has_visibility ? v->visibility_m : in->visibility_m;
+    double L = T < gap ? T : gap;
+    *lo = v->x > 0 ? v->x : 0.0;
+    *hi = v->x + L > 0 ? v->x + L : 0.0;
+    return CP_OK;
+}
+
+static const char *const algo_names[] = {"ga", "exact", "greedy", "random", "nearest", "farthest", "slowest",
+                                         "enum"};
+static const char *const alloc_names[] = {"exact", "ga", "uniform", "random"};
+#define NELEM(a) ((int)(sizeof(a) / sizeof((a)[0])))
+
+const char *sel_algo_name(sel_algo_t a)
+{
+    return (int)a >= 0 && (int)a < NELEM(algo_names) ? algo_names[a] : "?";
+}
+
+const char *sel_alloc_name(sel_alloc_t a)
+{
+    return (int)a >= 0 && (int)a < NELEM(alloc_names) ? alloc_names[a] : "?";
+}
+
+int sel_algo_parse(const char *s, sel_algo_t *out)
+{
+    for (int i = 0; s && i < NELEM(algo_names); i++)
+        if (strcmp(s, algo_names[i]) == 0) {
+            *out = (sel_algo_t)i;
+            return CP_OK;
+        }
+    return CP_ERR_UNKNOWN;
+}
+
+int sel_alloc_parse(const char *s, sel_alloc_t *out)
+{
+    for (int i = 0; s && i < NELEM(alloc_names); i++)
+        if (strcmp(s, alloc_names[i]) == 0) {
+            *out = (sel_alloc_t)i;
+            return CP_OK;
+        }
+    return CP_ERR_UNKNOWN;
+}

@@ -1,0 +1,53 @@
+/* Internals of cp_select shared between its files (not installed). */
+#ifndef SEL_PRIV_H
+#define SEL_PRIV_H
+
+#include "select.h"
+
+#define SEL_P_MAX_W 0.2               /* P_max of the energy normalisation, W (23 dBm) */
+#define SEL_DEFAULT_POP 32
+#define SEL_DEFAULT_GENERATIONS 40
+#define SEL_DEFAULT_MARGIN_NS 20000
+#define SEL_DEFAULT_CHECK_EVERY 16
+
+/* Solve context: everything a solver needs besides the workspace. */
+typedef struct {
+    const sel_instance_t *inst;
+    const sel_params_t *p;
+    sel_workspace_t *ws;
+    int all_q_one;        /* union coverage reduces to the plain interval union */
+    int deadline_hit;
+    int64_t ticks;        /* sel_out_of_time calls (one per evaluation attempt) */
+    int64_t next_check;   /* ticks value at which to read the clock again */
+} sel_ctx_t;
+
+/* objective.c */
+void sel_prepare(const sel_instance_t *inst, sel_workspace_t *ws);
+double sel_cover(const sel_ctx_t *c, uint64_t bits);         /* a * f1 */
+double sel_F1(sel_ctx_t *c, uint64_t bits);                  /* counts an evaluation */
+double sel_alloc_exact(const sel_ctx_t *c, uint64_t bits, int32_t *w); /* returns F2 */
+double sel_F2(const sel_ctx_t *c, uint64_t bits, const int32_t *w);
+double sel_value(sel_ctx_t *c, uint64_t bits);              /* F1, or F1 + F2* if joint */
+double sel_objective(sel_ctx_t *c, uint64_t bits);          /* sel_value, memoised */
+double sel_f1_metres(sel_ctx_t *c, uint64_t bits);          /* f1 itself, for reports */
+void sel_alloc_uniform(const sel_ctx_t *c, uint64_t bits, int32_t *w);
+void sel_alloc_random(const sel_ctx_t *c, uint64_t bits, int32_t *w);
+/* Deadline: call once per evaluation attempt; true once the injected clock
+ * passed deadline - margin (read on the first call, then every check_every
+ * calls; sticky). */
+int sel_out_of_time(sel_ctx_t *c);
+int sel_popcount(uint64_t x);
+
+/* ga.c */
+uint64_t sel_ga_select(sel_ctx_t *c);
+double sel_ga_alloc(sel_ctx_t *c, uint64_t bits, int32_t *w);
+
+/* exact.c: *optimal is 1 when the result is proven optimal. */
+int sel_exact(sel_ctx_t *c, uint64_t *best, int *optimal);
+int sel_enumerate(sel_ctx_t *c, uint64_t *best, int *optimal);
+
+/* baseline.c */
+uint64_t sel_greedy(sel_ctx_t *c);
+uint64_t sel_baseline(sel_ctx_t *c, sel_algo_t algo);
+
+#endif /* SEL_PRIV_H */
