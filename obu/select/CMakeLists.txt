@@ -7,3 +7,11 @@ target_include_directories(cp_select PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cp_select PUBLIC cp_common m)
 set_target_properties(cp_select PROPERTIES POSITION_INDEPENDENT_CODE ON)
 cp_warnings(cp_select)
+
+add_library(cp_select_json STATIC instance_json.c)
+target_link_libraries(cp_select_json PUBLIC cp_select PkgConfig::CJSON)
+cp_warnings(cp_select_json)
+
+add_executable(cp-select cp_select_main.c)
+target_link_libraries(cp-select PRIVATE cp_select_json cp_select cp_common)
+cp_warnings(cp-select)

@@ -31,6 +31,7 @@ void sel_vehicle_defaults(sel_vehicle_t *v, int32_t id, double x)
     v->id = id;
     v->x = x;
     v->tx_power_dbm = 23.0;
+    v->demand_bits = 80000.0;
     v->candidate = 1;
 }
 

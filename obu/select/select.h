@@ -87,7 +87,7 @@ typedef struct {
 /* Fills every field with the spec's defaults and no vehicles. */
 void sel_instance_defaults(sel_instance_t *inst);
 /* One vehicle with the spec's per-vehicle defaults (id, x as given; lane 0,
- * speed 0, beta 0, delay 0, 23 dBm, demand 0, candidate true). */
+ * y 0, speed 0, beta 0, delay 0, 23 dBm, demand 80000 bits, candidate true). */
 void sel_vehicle_defaults(sel_vehicle_t *v, int32_t id, double x);
 
 /* Checks ranges, duplicate ids and capacities. Returns 0, or a negative
