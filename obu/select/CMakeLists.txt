@@ -15,3 +15,8 @@ cp_warnings(cp_select_json)
 add_executable(cp-select cp_select_main.c)
 target_link_libraries(cp-select PRIVATE cp_select_json cp_select cp_common)
 cp_warnings(cp-select)
+
+# Random instances with the paper's distributions (tests, bench, experiments).
+add_library(cp_select_gen STATIC sel_gen.c)
+target_link_libraries(cp_select_gen PUBLIC cp_select)
+cp_warnings(cp_select_gen)

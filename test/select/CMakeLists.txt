@@ -1,0 +1,3 @@
+# Tests of cp_select and cp-select (specs/selection.md).
+cp_add_test(NAME test_select_objective SOURCES test_select_objective.c
+  LIBS cp_select LABEL unit TIMEOUT 30)
