@@ -1,1 +1,10 @@
-# The sidelink: LTE-V2X Mode 4 library and the cp-chemu daemon.
+# The sidelink: LTE-V2X Mode 4 library (cp_sidelink, pure and seedable: no
+# clock reads, explicit cp_rng_t state) and the cp-chemu daemon over it.
+# specs/sidelink.md is the reference for every file.
+add_library(cp_sidelink STATIC
+  analytical.c
+  bler.c
+  pathloss.c)
+target_include_directories(cp_sidelink PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cp_sidelink PUBLIC cp_common m)
+cp_warnings(cp_sidelink)

@@ -1,0 +1,50 @@
+/* WINNER+ B1 LOS path loss (environment height 0) with a free-space floor;
+ * specs/sidelink.md section 2.1. */
+#include "pathloss.h"
+
+#include <math.h>
+
+#define SPEED_OF_LIGHT 299792458.0
+
+double sl_pathloss_breakpoint_m(void)
+{
+    return 4.0 * SL_ANTENNA_M * SL_ANTENNA_M * SL_CARRIER_GHZ * 1e9 / SPEED_OF_LIGHT;
+}
+
+double sl_pathloss_db(double d_m)
+{
+    double d = fabs(d_m);
+    if (d < SL_PL_MIN_D_M)
+        d = SL_PL_MIN_D_M;
+    const double f = SL_CARRIER_GHZ;
+    double pl;
+    if (d < sl_pathloss_breakpoint_m())
+        pl = 22.7 * log10(d) + 27.0 + 20.0 * log10(f);
+    else
+        pl = 40.0 * log10(d) + 7.56 - 2.0 * 17.3 * log10(SL_ANTENNA_M) + 2.7 * log10(f);
+    /* Free-space floor: it dominates below about 102 m. */
+    double pl_free = 20.0 * log10(d) + 46.4 + 20.0 * log10(f / 5.0);
+    return pl > pl_free ? pl : pl_free;
+}
+
+double sl_shadowing_db(cp_rng_t *rng, double sigma_db)
+{
+    return sigma_db * cp_rng_normal(rng);
+}
+
+void sl_pathloss_table_init(sl_pl_table_t *t)
+{
+    for (int i = 0; i < SL_PL_TABLE_N; i++)
+        t->db[i] = (float)sl_pathloss_db((double)i / SL_PL_TABLE_RES);
+}
+
+double sl_pathloss_fast_db(const sl_pl_table_t *t, double d_m)
+{
+    double d = fabs(d_m);
+    if (d >= SL_PL_TABLE_MAX_M)
+        return sl_pathloss_db(d);
+    double x = d * SL_PL_TABLE_RES;
+    int i = (int)x;
+    double w = x - i;
+    return (1.0 - w) * (double)t->db[i] + w * (double)t->db[i + 1];
+}

@@ -1,0 +1,35 @@
+/* WINNER+ B1 line-of-sight path loss with the free-space floor at 5.91 GHz,
+ * and log-normal shadowing; specs/sidelink.md section 2.1 ("Path loss",
+ * "Shadowing"), as in [A] get_PL_SH.m and [O] computeAnalyticalPathloss. */
+#ifndef SL_PATHLOSS_H
+#define SL_PATHLOSS_H
+
+#include "cp_rng.h"
+
+#define SL_CARRIER_GHZ   5.91   /* f_c                                  */
+#define SL_ANTENNA_M     1.5    /* h_Tx = h_Rx                          */
+#define SL_PL_MIN_D_M    3.0    /* distances are clamped at >= 3 m      */
+#define SL_SHADOW_SIGMA_DB 3.0  /* sigma of the log-normal shadowing    */
+
+/* Breakpoint distance d_BP = 4 h_Tx h_Rx f_c / c (177.3 m). */
+double sl_pathloss_breakpoint_m(void);
+
+/* Path loss in dB at distance d_m (any sign; |d| is used, clamped at 3 m). */
+double sl_pathloss_db(double d_m);
+
+/* One shadowing draw X ~ N(0, sigma^2) in dB. */
+double sl_shadowing_db(cp_rng_t *rng, double sigma_db);
+
+/* Fast path loss for the simulators: a caller-owned table at
+ * 1/SL_PL_TABLE_RES m resolution up to SL_PL_TABLE_MAX_M, linear
+ * interpolation (error < 0.01 dB), exact formula beyond. */
+#define SL_PL_TABLE_MAX_M 4000
+#define SL_PL_TABLE_RES   4
+#define SL_PL_TABLE_N     (SL_PL_TABLE_MAX_M * SL_PL_TABLE_RES + 2)
+typedef struct {
+    float db[SL_PL_TABLE_N];
+} sl_pl_table_t;
+void sl_pathloss_table_init(sl_pl_table_t *t);
+double sl_pathloss_fast_db(const sl_pl_table_t *t, double d_m);
+
+#endif /* SL_PATHLOSS_H */
