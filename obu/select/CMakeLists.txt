@@ -1,0 +1,22 @@
+# cp_select: helper selection and resource allocation (specs/selection.md).
+# No I/O, no clock reads: the library the ego OBU links. cp_select_json reads
+# instances with libcjson and writes the result JSON; cp-select is the CLI.
+add_library(cp_select STATIC
+  instance.c objective.c ga.c exact.c baseline.c select.c)
+target_include_directories(cp_select PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cp_select PUBLIC cp_common m)
+set_target_properties(cp_select PROPERTIES POSITION_INDEPENDENT_CODE ON)
+cp_warnings(cp_select)
+
+add_library(cp_select_json STATIC instance_json.c)
+target_link_libraries(cp_select_json PUBLIC cp_select PkgConfig::CJSON)
+cp_warnings(cp_select_json)
+
+add_executable(cp-select cp_select_main.c)
+target_link_libraries(cp-select PRIVATE cp_select_json cp_select cp_common)
+cp_warnings(cp-select)
+
+# Random instances with the paper's distributions (tests, bench, experiments).
+add_library(cp_select_gen STATIC sel_gen.c)
+target_link_libraries(cp_select_gen PUBLIC cp_select)
+cp_warnings(cp_select_gen)
