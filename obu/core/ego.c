@@ -8,6 +8,7 @@
 #include "cp_help_request_t.h"
 #include "cp_lcm.h"
 #include "cp_log.h"
+#include "cp_time.h"
 #include "instance_dump.h"
 #include "obu.h"
 
@@ -97,7 +98,7 @@ static void on_frame_done(void *ctx, const reasm_frame_t *f, int64_t now_ns)
     else
         e->frames_partial++;
     CP_DEBUG(OBU_EV_FRAME_DONE, "helper %d frame %lld: %d/%d fragments, %.0f%% rows missing", f->helper_id,
-             (long long)f->frame_id, f->n_received, f->frag_count, 100.0 * hf->missing_fraction);
+             (long long)f->frame_id, f->n_received, f->frag_count, 100.0 * (double)hf->missing_fraction);
 }
 
 int ego_init(obu_t *o)

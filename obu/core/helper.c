@@ -4,6 +4,7 @@
 
 #include "cp_err.h"
 #include "cp_log.h"
+#include "cp_time.h"
 #include "obu.h"
 
 /* Bytes of a fragment message besides its payload (LCM encoding of the fixed

@@ -24,12 +24,6 @@ static void usage(FILE *out)
     cp_config_print_help(obu_config_table, obu_config_table_len, out);
 }
 
-static int64_t mono_clock(void *ctx)
-{
-    (void)ctx;
-    return cp_mono_now();
-}
-
 static obu_time_t now_pair(void)
 {
     obu_time_t t = {cp_mono_now(), cp_wall_now()};
@@ -119,7 +113,6 @@ int main(int argc, char **argv)
         lcm_destroy(lc);
         return 1;
     }
-    obu.clock = mono_clock;
     struct pollfd pfd = {.fd = lcm_get_fileno(lc), .events = POLLIN, .revents = 0};
     int64_t lcm_errors = 0;
     while (!cp_stop_signal) {

@@ -13,6 +13,7 @@
 #include "cp_help_request_t.h"
 #include "cp_lcm.h"
 #include "cp_log.h"
+#include "cp_time.h"
 #include "ota.h"
 
 static obu_neighbour_t *neighbour_slot(obu_t *o, int32_t id)
@@ -274,6 +275,12 @@ static int subscribe(obu_t *o, const char *prefix, lcm_msg_handler_t handler)
     return CP_OK;
 }
 
+static int64_t default_clock(void *ctx)
+{
+    (void)ctx;
+    return cp_mono_now();
+}
+
 int obu_init(obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg, lcm_t *lc, obu_time_t now)
 {
     char err[200];
@@ -284,6 +291,7 @@ int obu_init(obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg, lcm
     o->lc = lc;
     o->now = now;
     o->gt_visibility_m = -1.0;
+    o->clock = default_clock;
     if (id < 0 || !lc)
         return CP_ERR_ARG;
     int rc = obu_config_resolve(cfg, &o->rs, err, sizeof err);
@@ -292,10 +300,10 @@ int obu_init(obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg, lcm
         return rc;
     }
     ota_init();
-    cp_rng_seed(&o->rng, (uint64_t)cfg->seed ^ ((uint64_t)id * 0x9E3779B97F4A7C15ULL));
+    cp_rng_seed(&o->rng, (uint64_t)cfg->seed ^ ((uint64_t)(uint32_t)id * UINT64_C(0x9E3779B97F4A7C15)));
     for (int i = 0; i < OBU_MAX_NEIGHBOURS; i++)
         o->nb[i].id = -1;
-    link_est_init(&o->links, cfg->prior_weight);
+    link_est_init(&o->links, cfg->prior_weight, cfg->link_memory);
     rc = jpeg_codec_init(&o->codec);
     if (rc != CP_OK)
         return rc;

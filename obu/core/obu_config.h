@@ -50,6 +50,7 @@ typedef struct {
     double decay_per_m;
     double max_delay_ms;
     double prior_weight;         /* beacons the analytical prior is worth */
+    double link_memory;          /* beacons the loss evidence remembers */
     long long frame_timeout_ms;  /* reassembly timeout after the first fragment */
     long long out_jpeg_quality;  /* re-encoding of reassembled frames */
     char instance_dir[CP_CFG_STRING_MAX]; /* dump each cycle's instance here ("" = off) */

@@ -12,6 +12,6 @@
 #define OBU_MAX_STRIPE_BYTES CP_FRAG_MAX_PAYLOAD
 
 _Static_assert(OBU_SEQ_WINDOW == 64, "the sequence window is one uint64_t bitmap");
-_Static_assert(OBU_MAX_FRAME_H / 8 >= CP_MAX_FRAGMENTS / 2, "stripes of 8 rows fit the fragment map");
+_Static_assert(OBU_MAX_FRAME_H / 8 <= CP_MAX_FRAGMENTS, "a frame cut into 8-row stripes fits the fragment map");
 
 #endif

@@ -1,0 +1,4 @@
+add_library(obu_testbed STATIC obu_testbed.c)
+target_link_libraries(obu_testbed PUBLIC cp_obu)
+
+cp_add_test(NAME test_obu_protocol SOURCES test_obu_protocol.c LIBS obu_testbed LABEL unit TIMEOUT 120)

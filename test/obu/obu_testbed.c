@@ -1,0 +1,149 @@
+#include "obu_testbed.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "cp_camera_frame_t.h"
+#include "cp_channels.h"
+#include "cp_lcm.h"
+#include "cp_vehicle_state_t.h"
+#include "jpeg_codec.h"
+
+static int64_t fake_clock(void *ctx)
+{
+    return ((testbed_t *)ctx)->mono_ns;
+}
+
+static void on_tx(const lcm_recv_buf_t *rb, const char *ch, void *user)
+{
+    testbed_t *tb = user;
+    (void)ch;
+    cp_ota_packet_t p;
+    if (cp_ota_packet_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0)
+        return;
+    for (int i = 0; i < tb->n; i++) {
+        if (tb->muted[i] && tb->obus[i]->id == p.src_id)
+            return;
+    }
+    for (int i = 0; i < tb->n; i++) {
+        int32_t dst = tb->obus[i]->id;
+        if (dst == p.src_id)
+            continue;
+        if (tb->drop && tb->drop(tb->drop_ctx, &p, dst)) {
+            tb->dropped++;
+            continue;
+        }
+        char rx[CP_CHANNEL_MAX];
+        (void)lcm_publish(tb->lc, cp_channel(rx, CP_CH_OTA_RX, dst), rb->data, rb->data_size);
+        tb->relayed++;
+    }
+}
+
+void tb_init(testbed_t *tb)
+{
+    memset(tb, 0, sizeof *tb);
+    tb->lc = lcm_create("memq://");
+    tb->mono_ns = 1000 * CP_NS_PER_S;
+    tb->wall_us = 1800000000LL * 1000000LL;
+    (void)lcm_subscribe(tb->lc, CP_CH_OTA_TX, on_tx, tb);
+}
+
+void tb_fini(testbed_t *tb)
+{
+    for (int i = 0; i < tb->n; i++)
+        obu_fini(tb->obus[i]);
+    lcm_destroy(tb->lc);
+}
+
+void tb_add(testbed_t *tb, obu_t *o)
+{
+    o->clock = fake_clock;
+    o->clock_ctx = tb;
+    tb->obus[tb->n++] = o;
+}
+
+static void drain(testbed_t *tb)
+{
+    for (int guard = 0; guard < 100000; guard++) {
+        obu_time_t t = {tb->mono_ns, tb->wall_us};
+        for (int i = 0; i < tb->n; i++)
+            obu_set_time(tb->obus[i], t);
+        if (lcm_handle_timeout(tb->lc, 0) <= 0)
+            return;
+    }
+}
+
+void tb_publish_state(testbed_t *tb, int32_t id, double x, int lane, double speed, int8_t role)
+{
+    cp_vehicle_state_t s;
+    memset(&s, 0, sizeof s);
+    s.utime = tb->wall_us;
+    s.vehicle_id = id;
+    s.role = role;
+    s.x = x;
+    s.y = 3.5 * lane;
+    s.lane = lane;
+    s.speed_mps = speed;
+    s.length_m = 4.5;
+    s.width_m = 1.8;
+    char ch[CP_CHANNEL_MAX];
+    (void)CP_PUBLISH(tb->lc, cp_channel(ch, CP_CH_VEH_STATE, id), cp_vehicle_state_t, &s, tb->buf,
+                     sizeof tb->buf);
+    drain(tb);
+}
+
+void tb_pattern(uint8_t *rgb, int w, int h, int seed)
+{
+    for (int y = 0; y < h; y++)
+        for (int x = 0; x < w; x++) {
+            uint8_t *p = rgb + ((size_t)y * (size_t)w + (size_t)x) * 3u;
+            p[0] = (uint8_t)((x * 255) / w);
+            p[1] = (uint8_t)((y * 255) / h);
+            p[2] = (uint8_t)(((x / 32 + y / 32 + seed) & 1) ? 200 : 40);
+        }
+}
+
+void tb_publish_camera(testbed_t *tb, int32_t id, int64_t frame_id, int w, int h, int seed)
+{
+    static jpeg_codec_t codec;
+    static int codec_ready;
+    if (!codec_ready && jpeg_codec_init(&codec) == 0)
+        codec_ready = 1;
+    uint8_t *rgb = malloc((size_t)w * (size_t)h * 3u);
+    uint8_t *jpeg = malloc(512 * 1024);
+    uint8_t *buf = malloc(600 * 1024);
+    tb_pattern(rgb, w, h, seed);
+    int len = jpeg_encode(&codec, rgb, w, w * 3, h, 85, jpeg, 512 * 1024);
+    cp_camera_frame_t f;
+    memset(&f, 0, sizeof f);
+    f.utime = tb->wall_us;
+    f.vehicle_id = id;
+    f.frame_id = frame_id;
+    f.capture_utime = tb->wall_us;
+    f.camera.width = w;
+    f.camera.height = h;
+    f.camera.fx = f.camera.fy = 554.0;
+    f.camera.cx = w / 2.0;
+    f.camera.cy = h / 2.0;
+    f.camera.pixel_m = 3e-6;
+    f.jpeg_size = len;
+    f.jpeg = jpeg;
+    char ch[CP_CHANNEL_MAX];
+    (void)CP_PUBLISH(tb->lc, cp_channel(ch, CP_CH_CAM, id), cp_camera_frame_t, &f, buf, 600 * 1024);
+    drain(tb);
+    free(rgb);
+    free(jpeg);
+    free(buf);
+}
+
+void tb_run(testbed_t *tb, int dt_ms)
+{
+    for (int s = 0; s < dt_ms; s++) {
+        tb->mono_ns += CP_NS_PER_MS;
+        tb->wall_us += 1000;
+        drain(tb);
+        for (int i = 0; i < tb->n; i++)
+            obu_tick(tb->obus[i]);
+        drain(tb);
+    }
+}

@@ -1,0 +1,41 @@
+/* A test bench for OBUs in one process: one memq:// bus, fake time, an
+ * "air" that copies every OTA_TX packet to each other OBU's OTA_RX channel
+ * (optionally dropping some), and helpers to publish vehicle states and
+ * camera frames. */
+#ifndef OBU_TESTBED_H
+#define OBU_TESTBED_H
+
+#include <lcm/lcm.h>
+#include <stdint.h>
+
+#include "obu.h"
+
+#define TB_MAX_OBUS 6
+
+/* Return non-zero to drop the packet from src to dst. */
+typedef int (*tb_drop_fn)(void *ctx, const cp_ota_packet_t *p, int32_t dst);
+
+typedef struct {
+    lcm_t *lc;
+    int64_t mono_ns, wall_us;
+    int n;
+    obu_t *obus[TB_MAX_OBUS];
+    tb_drop_fn drop;
+    void *drop_ctx;
+    int64_t relayed, dropped;
+    int muted[TB_MAX_OBUS];      /* an OBU whose transmissions vanish */
+    uint8_t buf[4096];
+} testbed_t;
+
+void tb_init(testbed_t *tb);
+void tb_fini(testbed_t *tb);
+void tb_add(testbed_t *tb, obu_t *o);
+void tb_publish_state(testbed_t *tb, int32_t id, double x, int lane, double speed, int8_t role);
+/* Publishes a camera frame of a synthetic w x h image (pattern by seed). */
+void tb_publish_camera(testbed_t *tb, int32_t id, int64_t frame_id, int w, int h, int seed);
+/* Advances fake time by dt_ms in 1 ms steps, dispatching and ticking. */
+void tb_run(testbed_t *tb, int dt_ms);
+/* Synthetic RGB image used by tb_publish_camera. */
+void tb_pattern(uint8_t *rgb, int w, int h, int seed);
+
+#endif
