@@ -38,6 +38,12 @@ target_include_directories(cp_lcmtypes PUBLIC ${GEN}/c ${GEN}/cpp ${CMAKE_CURREN
 target_link_libraries(cp_lcmtypes PUBLIC PkgConfig::LCM)
 set_target_properties(cp_lcmtypes PROPERTIES POSITION_INDEPENDENT_CODE ON)
 set_source_files_properties(cp_limits_check.c cp_decode_safe.c PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wconversion;-Wshadow")
+# lcm_coretypes.h memcpy()s from a NULL pointer for empty arrays (length 0,
+# harmless but UB by the letter); keep that one check off for generated code
+# so the sanitizer leg reports our bugs, not LCM's.
+if(SANITIZER MATCHES "undefined")
+  set_source_files_properties(${C_SRCS} PROPERTIES COMPILE_OPTIONS "-fno-sanitize=nonnull-attribute")
+endif()
 add_custom_target(cp_lcmtypes_py ALL DEPENDS ${GEN}/python/cp/__init__.py)
 
 # Java types jar for lcm-spy (tools/lcm-spy.sh puts it on the classpath).
