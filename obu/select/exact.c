@@ -69,7 +69,7 @@ static uint64_t interval_dp(sel_ctx_t *c)
     }
     double best = 0.0;
     int best_s = 0, best_j = -1;
-    for (int j = 0; j < n; j++) {
+    for (int j = 0; j < n && M >= 1; j++) {
         const int k = ws->order[j];
         ws->dp[1][j] = wc * (ws->elo[k] - ws->ehi[k]) - ws->cost[k];
         ws->parent[1][j] = -1;

@@ -1,3 +1,5 @@
 # Tests of cp_select and cp-select (specs/selection.md).
 cp_add_test(NAME test_select_objective SOURCES test_select_objective.c
   LIBS cp_select LABEL unit TIMEOUT 30)
+cp_add_test(NAME test_select_solvers SOURCES test_select_solvers.c
+  LIBS cp_select_gen cp_select LABEL unit TIMEOUT 120)
