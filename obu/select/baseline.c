@@ -8,20 +8,19 @@ static uint64_t bit(int k)
     return (uint64_t)1 << k;
 }
 
-/* Adds the candidate with the best objective while it improves, up to M. */
+/* Adds the candidate with the best objective while it improves, up to M.
+ * At the deadline it keeps the best addition seen in the current round. */
 uint64_t sel_greedy(sel_ctx_t *c)
 {
     const int n = c->ws->n_cand;
     uint64_t bits = 0;
     double val = 0.0;
-    for (int s = 0; s < c->inst->M; s++) {
+    for (int s = 0; s < c->inst->M && !c->deadline_hit; s++) {
         int best_k = -1;
         double best_v = val;
-        for (int k = 0; k < n; k++) {
+        for (int k = 0; k < n && !sel_out_of_time(c); k++) {
             if (bits & bit(k))
                 continue;
-            if (sel_out_of_time(c))
-                return bits;
             const double v = sel_objective(c, bits | bit(k));
             if (v > best_v) {
                 best_v = v;

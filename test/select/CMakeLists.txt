@@ -3,3 +3,5 @@ cp_add_test(NAME test_select_objective SOURCES test_select_objective.c
   LIBS cp_select LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_select_solvers SOURCES test_select_solvers.c
   LIBS cp_select_gen cp_select LABEL unit TIMEOUT 120)
+cp_add_test(NAME test_select_ga SOURCES test_select_ga.c
+  LIBS cp_select_gen cp_select LABEL unit TIMEOUT 60 WRAP malloc calloc realloc)
