@@ -95,7 +95,7 @@ static int fill(const cJSON *o, const field_t *t, char *base, const char *path, 
 {
     char where[160];
     if (!cJSON_IsObject(o))
-        return fail(err, errlen, "%s: not an object", path);
+        return fail(err, errlen, "%s: not an object", *path ? path : "top level");
     for (const cJSON *it = o->child; it; it = it->next) {
         (void)snprintf(where, sizeof where, "%s%s%s", path, *path ? "." : "", it->string);
         for (const cJSON *prev = o->child; prev != it; prev = prev->next)
@@ -205,13 +205,13 @@ int sel_instance_load(const char *path, sel_instance_t *inst, char *err, size_t 
 {
     FILE *f = fopen(path, "rb");
     if (!f) {
-        (void)fail(err, errlen, "%s: cannot open: %s", path, strerror(errno));
+        (void)fail(err, errlen, "cannot open: %s", strerror(errno));
         return CP_ERR_IO;
     }
     char *buf = malloc(SEL_JSON_MAX_BYTES + 1);
     if (!buf) {
         (void)fclose(f);
-        (void)fail(err, errlen, "%s: out of memory", path);
+        (void)fail(err, errlen, "out of memory");
         return CP_ERR_IO;
     }
     const size_t n = fread(buf, 1, SEL_JSON_MAX_BYTES + 1, f);
@@ -219,13 +219,13 @@ int sel_instance_load(const char *path, sel_instance_t *inst, char *err, size_t 
     (void)fclose(f);
     int rc = CP_ERR_IO;
     if (bad)
-        (void)fail(err, errlen, "%s: read error", path);
+        (void)fail(err, errlen, "read error");
     else if (n == 0)
-        (void)fail(err, errlen, "%s: empty file", path);
+        (void)fail(err, errlen, "empty file");
     else if (n > SEL_JSON_MAX_BYTES)
-        (void)fail(err, errlen, "%s: larger than %d bytes", path, SEL_JSON_MAX_BYTES);
+        (void)fail(err, errlen, "larger than %d bytes", SEL_JSON_MAX_BYTES);
     else if (memchr(buf, '\0', n))
-        (void)fail(err, errlen, "%s: contains a NUL byte", path);
+        (void)fail(err, errlen, "contains a NUL byte");
     else {
         buf[n] = '\0';
         rc = sel_instance_from_json(buf, inst, err, errlen);

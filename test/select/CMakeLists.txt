@@ -5,3 +5,7 @@ cp_add_test(NAME test_select_solvers SOURCES test_select_solvers.c
   LIBS cp_select_gen cp_select LABEL unit TIMEOUT 120)
 cp_add_test(NAME test_select_ga SOURCES test_select_ga.c
   LIBS cp_select_gen cp_select LABEL unit TIMEOUT 60 WRAP malloc calloc realloc)
+cp_add_script_test(NAME test_cp_select_cli
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cp_select_cli.sh $<TARGET_FILE:cp-select> LABEL unit TIMEOUT 60)
+cp_add_test(NAME test_select_json SOURCES test_select_json.c
+  LIBS cp_select_json cp_select LABEL unit TIMEOUT 30)
