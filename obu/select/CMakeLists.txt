@@ -20,3 +20,12 @@ cp_warnings(cp-select)
 add_library(cp_select_gen STATIC sel_gen.c)
 target_link_libraries(cp_select_gen PUBLIC cp_select)
 cp_warnings(cp_select_gen)
+
+# The benchmark (CTest label bench, not run by tools/test.sh; run it with
+# tools/bench/select.sh). The heap hooks wrap every allocation call.
+add_executable(sel-bench sel_bench.c)
+target_link_libraries(sel-bench PRIVATE cp_select_gen cp_select cp_common)
+target_link_options(sel-bench PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc -Wl,--wrap=free)
+cp_warnings(sel-bench)
+cp_add_script_test(NAME bench_select COMMAND $<TARGET_FILE:sel-bench> --instances 1000
+  LABEL bench TIMEOUT 300 SERIAL)

@@ -5,7 +5,8 @@
  * Step 1: a chromosome is a bitset over the feasible candidates (one
  * uint64_t fits SEL_MAX_VEHICLES); binary tournaments, uniform crossover,
  * flip/swap mutation, repair to |S| <= M by clearing random members, two
- * elites. Step 2: a chromosome is the slot vector w of the selected helpers,
+ * elites; a child already evaluated (the memo) is mutated again, up to
+ * twice, to keep the search moving; optionally stops after a stall. Step 2: a chromosome is the slot vector w of the selected helpers,
  * repaired to 0 <= w_i <= slots needed to carry the demand and sum w <= slots.
  * Both are anytime: every evaluation attempt passes sel_out_of_time, and the
  * best individual so far (at first the empty set / no slots, F = 0) is kept. */
@@ -14,13 +15,22 @@
 
 #include "sel_priv.h"
 
-#define P_CROSS 0.9
-#define P_MUT 0.4
+/* Probabilities as thresholds on a raw 64-bit draw. */
+#define P_CROSS (UINT64_C(15) << 60)      /* 15/16 */
+#define P_MUT   (UINT64_C(7) << 60)       /* 7/16  */
 #define N_ELITE 2
+#define DUP_RETRIES 2                     /* re-mutate a child already evaluated */
 
-static int rnd(sel_ctx_t *c, int n)   /* uniform in [0, n) */
+/* Uniform in [0, n) by multiply-shift on 32 random bits (Lemire): one draw,
+ * no division; the bias, below n / 2^32, is immaterial for n <= 2^16. */
+static int rnd(sel_ctx_t *c, int n)
 {
-    return (int)cp_rng_range(&c->ws->rng, 0, n - 1);
+    return (int)(((cp_rng_u64(&c->ws->rng) >> 32) * (uint64_t)n) >> 32);
+}
+
+static int chance(sel_ctx_t *c, uint64_t threshold)
+{
+    return cp_rng_u64(&c->ws->rng) < threshold;
 }
 
 static int nth_bit(uint64_t x, int nth)
@@ -41,6 +51,18 @@ static uint64_t repair(sel_ctx_t *c, uint64_t x, int M)
     for (; pc > M; pc--)
         x &= ~bit(nth_bit(x, rnd(c, pc)));
     return x;
+}
+
+/* Swap one member for a non-member (keeps |S|), or flip one bit. */
+static uint64_t mutate(sel_ctx_t *c, uint64_t x, int n, int M, uint64_t all)
+{
+    const int pc = sel_popcount(x);
+    if (pc > 0 && pc < n && (pc >= M || (cp_rng_u64(&c->ws->rng) >> 63))) {
+        const int out = nth_bit(x, rnd(c, pc));
+        const int in = nth_bit(all & ~x, rnd(c, n - pc));
+        return (x & ~bit(out)) | bit(in);
+    }
+    return x ^ bit(rnd(c, n));
 }
 
 static int tournament(sel_ctx_t *c, const double *fit, int n)
@@ -78,23 +100,23 @@ uint64_t sel_ga_select(sel_ctx_t *c)
     const uint64_t all = n == 64 ? ~(uint64_t)0 : bit(n) - 1;
     uint64_t best = 0;
     double best_f = 0.0;
-    int filled = 0;
-    for (; filled < P; filled++) {
+    for (int i = 0; i < P; i++) {
         if (sel_out_of_time(c))
             return best;
         uint64_t x = 0;
         for (int want = 1 + rnd(c, M); sel_popcount(x) < want;)
             x |= bit(rnd(c, n));
-        ws->pop[0][filled] = x;
-        ws->fit[0][filled] = sel_objective(c, x);
-        if (ws->fit[0][filled] > best_f) {
-            best_f = ws->fit[0][filled];
+        ws->pop[0][i] = x;
+        ws->fit[0][i] = sel_objective(c, x);
+        if (ws->fit[0][i] > best_f) {
+            best_f = ws->fit[0][i];
             best = x;
         }
     }
-    int cur = 0;
+    int cur = 0, stall = 0;
     for (int g = 0; g < c->p->generations; g++) {
         const int nx = 1 - cur;
+        const double before = best_f;
         int e0, e1;
         top2(ws->fit[cur], P, &e0, &e1);
         ws->pop[nx][0] = ws->pop[cur][e0];
@@ -107,20 +129,13 @@ uint64_t sel_ga_select(sel_ctx_t *c)
             const uint64_t a = ws->pop[cur][tournament(c, ws->fit[cur], P)];
             const uint64_t b = ws->pop[cur][tournament(c, ws->fit[cur], P)];
             uint64_t x = a;
-            if (cp_rng_uniform(&ws->rng) < P_CROSS)
-                x = (a & b) | (cp_rng_u64(&ws->rng) & (a ^ b));
-            if (cp_rng_uniform(&ws->rng) < P_MUT) {
-                const int pc = sel_popcount(x);
-                if (pc > 0 && pc < n && (pc >= M || cp_rng_uniform(&ws->rng) < 0.5)) {
-                    /* swap: one member out, one non-member in (keeps |S|) */
-                    const int out = nth_bit(x, rnd(c, pc));
-                    const int in = nth_bit(all & ~x, rnd(c, n - pc));
-                    x = (x & ~bit(out)) | bit(in);
-                } else {
-                    x ^= bit(rnd(c, n));
-                }
-            }
+            if (chance(c, P_CROSS))
+                x = (a & b) | (cp_rng_u64(&ws->rng) & (a ^ b));   /* uniform crossover */
+            if (chance(c, P_MUT))
+                x = mutate(c, x, n, M, all);
             x = repair(c, x & all, M);
+            for (int r = 0; r < DUP_RETRIES && sel_seen(c, x); r++)
+                x = repair(c, mutate(c, x, n, M, all), M);
             ws->pop[nx][i] = x;
             ws->fit[nx][i] = sel_objective(c, x);
             if (ws->fit[nx][i] > best_f) {
@@ -129,6 +144,9 @@ uint64_t sel_ga_select(sel_ctx_t *c)
             }
         }
         cur = nx;
+        stall = best_f > before ? 0 : stall + 1;
+        if (c->p->stall_generations > 0 && stall >= c->p->stall_generations)
+            break;
     }
     return best;
 }
@@ -207,10 +225,10 @@ double sel_ga_alloc(sel_ctx_t *c, uint64_t bits, int32_t *w)
             const int32_t *a = ws->apop[cur][tournament(c, ws->afit[cur], P)];
             const int32_t *b = ws->apop[cur][tournament(c, ws->afit[cur], P)];
             int32_t *x = ws->apop[nx][i];
-            const int cross = cp_rng_uniform(&ws->rng) < P_CROSS;
+            const int cross = chance(c, P_CROSS);
             for (t = 0; t < m; t++)
                 x[t] = cross && (cp_rng_u64(&ws->rng) & 1) ? b[t] : a[t];
-            if (cp_rng_uniform(&ws->rng) < P_MUT) {
+            if (chance(c, P_MUT)) {
                 t = rnd(c, m);
                 const double r = cp_rng_uniform(&ws->rng);
                 if (r < 1.0 / 3)

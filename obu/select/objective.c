@@ -282,12 +282,23 @@ double sel_f1_metres(sel_ctx_t *c, uint64_t bits)
     return len;
 }
 
+static unsigned slot_of(uint64_t bits)    /* Fibonacci hashing into the memo */
+{
+    _Static_assert(SEL_CACHE_SIZE == 1 << 10, "hash width");
+    return (unsigned)((bits * 0x9E3779B97F4A7C15ULL) >> (64 - 10));
+}
+
+int sel_seen(const sel_ctx_t *c, uint64_t bits)
+{
+    const unsigned h = slot_of(bits);
+    return c->ws->cache_stamp[h] == c->ws->stamp && c->ws->cache_key[h] == bits;
+}
+
 double sel_objective(sel_ctx_t *c, uint64_t bits)
 {
     sel_workspace_t *ws = c->ws;
-    const unsigned h = (unsigned)((bits * 0x9E3779B97F4A7C15ULL) >> (64 - 10));
-    _Static_assert(SEL_CACHE_SIZE == 1 << 10, "hash width");
-    if (ws->cache_stamp[h] == ws->stamp && ws->cache_key[h] == bits)
+    const unsigned h = slot_of(bits);
+    if (sel_seen(c, bits))
         return ws->cache_val[h];
     const double v = sel_value(c, bits);
     ws->cache_stamp[h] = ws->stamp;

@@ -7,6 +7,7 @@
 #define SEL_P_MAX_W 0.2               /* P_max of the energy normalisation, W (23 dBm) */
 #define SEL_DEFAULT_POP 32
 #define SEL_DEFAULT_GENERATIONS 40
+#define SEL_DEFAULT_STALL 8
 #define SEL_DEFAULT_MARGIN_NS 20000
 #define SEL_DEFAULT_CHECK_EVERY 16
 
@@ -29,6 +30,7 @@ double sel_alloc_exact(const sel_ctx_t *c, uint64_t bits, int32_t *w); /* return
 double sel_F2(const sel_ctx_t *c, uint64_t bits, const int32_t *w);
 double sel_value(sel_ctx_t *c, uint64_t bits);              /* F1, or F1 + F2* if joint */
 double sel_objective(sel_ctx_t *c, uint64_t bits);          /* sel_value, memoised */
+int sel_seen(const sel_ctx_t *c, uint64_t bits);            /* in the memo? */
 double sel_f1_metres(sel_ctx_t *c, uint64_t bits);          /* f1 itself, for reports */
 void sel_alloc_uniform(const sel_ctx_t *c, uint64_t bits, int32_t *w);
 void sel_alloc_random(const sel_ctx_t *c, uint64_t bits, int32_t *w);

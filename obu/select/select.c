@@ -20,13 +20,14 @@ void sel_params_defaults(sel_params_t *p)
     p->check_every = SEL_DEFAULT_CHECK_EVERY;
     p->now_ns = NULL;
     p->clock_ctx = NULL;
+    p->stall_generations = SEL_DEFAULT_STALL;
 }
 
 static int params_ok(const sel_params_t *p)
 {
     return (int)p->algo >= SEL_ALGO_GA && (int)p->algo <= SEL_ALGO_ENUM && (int)p->alloc >= SEL_ALLOC_EXACT &&
            (int)p->alloc <= SEL_ALLOC_RANDOM && p->pop >= 2 && p->pop <= SEL_MAX_POP && p->generations >= 1 &&
-           p->generations <= 1000000 && p->check_every >= 1 && p->margin_ns >= 0;
+           p->generations <= 1000000 && p->check_every >= 1 && p->margin_ns >= 0 && p->stall_generations >= 0;
 }
 
 static void init_ctx(sel_ctx_t *c, const sel_instance_t *in, const sel_params_t *p, sel_workspace_t *ws)

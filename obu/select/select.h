@@ -129,9 +129,12 @@ typedef struct {
     int check_every;          /* evaluations between clock reads, >= 1 (16) */
     sel_clock_fn now_ns;      /* NULL: no deadline, no elapsed time */
     void *clock_ctx;
+    int stall_generations;    /* GA: stop after this many generations without a
+                                 better best; 0 = run all generations */
 } sel_params_t;
 
-/* algo ga, alloc exact, two-step, seed 1, default pop and generations, no clock. */
+/* algo ga, alloc exact, two-step, seed 1, default pop, generations and stall,
+ * no clock. */
 void sel_params_defaults(sel_params_t *p);
 
 /* ---- workspace (caller-owned, fixed size) ------------------------------- */

@@ -159,6 +159,7 @@ static void test_margin_and_check_every(void **state)
     sel_params_t p;
     params(&p, SEL_ALGO_GA, SEL_ALLOC_EXACT, 5);
     p.generations = 100000;                           /* only the deadline stops it */
+    p.stall_generations = 0;
     p.check_every = 8;
     p.margin_ns = 300;
     p.deadline_ns = 1000;
@@ -200,6 +201,24 @@ static void test_exact_and_alloc_deadline(void **state)
     for (int i = 0; i < r.n_selected; i++)
         used += r.slots[i];
     assert_true(used <= inst.rb.slots);
+}
+
+static void test_stall_stop(void **state)
+{
+    (void)state;
+    big_instance(18);
+    sel_params_t p;
+    params(&p, SEL_ALGO_GA, SEL_ALLOC_EXACT, 9);
+    p.stall_generations = 0;
+    sel_result_t all, early;
+    assert_int_equal(sel_solve(&inst, &p, &ws, &all), 0);
+    p.stall_generations = 3;
+    assert_int_equal(sel_solve(&inst, &p, &ws, &early), 0);
+    assert_true(early.evaluations < all.evaluations);
+    assert_true(early.F1 <= all.F1);                 /* the same run, stopped sooner */
+    assert_false(early.deadline_hit);
+    p.stall_generations = -1;
+    assert_int_equal(sel_solve(&inst, &p, &ws, &early), CP_ERR_ARG);
 }
 
 static void test_no_heap(void **state)
@@ -248,6 +267,7 @@ int main(void)
         cmocka_unit_test(test_deadline_already_past),
         cmocka_unit_test(test_margin_and_check_every),
         cmocka_unit_test(test_exact_and_alloc_deadline),
+        cmocka_unit_test(test_stall_stop),
         cmocka_unit_test(test_no_heap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
