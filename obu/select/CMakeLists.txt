@@ -29,3 +29,8 @@ target_link_options(sel-bench PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--
 cp_warnings(sel-bench)
 cp_add_script_test(NAME bench_select COMMAND $<TARGET_FILE:sel-bench> --instances 1000
   LABEL bench TIMEOUT 300 SERIAL)
+
+# The experiment driver behind tools/experiments/selection.sh (Figs. 5-8, gaps).
+add_executable(sel-experiment sel_experiment.c)
+target_link_libraries(sel-experiment PRIVATE cp_select_gen cp_select cp_common)
+cp_warnings(sel-experiment)
