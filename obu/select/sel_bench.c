@@ -57,7 +57,10 @@ typedef struct {
     long heap;
     int n;
     int deadline_hits;
+    int over_deadline;        /* solves that took longer than the deadline */
     double mean_F1;
+    int equal;                /* F1 equal to the exact optimum (-1: not compared) */
+    double ratio;             /* mean of F1 / exact F1 */
 } stats_t;
 
 static void percentiles(stats_t *s, int n)
@@ -112,6 +115,7 @@ static stats_t run(const char *name, int N, int M, int channel_aware, const sel_
             exit(1);
         }
         lat_us[i] = (double)(t1 - t0) / 1e3;
+        s.over_deadline += deadline_ns > 0 && t1 - t0 > deadline_ns;
         s.deadline_hits += r.deadline_hit;
         F1_sum += r.F1;
         if (record)
@@ -122,17 +126,20 @@ static stats_t run(const char *name, int N, int M, int channel_aware, const sel_
         }
     }
     s.mean_F1 = F1_sum / n;
+    s.equal = equal ? *equal : -1;
+    s.ratio = ratio_sum ? *ratio_sum / n : 0.0;
     percentiles(&s, n);
     return s;
 }
 
 static void print(FILE *csv, const stats_t *s)
 {
-    printf("%-34s n=%-6d p50 %8.2f us  p99 %8.2f us  max %9.2f us  mean %8.2f us  heap/solve %.3f  deadline hits %d\n",
-           s->name, s->n, s->p50, s->p99, s->max, s->mean, (double)s->heap / s->n, s->deadline_hits);
+    printf("%-38s n=%-6d p50 %8.2f us  p99 %8.2f us  max %9.2f us  mean %8.2f us  heap/solve %.3f  "
+           "deadline hits %d, over it %d\n",
+           s->name, s->n, s->p50, s->p99, s->max, s->mean, (double)s->heap / s->n, s->deadline_hits, s->over_deadline);
     if (csv)
-        fprintf(csv, "%s,%d,%.3f,%.3f,%.3f,%.3f,%.6f,%d,%.9f\n", s->name, s->n, s->p50, s->p99, s->max, s->mean,
-                (double)s->heap / s->n, s->deadline_hits, s->mean_F1);
+        fprintf(csv, "\"%s\",%d,%.3f,%.3f,%.3f,%.3f,%.6f,%d,%d,%.9f,%d,%.9f\n", s->name, s->n, s->p50, s->p99, s->max,
+                s->mean, (double)s->heap / s->n, s->deadline_hits, s->over_deadline, s->mean_F1, s->equal, s->ratio);
 }
 
 int main(int argc, char **argv)
@@ -195,7 +202,8 @@ int main(int argc, char **argv)
             fprintf(stderr, "sel-bench: %s: %s\n", csv_path, strerror(errno));
             return 2;
         }
-        fprintf(csv, "case,instances,p50_us,p99_us,max_us,mean_us,heap_per_solve,deadline_hits,mean_F1\n");
+        fprintf(csv, "case,instances,p50_us,p99_us,max_us,mean_us,heap_per_solve,deadline_hits,over_deadline,mean_F1,"
+                     "equal_to_exact,mean_F1_ratio\n");
     }
     printf("sel-bench: %d instances per case, seed %llu; sizeof(sel_workspace_t) = %zu bytes, "
            "sizeof(sel_instance_t) = %zu, sizeof(sel_result_t) = %zu\n",
@@ -217,8 +225,6 @@ int main(int argc, char **argv)
     s = run(label, 10, 3, 0, &ga, 0, n, seed, 0, &eq, &ratio);
     print(csv, &s);
     printf("  GA == exact optimum on %d / %d = %.3f %%; mean F1 ratio %.6f\n", eq, n, 100.0 * eq / n, ratio / n);
-    if (csv)
-        fprintf(csv, "ga_equal_N10,%d,%d,,,,,,%.9f\n", n, eq, ratio / n);
     double mean_exact;
     s = run("exact N=64 M=8 (interval DP)", 64, 8, 0, &exact, 0, n, seed + 7, 1, NULL, NULL);
     mean_exact = s.mean_F1;
@@ -228,8 +234,6 @@ int main(int argc, char **argv)
     print(csv, &s);
     printf("  mean F1 GA / exact = %.6f (ratio of means %.6f); equal on %.2f %%\n", ratio / n, s.mean_F1 / mean_exact,
            100.0 * eq / n);
-    if (csv)
-        fprintf(csv, "ga_ratio_N64,%d,%d,,,,,,%.9f\n", n, eq, s.mean_F1 / mean_exact);
     (void)snprintf(label, sizeof label, "ga N=64 M=8 (pop %d, stall %d, 1 ms)", ga_long.pop,
                    ga_long.stall_generations);
     s = run(label, 64, 8, 0, &ga_long, CP_NS_PER_MS, n < 2000 ? n : 2000, seed + 7, 0,
