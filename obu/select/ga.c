@@ -65,9 +65,12 @@ static uint64_t mutate(sel_ctx_t *c, uint64_t x, int n, int M, uint64_t all)
     return x ^ bit(rnd(c, n));
 }
 
+/* Binary tournament; both contestants from one 64-bit draw. */
 static int tournament(sel_ctx_t *c, const double *fit, int n)
 {
-    const int a = rnd(c, n), b = rnd(c, n);
+    const uint64_t r = cp_rng_u64(&c->ws->rng);
+    const int a = (int)(((r >> 32) * (uint64_t)n) >> 32);
+    const int b = (int)(((r & 0xffffffffu) * (uint64_t)n) >> 32);
     return fit[a] >= fit[b] ? a : b;
 }
 
@@ -128,10 +131,12 @@ uint64_t sel_ga_select(sel_ctx_t *c)
                 return best;
             const uint64_t a = ws->pop[cur][tournament(c, ws->fit[cur], P)];
             const uint64_t b = ws->pop[cur][tournament(c, ws->fit[cur], P)];
+            /* one draw decides crossover (top 4 bits) and mutation (next 4) */
+            const uint64_t dice = cp_rng_u64(&ws->rng);
             uint64_t x = a;
-            if (chance(c, P_CROSS))
+            if (dice < P_CROSS)
                 x = (a & b) | (cp_rng_u64(&ws->rng) & (a ^ b));   /* uniform crossover */
-            if (chance(c, P_MUT))
+            if (dice << 4 < P_MUT)
                 x = mutate(c, x, n, M, all);
             x = repair(c, x & all, M);
             for (int r = 0; r < DUP_RETRIES && sel_seen(c, x); r++)
