@@ -4,7 +4,13 @@
 add_library(cp_sidelink STATIC
   analytical.c
   bler.c
-  pathloss.c)
+  grid.c
+  highway_sim.c
+  pathloss.c
+  reception.c
+  sensing.c
+  sps.c
+  tbs.c)
 target_include_directories(cp_sidelink PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cp_sidelink PUBLIC cp_common m)
 cp_warnings(cp_sidelink)

@@ -291,6 +291,24 @@ int sl_analytical_eval(const sl_analytical_cfg_t *cfg, double distance_m,
     return CP_OK;
 }
 
+int sl_analytical_eval_many(const sl_analytical_cfg_t *cfg, const double *distance_m, int n,
+                            sl_analytical_point_t *out)
+{
+    if (!cfg || !distance_m || !out || n < 0)
+        return CP_ERR_ARG;
+    for (int i = 0; i < n; i++)
+        if (!(distance_m[i] >= 0.0 && distance_m[i] <= MAX_D_M))
+            return CP_ERR_RANGE;
+    model_t m;
+    gtab_t gt;
+    int rc = model_prep(&m, cfg);
+    if (rc < 0)
+        return rc;
+    for (int i = 0; i < n; i++)
+        eval_point(&m, distance_m[i], &out[i], &gt);
+    return CP_OK;
+}
+
 int sl_analytical_table_init(sl_analytical_table_t *t, const sl_analytical_cfg_t *cfg)
 {
     if (!t)

@@ -4,6 +4,8 @@
 #ifndef SL_PATHLOSS_H
 #define SL_PATHLOSS_H
 
+#include <math.h>
+
 #include "cp_rng.h"
 
 #define SL_CARRIER_GHZ   5.91   /* f_c                                  */
@@ -16,6 +18,12 @@ double sl_pathloss_breakpoint_m(void);
 
 /* Path loss in dB at distance d_m (any sign; |d| is used, clamped at 3 m). */
 double sl_pathloss_db(double d_m);
+
+/* dBm to mW; exp() is about twice as fast as pow(10, x/10). */
+static inline double sl_dbm_to_mw(double dbm)
+{
+    return exp(dbm * 0.23025850929940458);   /* ln(10) / 10 */
+}
 
 /* One shadowing draw X ~ N(0, sigma^2) in dB. */
 double sl_shadowing_db(cp_rng_t *rng, double sigma_db);

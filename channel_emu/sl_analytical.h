@@ -58,6 +58,11 @@ int sl_analytical_cfg_check(const sl_analytical_cfg_t *cfg);
 int sl_analytical_eval(const sl_analytical_cfg_t *cfg, double distance_m,
                        sl_analytical_point_t *out);
 
+/* Evaluates n distances with one model set-up (cheaper than n calls of
+ * sl_analytical_eval). Returns 0 or a negative cp_err_t. */
+int sl_analytical_eval_many(const sl_analytical_cfg_t *cfg, const double *distance_m, int n,
+                            sl_analytical_point_t *out);
+
 /* Fills the table for 0..SL_TABLE_MAX_M m. Returns 0 or a negative cp_err_t
  * (the table is then marked invalid). No heap; costs a few hundred ms. */
 int sl_analytical_table_init(sl_analytical_table_t *t, const sl_analytical_cfg_t *cfg);

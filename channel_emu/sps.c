@@ -1,0 +1,283 @@
+/* Mode 4 SPS: TS 36.213 14.1.1.6 candidate selection and the 36.321
+ * 5.14.1.1 counter/keep logic; specs/sidelink.md sections 1.2 and 1.3. */
+#include "sps.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "cp_err.h"
+#include "pathloss.h"
+
+void sl_sps_cfg_default(sl_sps_cfg_t *c, const sl_grid_t *g, double thresh_dbm)
+{
+    memset(c, 0, sizeof *c);
+    c->n_subch = g->n_subch;
+    c->t1 = 1;
+    c->t2_max = SL_SPS_MAX_T2;
+    for (int a = 0; a < 8; a++)
+        for (int b = 0; b < 8; b++)
+            c->thresh_dbm[a][b] = thresh_dbm;
+    c->raise_db = 3.0;
+    c->min_frac = 0.2;
+    c->noise_dbm = g->noise_dbm;
+    c->prob_keep = 0.0;   /* see highway_sim.c: tau = lambda */
+    c->periods_ms[0] = 20;
+    c->periods_ms[1] = 50;
+    c->periods_ms[2] = 100;
+    c->n_periods = 3;
+}
+
+double sl_sps_rsrp_index_dbm(int index)
+{
+    if (index <= 0)
+        return -INFINITY;
+    if (index >= 66)
+        return INFINITY;
+    return -128.0 + (index - 1) * 2.0;
+}
+
+int sl_sps_counter_draw(cp_rng_t *rng, int rri_ms)
+{
+    if (rri_ms >= 100)
+        return (int)cp_rng_range(rng, 5, 15);
+    if (rri_ms >= 50)
+        return (int)cp_rng_range(rng, 10, 30);
+    return (int)cp_rng_range(rng, 25, 75);
+}
+
+/* Q of steps 5 and 6: 1/k for a period below 100 ms seen recently, else 1. */
+static int q_count(int period_ms, int64_t age)
+{
+    if (period_ms < SL_P_STEP && age <= period_ms)
+        return SL_P_STEP / period_ms;
+    return 1;
+}
+
+/* Marks every candidate subframe y in [lo, hi] with y + j * p_tx == t for
+ * some j in [0, c_resel - 1]; mark[] is indexed by y - lo. */
+static void mark_hits(uint8_t *mark, int64_t lo, int64_t hi, int64_t t, int p_tx, int c_resel)
+{
+    for (int j = 0; j < c_resel; j++) {
+        int64_t y = t - (int64_t)j * p_tx;
+        if (y < lo)
+            break;
+        if (y <= hi)
+            mark[y - lo] = 1;
+    }
+}
+
+/* Orders candidates by (metric, random key). */
+static int less(const sl_sps_work_t *w, int a, int b)
+{
+    if (w->metric[a] != w->metric[b])
+        return w->metric[a] < w->metric[b];
+    return w->key[a] < w->key[b];
+}
+
+/* Quickselect: moves the k smallest of v[0..n) to v[0..k) (any order), which
+ * is all step 9 needs since the final pick is uniform over S_B. */
+static void select_smallest(const sl_sps_work_t *w, int16_t *v, int n, int k)
+{
+    int lo = 0, hi = n - 1;
+    while (lo < hi) {
+        int16_t piv = v[lo + (hi - lo) / 2];
+        int i = lo, j = hi;
+        while (i <= j) {
+            while (less(w, v[i], piv))
+                i++;
+            while (less(w, piv, v[j]))
+                j--;
+            if (i <= j) {
+                int16_t t = v[i];
+                v[i] = v[j];
+                v[j] = t;
+                i++;
+                j--;
+            }
+        }
+        if (k - 1 <= j)
+            hi = j;
+        else if (k - 1 >= i)
+            lo = i;
+        else
+            return;
+    }
+}
+
+int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
+                  const sl_sense_t *sense, int n_sense,
+                  const int64_t *own_tx, int n_own,
+                  sl_sps_work_t *w, cp_rng_t *rng, sl_sps_pick_t *out)
+{
+    if (!cfg || !req || !w || !rng || !out || (n_sense > 0 && !sense) || (n_own > 0 && !own_tx))
+        return CP_ERR_ARG;
+    const int S = cfg->n_subch, L = req->l_subch;
+    if (S < 1 || S > SL_MAX_SUBCH || L < 1 || L > S || req->rri_ms < 20 ||
+        req->rri_ms > 1000 || req->prio < 1 || req->prio > 8 || req->c_resel < 1 ||
+        cfg->t1 < 1 || cfg->t1 > 4 || cfg->t2_max < 20 || cfg->t2_max > SL_SPS_MAX_T2)
+        return CP_ERR_RANGE;
+    const int64_t n = req->now;
+    int t2 = req->rri_ms < cfg->t2_max ? req->rri_ms : cfg->t2_max;
+    if (t2 < 20)
+        t2 = 20;
+    const int64_t lo = n + cfg->t1, hi = n + t2;
+    const int nsf = (int)(hi - lo + 1), nx = S - L + 1;
+    const int m_total = nsf * nx;
+    const int64_t w0 = n - SL_SENSE_WINDOW;   /* window [w0, n-1] */
+
+    /* Step 2: sensing window, own subframes not monitored. */
+    memset(w->unmonitored, 0, sizeof w->unmonitored);
+    for (int i = 0; i < n_own; i++)
+        if (own_tx[i] >= w0 && own_tx[i] < n)
+            w->unmonitored[own_tx[i] % SL_SENSE_WINDOW] = 1;
+    memset(w->rssi, 0, sizeof w->rssi);
+    for (int i = 0; i < n_sense; i++) {
+        const sl_sense_t *e = &sense[i];
+        if (e->subframe < w0 || e->subframe >= n || w->unmonitored[e->subframe % SL_SENSE_WINDOW])
+            continue;
+        if (e->subch < 0 || e->n_subch < 1 || e->subch + e->n_subch > S)
+            continue;
+        float p = (float)(sl_dbm_to_mw((double)e->rx_dbm) / e->n_subch);
+        for (int k = e->subch; k < e->subch + e->n_subch; k++)
+            w->rssi[e->subframe % SL_SENSE_WINDOW][k] += p;
+    }
+
+    /* Step 5: half-duplex exclusion, per candidate subframe. */
+    memset(w->hd, 0, sizeof w->hd);
+    for (int i = 0; i < n_own; i++) {
+        int64_t z = own_tx[i];
+        if (z < w0 || z >= n)
+            continue;
+        for (int k = 0; k < cfg->n_periods; k++) {
+            int per = cfg->periods_ms[k];
+            int qn = q_count(per, n - z);
+            for (int q = 1; q <= qn; q++)
+                mark_hits(w->hd, lo, hi, z + (int64_t)per * q, req->rri_ms, req->c_resel);
+        }
+    }
+    int n_hd = 0;
+    for (int y = 0; y < nsf; y++)
+        n_hd += w->hd[y] ? nx : 0;
+
+    /* Steps 4, 6, 7: RSRP exclusion, raised by 3 dB until 20 % remain. */
+    int n_sa = 0, raises = 0, n_rsrp0 = 0;
+    for (raises = 0; raises <= SL_SPS_MAX_RAISES; raises++) {
+        for (int c = 0; c < m_total; c++)
+            w->excl[c] = w->hd[c / nx];
+        const double raise = raises * cfg->raise_db;
+        for (int i = 0; i < n_sense; i++) {
+            const sl_sense_t *e = &sense[i];
+            if (!e->decoded || e->rri_ms <= 0 || e->subframe < w0 || e->subframe >= n ||
+                w->unmonitored[e->subframe % SL_SENSE_WINDOW])
+                continue;
+            int prx = e->prio >= 1 && e->prio <= 8 ? e->prio : 8;
+            if (!((double)e->rx_dbm > cfg->thresh_dbm[req->prio - 1][prx - 1] + raise))
+                continue;
+            int qn = q_count(e->rri_ms, n - e->subframe);
+            int x0 = e->subch - L + 1, x1 = e->subch + e->n_subch - 1;   /* overlapping x */
+            if (x0 < 0)
+                x0 = 0;
+            if (x1 > nx - 1)
+                x1 = nx - 1;
+            for (int q = 1; q <= qn; q++) {
+                int64_t t = e->subframe + (int64_t)e->rri_ms * q;
+                for (int j = 0; j < req->c_resel; j++) {
+                    int64_t y = t - (int64_t)j * req->rri_ms;
+                    if (y < lo)
+                        break;
+                    if (y > hi)
+                        continue;
+                    for (int x = x0; x <= x1; x++)
+                        w->excl[(y - lo) * nx + x] = 1;
+                }
+            }
+        }
+        n_sa = 0;
+        for (int c = 0; c < m_total; c++)
+            n_sa += !w->excl[c];
+        if (raises == 0)
+            n_rsrp0 = m_total - n_hd - n_sa;
+        if ((double)n_sa >= cfg->min_frac * m_total)
+            break;
+    }
+    if (raises > SL_SPS_MAX_RAISES)
+        raises = SL_SPS_MAX_RAISES;   /* only half duplex is left excluding */
+    if (n_sa == 0)
+        return CP_ERR_FULL;
+
+    /* Step 8: RSSI metric over the sensed occurrences of each candidate. */
+    const int step = req->rri_ms >= SL_P_STEP ? SL_P_STEP : req->rri_ms;
+    const double noise_mw = sl_dbm_to_mw(cfg->noise_dbm);
+    int ns = 0;
+    for (int c = 0; c < m_total; c++) {
+        if (w->excl[c])
+            continue;
+        int64_t y = lo + c / nx;
+        int x = c % nx;
+        double sum = 0.0;
+        int cnt = 0;
+        for (int64_t t = y - step; t >= w0; t -= step) {
+            if (t >= n || w->unmonitored[t % SL_SENSE_WINDOW])
+                continue;
+            for (int k = x; k < x + L; k++)
+                sum += (double)w->rssi[t % SL_SENSE_WINDOW][k] + noise_mw;
+            cnt += L;
+        }
+        w->metric[c] = (float)(cnt ? sum / cnt : noise_mw);
+        w->key[c] = (uint32_t)cp_rng_u64(rng);   /* random tie-break */
+        w->idx[ns++] = (int16_t)c;
+    }
+
+    /* Step 9: S_B = the lowest-RSSI ceil(20 %) of M_total; uniform pick. */
+    int n_sb = (int)ceil(cfg->min_frac * m_total - 1e-9);
+    if (n_sb < 1)
+        n_sb = 1;
+    if (n_sb > ns)
+        n_sb = ns;
+    select_smallest(w, w->idx, ns, n_sb);
+    int c = w->idx[cp_rng_range(rng, 0, n_sb - 1)];
+    out->subframe = lo + c / nx;
+    out->subch = c % nx;
+    out->m_total = m_total;
+    out->n_hd = n_hd;
+    out->n_rsrp0 = n_rsrp0;
+    out->n_sa = n_sa;
+    out->n_sb = n_sb;
+    out->raises = raises;
+    return CP_OK;
+}
+
+void sl_sps_mac_reset(sl_sps_mac_t *m)
+{
+    memset(m, 0, sizeof *m);
+}
+
+void sl_sps_mac_grant(sl_sps_mac_t *m, const sl_sps_pick_t *pick, int l_subch,
+                      int rri_ms, int counter)
+{
+    m->has_grant = 1;
+    m->reselect = 0;
+    m->next_tx = pick->subframe;
+    m->subch = pick->subch;
+    m->l_subch = l_subch;
+    m->rri_ms = rri_ms;
+    m->counter = counter;
+    m->selections++;
+}
+
+int sl_sps_mac_on_tx(sl_sps_mac_t *m, const sl_sps_cfg_t *cfg, cp_rng_t *rng)
+{
+    int announce = m->rri_ms;
+    if (m->counter <= 1) {
+        if (cp_rng_uniform(rng) < cfg->prob_keep) {
+            m->counter = sl_sps_counter_draw(rng, m->rri_ms) + 1;
+            m->keeps++;
+        } else {
+            m->reselect = 1;   /* [W]: the last SCI announces no reservation */
+            announce = 0;
+        }
+    }
+    m->counter--;
+    m->next_tx += m->rri_ms;
+    return announce;
+}
