@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "cp_err.h"
+#include "reselect.h"
 
 #define MOVE_PERIOD_SF 100   /* positions advance every 100 ms */
 
@@ -88,20 +89,11 @@ static void select_resource(const sl_hw_cfg_t *c, sl_hw_state_t *st, int v, int6
                                 SL_HW_SENSE_CAP);
     if (ns == SL_HW_SENSE_CAP)
         res->sense_truncated++;
-    int no = sl_txlog_subframes(&st->log[v], t - SL_SENSE_WINDOW, t, st->own, SL_TXLOG_CAP);
-    int counter = sl_sps_counter_draw(&st->rng, rri);
-    sl_sps_req_t req = {.now = t, .l_subch = l_subch, .rri_ms = rri, .prio = 4,
-                        .c_resel = 10 * counter};
+    const sl_reselect_ctx_t rc = {.sps = &st->sps, .own = st->own, .work = &st->work};
+    const sl_reselect_req_t rq = {.now = t, .l_subch = l_subch, .rri_ms = rri, .prio = 4};
     sl_sps_pick_t pick;
-    if (sl_sps_select(&st->sps, &req, st->sense, ns, st->own, no, &st->work, &st->rng, &pick) < 0) {
-        /* Nothing left after half duplex: take a random resource. */
-        res->sps_failures++;
-        pick.subframe = t + cp_rng_range(&st->rng, 1, rri);
-        pick.subch = (int)cp_rng_range(&st->rng, 0, st->grid.n_subch - l_subch);
-        pick.n_rsrp0 = 0;
-        pick.m_total = 1;
-    }
-    sl_sps_mac_grant(&st->mac[v], &pick, l_subch, rri, counter);
+    res->sps_failures += sl_reselect(&rc, &st->log[v], st->sense, ns, &rq, &st->rng, &st->mac[v],
+                                     &pick);
     if (measuring) {
         *cbr_sum += (double)pick.n_rsrp0 / pick.m_total;
         (*cbr_n)++;

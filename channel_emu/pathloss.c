@@ -4,7 +4,7 @@
 
 #include <math.h>
 
-#define SPEED_OF_LIGHT 299792458.0
+#define SPEED_OF_LIGHT 3e8   /* as in [A]: d_BP = 177.3 m (spec 2.1) */
 
 double sl_pathloss_breakpoint_m(void)
 {

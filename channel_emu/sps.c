@@ -155,6 +155,9 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
                 mark_hits(w->hd, lo, hi, z + (int64_t)per * q, req->rri_ms, req->c_resel);
         }
     }
+    for (int i = 0; i < req->n_avoid; i++)
+        if (req->avoid && req->avoid[i] >= lo && req->avoid[i] <= hi)
+            w->hd[req->avoid[i] - lo] = 1;
     int n_hd = 0;
     for (int y = 0; y < nsf; y++)
         n_hd += w->hd[y] ? nx : 0;

@@ -63,6 +63,8 @@ typedef struct {
     int rri_ms;         /* P_rsvp_TX in ms (= subframes)                     */
     int prio;           /* prio_TX 1..8                                      */
     int c_resel;        /* 10 * SL_RESOURCE_RESELECTION_COUNTER              */
+    const int64_t *avoid; /* subframes excluded outright (the UE's other     */
+    int n_avoid;          /* resources: one TB per subframe), may be NULL    */
 } sl_sps_req_t;
 
 typedef struct {

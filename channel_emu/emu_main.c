@@ -1,0 +1,189 @@
+/* The live daemon's main: config table + small CLI, LCM subscriptions, the
+ * 1 ms subframe clock on CLOCK_MONOTONIC with absolute sleeps, and a clean
+ * stop on SIGINT/SIGTERM. Everything else is emu.c. */
+#define _GNU_SOURCE
+#include <errno.h>
+#include <lcm/lcm.h>
+#include <poll.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "cp_channels.h"
+#include "cp_lcm.h"
+#include "cp_log.h"
+#include "cp_signal.h"
+#include "cp_time.h"
+#include "emu.h"
+
+int sl_daemon_main(int argc, char **argv);
+
+enum { EV_START = 410, EV_STOP = 411, EV_SLIP = 412, EV_STATS = 413, EV_LCM = 414 };
+
+/* One emulator per process (several MB): static, not on the stack. */
+static sl_emu_t emu;
+
+typedef struct {
+    lcm_t *lc;
+    int64_t pub_fail;
+} pub_ctx_t;
+
+static void publish(void *ctx, const char *channel, const void *buf, int len)
+{
+    pub_ctx_t *p = ctx;
+    if (cp_lcm_publish_encoded(p->lc, channel, buf, len) < 0)
+        p->pub_fail++;
+}
+
+static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    (void)channel;
+    sl_emu_t *e = user;
+    cp_vehicle_state_t s;
+    if (cp_vehicle_state_t_decode(rbuf->data, 0, (int)rbuf->data_size, &s) < 0) {
+        e->rx_malformed++;
+        CP_WARN(401, "malformed vehicle state on %s", channel);
+        return;
+    }
+    sl_emu_on_vehicle_state(e, &s, cp_mono_now());
+}
+
+static void on_ota(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
+{
+    (void)channel;
+    (void)sl_emu_on_ota_tx(user, rbuf->data, (int)rbuf->data_size);
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: cp-chemu [--config FILE] [--set KEY=VALUE]... [--perfect] [--seed N]\n"
+            "       cp-chemu --simulate [flags]   (offline; --simulate --help lists them)\n"
+            "Live LTE-V2X Mode 4 sidelink emulator: OTA_TX -> OTA_RX_<id>, LINK_STATS.\n"
+            "Config keys (file lines 'key = value', or --set):\n");
+    cp_config_print_help(sl_emu_cfg_table, sl_emu_cfg_table_n, f);
+}
+
+/* Handles LCM traffic until the absolute monotonic deadline, then sleeps to
+ * it exactly. */
+static int wait_until(lcm_t *lc, int64_t deadline)
+{
+    const int fd = lcm_get_fileno(lc);
+    for (;;) {
+        int64_t left = deadline - cp_mono_now();
+        if (left <= 0 || cp_stop_signal)
+            return 0;
+        if (left < 30000)   /* last 30 us: absolute sleep, no poll granularity */
+            return cp_sleep_until(deadline, &cp_stop_signal);
+        struct timespec ts = {.tv_sec = (left - 20000) / CP_NS_PER_S,
+                              .tv_nsec = (left - 20000) % CP_NS_PER_S};
+        struct pollfd pfd = {.fd = fd, .events = POLLIN, .revents = 0};
+        int rc = ppoll(&pfd, 1, &ts, NULL);
+        if (rc < 0 && errno != EINTR)
+            return -1;
+        if (rc > 0 && lcm_handle(lc) != 0)
+            return -1;
+    }
+}
+
+int sl_daemon_main(int argc, char **argv)
+{
+    sl_emu_cfg_t cfg;
+    sl_emu_cfg_default(&cfg);
+    char err[256];
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        int rc = 0;
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "--config") && i + 1 < argc) {
+            rc = cp_config_load(sl_emu_cfg_table, sl_emu_cfg_table_n, &cfg, argv[++i], err, sizeof err);
+        } else if (!strcmp(a, "--set") && i + 1 < argc) {
+            rc = cp_config_set_pair(sl_emu_cfg_table, sl_emu_cfg_table_n, &cfg, argv[++i], err, sizeof err);
+        } else if (!strcmp(a, "--seed") && i + 1 < argc) {
+            rc = cp_config_set(sl_emu_cfg_table, sl_emu_cfg_table_n, &cfg, "seed", argv[++i], err, sizeof err);
+        } else if (!strcmp(a, "--perfect")) {
+            cfg.perfect = 1;
+        } else {
+            fprintf(stderr, "cp-chemu: unknown or incomplete argument '%s' (--help)\n", a);
+            return 2;
+        }
+        if (rc < 0) {
+            fprintf(stderr, "cp-chemu: %s\n", err);
+            return 2;
+        }
+    }
+    int level = cp_log_parse_level(cfg.log_level);
+    if (level < 0) {
+        fprintf(stderr, "cp-chemu: log_level: '%s' is not error, warn, info or debug\n", cfg.log_level);
+        return 2;
+    }
+    cp_log_init("cp-chemu", level);
+    if (cp_signal_install() < 0) {
+        fprintf(stderr, "cp-chemu: cannot install signal handlers\n");
+        return 1;
+    }
+    lcm_t *lc = lcm_create(cfg.lcm_url[0] ? cfg.lcm_url : NULL);
+    if (!lc) {
+        fprintf(stderr, "cp-chemu: cannot create LCM (%s)\n", cfg.lcm_url[0] ? cfg.lcm_url : "default");
+        return 1;
+    }
+    /* Subframe 0 starts on the next whole millisecond of CLOCK_MONOTONIC. */
+    int64_t now = cp_mono_now();
+    int64_t t0 = (now / CP_NS_PER_MS + 2) * CP_NS_PER_MS;
+    int rc = sl_emu_init(&emu, &cfg, t0, cp_wall_now() + (t0 - now) / 1000);
+    if (rc < 0) {
+        fprintf(stderr, "cp-chemu: bad configuration (%d): background exceeds %d vehicles or an "
+                        "unsupported rate\n", rc, SL_EMU_MAX_BG);
+        lcm_destroy(lc);
+        return 2;
+    }
+    char re[64];
+    (void)snprintf(re, sizeof re, "%s[0-9]+", CP_CH_VEH_STATE);
+    lcm_subscription_t *s1 = lcm_subscribe(lc, re, on_state, &emu);
+    lcm_subscription_t *s2 = lcm_subscribe(lc, CP_CH_OTA_TX, on_ota, &emu);
+    if (!s1 || !s2) {
+        fprintf(stderr, "cp-chemu: cannot subscribe\n");
+        lcm_destroy(lc);
+        return 1;
+    }
+    CP_INFO(EV_START, "start: seed=%lld bandwidth=%lld MHz S=%lld sub-channels=%d slot=%d bits "
+            "bg_density=%g perfect=%d tx=%g dBm", cfg.seed, cfg.bandwidth_mhz, cfg.subchannels,
+            emu.grid.n_subch, emu.grid.slot_bits, cfg.bg_density, cfg.perfect, cfg.tx_power_dbm);
+    pub_ctx_t pc = {.lc = lc, .pub_fail = 0};
+    int64_t sf = 0, slips = 0, last_logged = 0;
+    while (!cp_stop_signal) {
+        int64_t due = sl_emu_subframe_ns(&emu, sf);
+        if (wait_until(lc, due) < 0) {
+            CP_ERROR(EV_LCM, "LCM handling failed; stopping");
+            break;
+        }
+        if (cp_stop_signal)
+            break;
+        int64_t t = cp_mono_now();
+        if (t - due > CP_NS_PER_MS)
+            slips++;
+        sl_emu_tick(&emu, sf, t, publish, &pc);
+        if (emu.stats_seq != last_logged) {
+            last_logged = emu.stats_seq;
+            CP_INFO(EV_STATS, "period %lld: sent=%lld delivered=%lld cbr=%.3f malformed=%lld unknown=%lld "
+                    "overflow=%lld slips=%lld publish_failures=%lld late p50/p99/max=%.0f/%.0f/%.0f us",
+                    (long long)emu.stats_msg.seq, (long long)emu.sent_total,
+                    (long long)emu.delivered_total, (double)emu.stats_msg.cbr,
+                    (long long)emu.rx_malformed, (long long)emu.rx_unknown,
+                    (long long)emu.q_overflow, (long long)slips, (long long)pc.pub_fail,
+                    (double)emu.stats_msg.late_p50_us, (double)emu.stats_msg.late_p99_us,
+                    (double)emu.stats_msg.late_max_us);
+        }
+        sf++;
+    }
+    CP_INFO(EV_STOP, "stop (signal %d) after %lld subframes: sent=%lld delivered=%lld slips=%lld",
+            (int)cp_stop_signal, (long long)sf, (long long)emu.sent_total,
+            (long long)emu.delivered_total, (long long)slips);
+    lcm_unsubscribe(lc, s1);
+    lcm_unsubscribe(lc, s2);
+    lcm_destroy(lc);
+    return 0;
+}

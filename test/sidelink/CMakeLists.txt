@@ -1,0 +1,5 @@
+# Sidelink tests: library units (also under the sanitizers), the short
+# validation against the analytical model, the emulator driven with fake
+# time, the CLI, and the live daemon inside tools/netns.sh.
+cp_add_test(NAME test_sl_phy SOURCES test_sl_phy.c LIBS cp_sidelink LABEL unit TIMEOUT 60)
+cp_add_test(NAME test_sl_analytical SOURCES test_sl_analytical.c LIBS cp_sidelink LABEL unit TIMEOUT 120)
