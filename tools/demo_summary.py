@@ -1,0 +1,321 @@
+"""Summary of a tools/demo.sh run: one folder per phase (run_phase.sh
+output), written as summary.json plus plots, printed as text.
+
+Per phase: the helpers chosen per cycle and why, per-link delivery, frames
+received whole and partial, deadline statistics, and detection metrics for
+the ego alone, each helper, the ego with each helper (the paper's oracle
+rule, Table I) and the fused result; across phases the paper's Tables I and
+II side by side (perfect vs emulated channel; our selection vs random,
+nearest and farthest)."""
+import argparse
+import json
+import math
+import os
+import sys
+from collections import Counter, defaultdict
+
+sys.path.insert(0, os.path.dirname(__file__))
+from run_log import Run  # noqa: E402
+
+SOURCE_FUSED, SOURCE_ORACLE = -1, -2
+IOU_THR = 0.5
+MIN_VISIBLE = 0.3
+
+
+def pct(values, q):
+    if not values:
+        return None
+    v = sorted(values)
+    k = min(len(v) - 1, max(0, int(math.ceil(q / 100.0 * len(v))) - 1))
+    return v[k]
+
+
+def iou(a, b):
+    ax2, ay2, bx2, by2 = a[0] + a[2], a[1] + a[3], b[0] + b[2], b[1] + b[3]
+    iw = max(0.0, min(ax2, bx2) - max(a[0], b[0]))
+    ih = max(0.0, min(ay2, by2) - max(a[1], b[1]))
+    inter = iw * ih
+    union = a[2] * a[3] + b[2] * b[3] - inter
+    return inter / union if union > 0 else 0.0
+
+
+def match(dets, gts):
+    """Greedy one-to-one matching by score at IoU >= IOU_THR: {ped_id: iou}."""
+    out, used = {}, set()
+    for d in sorted(dets, key=lambda d: -d[4]):
+        best, best_j = 0.0, None
+        for j, (pid, box) in enumerate(gts):
+            if j in used:
+                continue
+            v = iou(d[:4], box)
+            if v > best:
+                best, best_j = v, j
+        if best_j is not None and best >= IOU_THR:
+            used.add(best_j)
+            out[gts[best_j][0]] = best
+    return out
+
+
+class Oracle:
+    """The paper's rule for a set of sources: per pedestrian (union by ped_id
+    of each source's visible ground truth) the best matched IoU."""
+
+    def __init__(self):
+        self.n_gt = self.tp = self.n_det = 0
+        self.iou_sum = 0.0
+
+    def add(self, per_source):  # per_source: list of (dets, gts)
+        peds, best, fp = set(), {}, 0
+        for dets, gts in per_source:
+            peds.update(p for p, _ in gts)
+            m = match(dets, gts)
+            fp += len(dets) - len(m)
+            for p, v in m.items():
+                best[p] = max(best.get(p, 0.0), v)
+        self.n_gt += len(peds)
+        self.tp += len(best)
+        self.n_det += len(best) + fp
+        self.iou_sum += sum(best.values())
+
+    def metrics(self):
+        p = self.tp / self.n_det if self.n_det else 0.0
+        r = self.tp / self.n_gt if self.n_gt else 0.0
+        f1 = 2 * p * r / (p + r) if p + r else 0.0
+        return {"precision": p, "recall": r, "f1": f1,
+                "mean_iou": self.iou_sum / self.tp if self.tp else 0.0,
+                "n_gt": self.n_gt, "n_det": self.n_det, "tp": self.tp}
+
+
+def summarize_phase(run_dir, ego_id):
+    run = Run(run_dir)
+    s = {"dir": run_dir, "exit_status": run.exit_status, "undecodable": run.undecodable}
+    # --- cycles and decisions
+    cycles = [c for c in run.msgs("ego_cycle_t") if c.ego_id == ego_id]
+    helped = [c for c in cycles if c.needed_help]
+    times = [c.total_us for c in helped]
+    chosen = Counter()
+    per_cycle = []
+    for c in helped:
+        sel = list(c.selected_ids[: c.n_selected])
+        chosen.update(sel)
+        why = {}
+        inst = run.instances.get(c.seq)
+        if inst:
+            vs = {v["id"]: v for v in json.load(open(inst[0]))["vehicles"]}
+            for h in sel:
+                v = vs.get(h, {})
+                why[h] = {"x_m": round(v.get("x", float("nan")), 1), "lane": v.get("lane"),
+                          "visual_range_m": v.get("visibility_m"), "per": round(v.get("beta", float("nan")), 3),
+                          "speed_mps": v.get("speed_mps")}
+        per_cycle.append({"cycle": c.seq, "candidates": c.n_candidates, "selected": sel,
+                          "slots": list(c.slots[: c.n_selected]), "F1": c.F1, "F2": c.F2,
+                          "total_us": c.total_us, "missed": bool(c.missed), "why": why})
+    last = cycles[-1] if cycles else None
+    s["cycles"] = {
+        "n": len(cycles), "helped": len(helped),
+        "misses": int(last.misses) if last else 0, "slips": int(last.slips) if last else 0,
+        "deadline_us": int(last.deadline_us) if last else None,
+        "solver_budget_hits": sum(1 for c in helped if c.deadline_hit),
+        "decision_us_p50": pct(times, 50), "decision_us_p99": pct(times, 99),
+        "decision_us_max": max(times) if times else None,
+        "chosen_count": dict(sorted(chosen.items())), "per_cycle": per_cycle}
+    # --- links (cp-chemu's counters, summed over the run)
+    links = defaultdict(lambda: Counter())
+    dist = defaultdict(list)
+    cbr, late99 = [], []
+    for m in run.msgs("link_stats_t"):
+        cbr.append(m.cbr)
+        late99.append(m.late_p99_us)
+        for l in m.links[: m.n_links]:
+            k = (l.tx_id, l.rx_id)
+            links[k].update(sent=l.sent, delivered=l.delivered, hd=l.lost_hd, sen=l.lost_sen,
+                            pro=l.lost_pro, col=l.lost_col)
+            dist[k].append(l.distance_m)
+    s["links_to_ego"] = {
+        str(tx): {"sent": c["sent"], "delivered": c["delivered"],
+                  "pdr": c["delivered"] / c["sent"] if c["sent"] else None,
+                  "lost": {t: c[t] for t in ("hd", "sen", "pro", "col")},
+                  "distance_m": sum(dist[(tx, rx)]) / len(dist[(tx, rx)]) if dist[(tx, rx)] else None}
+        for (tx, rx), c in sorted(links.items()) if rx == ego_id}
+    s["channel"] = {"cbr_mean": sum(cbr) / len(cbr) if cbr else None,
+                    "late_p99_us_max": max(late99) if late99 else None, "reports": len(cbr)}
+    # --- frames that crossed the air
+    frames = defaultdict(lambda: Counter())
+    for f in run.msgs("helper_frame_t"):
+        if f.ego_id != ego_id:
+            continue
+        c = frames[f.helper_id]
+        c["frames"] += 1
+        c["whole" if f.n_missing == 0 else "partial"] += 1
+        c["fragments"] += f.frag_count
+        c["missing"] += f.n_missing
+    s["frames"] = {str(h): dict(c, fragment_loss=c["missing"] / c["fragments"] if c["fragments"] else None)
+                   for h, c in sorted(frames.items())}
+    # --- detection metrics published by cp-detect (accumulated; last wins)
+    ev = {}
+    for m in run.msgs("eval_metrics_t"):
+        if m.ego_id == ego_id:
+            ev[m.source_id] = {"recall": m.recall, "precision": m.precision, "f1": m.f1,
+                               "mean_iou": m.mean_iou, "n_gt": m.n_gt, "n_det": m.n_det, "frames": m.n_frames}
+    s["eval"] = {("fused" if k == SOURCE_FUSED else "oracle_all" if k == SOURCE_ORACLE else str(k)): v
+                 for k, v in sorted(ev.items())}
+    # --- the paper's rule per source and per ego+helper pair (Table I)
+    gt = {}
+    for g in run.msgs("ground_truth_t"):
+        gt[(g.vehicle_id, g.frame_id)] = [
+            (p.ped_id, list(p.box)) for p in g.pedestrians[: g.n]
+            if p.in_view and p.box[2] > 0 and p.box[3] > 0 and p.visible_fraction >= MIN_VISIBLE]
+    dets = {}
+    for d in run.msgs("detections_t"):
+        if d.ego_id == ego_id:
+            dets[(d.source_id, d.frame_id)] = [
+                (x.x, x.y, x.w, x.h, x.score) for x in d.dets[: d.n] if x.class_id == 0]
+    helpers = sorted({int(h) for h in s["frames"]})
+    ego_frames = sorted(f for (v, f) in dets if v == ego_id and (ego_id, f) in gt)
+    table = {}
+    alone = {ego_id: Oracle()}
+    alone.update({h: Oracle() for h in helpers})
+    pairs = {h: Oracle() for h in helpers}
+    for f in ego_frames:
+        e = (dets[(ego_id, f)], gt[(ego_id, f)])
+        alone[ego_id].add([e])
+        for h in helpers:
+            hg = gt.get((h, f), [])
+            hd = dets.get((h, f), [])          # not delivered: no detections
+            alone[h].add([(hd, hg)])
+            pairs[h].add([e, (hd, hg)])
+    table["ego"] = alone[ego_id].metrics()
+    for h in helpers:
+        table[f"H{h}"] = alone[h].metrics()
+        table[f"ego+H{h}"] = pairs[h].metrics()
+    s["table1"] = table
+    s["ego_frames_evaluated"] = len(ego_frames)
+    return s
+
+
+def fmt(v, nd=3):
+    return "-" if v is None else (f"{v:.{nd}f}" if isinstance(v, float) else str(v))
+
+
+def print_phase(name, s, out):
+    c = s["cycles"]
+    print(f"\n== {name}  ({s['dir']})", file=out)
+    bad = {k: v for k, v in s["exit_status"].items() if v != "0"}
+    print(f"daemons: {len(s['exit_status'])} stopped, {'all cleanly' if not bad else 'NOT clean: ' + str(bad)}", file=out)
+    print(f"cycles: {c['n']} ({c['helped']} asked for help); decision p50/p99/max "
+          f"{fmt(c['decision_us_p50'])}/{fmt(c['decision_us_p99'])}/{fmt(c['decision_us_max'])} us "
+          f"vs deadline {fmt(c['deadline_us'])} us; misses {c['misses']}, slips {c['slips']}, "
+          f"solver budget hit {c['solver_budget_hits']}", file=out)
+    print(f"helpers chosen (times): {c['chosen_count']}", file=out)
+    for pc in c["per_cycle"][:3] + (c["per_cycle"][-1:] if len(c["per_cycle"]) > 3 else []):
+        why = "; ".join(f"{h}: x {w['x_m']} m lane {w['lane']} range {fmt(w['visual_range_m'], 0)} m "
+                        f"PER {w['per']}" for h, w in pc["why"].items())
+        print(f"  cycle {pc['cycle']}: {pc['candidates']} candidates -> {pc['selected']} slots {pc['slots']} "
+              f"F1 {pc['F1']:.4f}  [{why}]", file=out)
+    print("links helper -> ego (cp-chemu):", file=out)
+    for tx, l in s["links_to_ego"].items():
+        print(f"  {tx:>3} -> ego: {l['delivered']}/{l['sent']} delivered (PDR {fmt(l['pdr'])}) at "
+              f"{fmt(l['distance_m'], 0)} m, lost HD/SEN/PRO/COL {l['lost']['hd']}/{l['lost']['sen']}/"
+              f"{l['lost']['pro']}/{l['lost']['col']}", file=out)
+    ch = s["channel"]
+    print(f"channel: mean CBR {fmt(ch['cbr_mean'])}, worst delivery lateness p99 {fmt(ch['late_p99_us_max'], 0)} us", file=out)
+    print("helper frames at the ego:", file=out)
+    for h, f in s["frames"].items():
+        print(f"  helper {h}: {f['frames']} frames ({f.get('whole', 0)} whole, {f.get('partial', 0)} partial), "
+              f"fragment loss {fmt(f['fragment_loss'])}", file=out)
+    print(f"detection (paper's oracle rule, {s['ego_frames_evaluated']} ego frames): source: IoU / recall / F1", file=out)
+    for k, m in s["table1"].items():
+        print(f"  {k:>10}: {m['mean_iou']:.2f} / {m['recall']:.3f} / {m['f1']:.3f}  (gt {m['n_gt']}, det {m['n_det']})", file=out)
+    for k, m in s["eval"].items():
+        print(f"  cp-detect {k:>10}: IoU {m['mean_iou']:.2f} recall {m['recall']:.3f} F1 {m['f1']:.3f} "
+              f"(gt {m['n_gt']}, det {m['n_det']}, frames {m['frames']})", file=out)
+
+
+def plots(summary, out_dir):
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return []
+    made = []
+    phases = summary["phases"]
+    # recall of ego alone, best pair, fused per phase
+    fig, ax = plt.subplots(figsize=(8, 4))
+    names = list(phases)
+    ego_r = [phases[n]["table1"].get("ego", {}).get("recall", 0) for n in names]
+    fus_r = [phases[n]["eval"].get("fused", {}).get("recall", 0) for n in names]
+    orc_r = [phases[n]["eval"].get("oracle_all", {}).get("recall", 0) for n in names]
+    x = range(len(names))
+    ax.bar([i - 0.27 for i in x], ego_r, 0.27, label="ego alone")
+    ax.bar(list(x), orc_r, 0.27, label="ego + selected (oracle rule)")
+    ax.bar([i + 0.27 for i in x], fus_r, 0.27, label="ground-plane fusion")
+    ax.set_xticks(list(x))
+    ax.set_xticklabels(names, rotation=15)
+    ax.set_ylabel("recall at IoU 0.5")
+    ax.set_ylim(0, 1)
+    ax.legend()
+    ax.set_title("Pedestrian recall per phase (measured live)")
+    fig.tight_layout()
+    p = os.path.join(out_dir, "recall_per_phase.png")
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    made.append(p)
+    # per-link PDR vs distance, every phase with an emulated channel
+    fig, ax = plt.subplots(figsize=(6, 4))
+    for n, s in phases.items():
+        pts = [(l["distance_m"], l["pdr"]) for l in s["links_to_ego"].values() if l["pdr"] is not None and l["distance_m"] is not None]
+        if pts:
+            ax.scatter([d for d, _ in pts], [q for _, q in pts], label=n, s=18)
+    ax.set_xlabel("helper-ego distance (m)")
+    ax.set_ylabel("PDR helper -> ego")
+    ax.set_ylim(0, 1.05)
+    ax.legend(fontsize=7)
+    ax.set_title("Delivery per link (cp-chemu counters)")
+    fig.tight_layout()
+    p = os.path.join(out_dir, "link_pdr.png")
+    fig.savefig(p, dpi=110)
+    plt.close(fig)
+    made.append(p)
+    return made
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("run_dir", help="demo run folder (one sub-folder per phase)")
+    ap.add_argument("--ego-id", type=int, default=0)
+    ap.add_argument("--phases", nargs="+", required=True, help="phase folder names, in order")
+    a = ap.parse_args()
+    summary = {"ego_id": a.ego_id, "phases": {}}
+    for name in a.phases:
+        d = os.path.join(a.run_dir, name)
+        if not os.path.exists(os.path.join(d, "run.lcmlog")):
+            sys.exit(f"demo_summary: {d}/run.lcmlog missing")
+        summary["phases"][name] = summarize_phase(d, a.ego_id)
+    out = sys.stdout
+    for name, s in summary["phases"].items():
+        print_phase(name, s, out)
+    ph = summary["phases"]
+    if "perfect" in ph:
+        print("\nTable I (perfect channel, paper's oracle rule): IoU / recall / F1", file=out)
+        for k, m in ph["perfect"]["table1"].items():
+            print(f"  {k:>10}: {m['mean_iou']:.2f} / {m['recall']:.3f} / {m['f1']:.3f}", file=out)
+    cols = [n for n in ("emulated", "random", "nearest", "farthest") if n in ph]
+    if cols:
+        print("\nTable II (emulated channel): ego + selected helpers, oracle rule (ground-plane fusion)", file=out)
+        print("            " + "".join(f"{c:>22}" for c in cols), file=out)
+        for key in ("mean_iou", "recall", "f1"):
+            row = ""
+            for c in cols:
+                o = ph[c]["eval"].get("oracle_all", {}).get(key)
+                f = ph[c]["eval"].get("fused", {}).get(key)
+                row += f"{fmt(o):>13} ({fmt(f)})"
+            print(f"  {key:>9} " + row, file=out)
+    summary["plots"] = plots(summary, a.run_dir)
+    with open(os.path.join(a.run_dir, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1, default=str)
+    print(f"\nsummary: {os.path.join(a.run_dir, 'summary.json')}; plots: {', '.join(summary['plots'])}", file=out)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,126 @@
+#!/usr/bin/env bash
+# run_phase.sh: one live run of the whole system, inside tools/netns.sh:
+# lcm-logger, cp-chemu, cp-world, one cp-obu per vehicle of the scenario (the
+# ego and its volunteers), cp-detect on the ego. Runs for a stated time with a
+# progress line, stops every daemon with SIGINT (in reverse start order) and
+# reports which ones did not exit cleanly. tools/demo.sh runs it once per
+# phase; the scenario test runs it once.
+#
+# usage: tools/run_phase.sh --out DIR [--duration S] [--scenario FILE] [--seed N]
+#          [--channel emulated|perfect] [--algo ga|exact|random|nearest|farthest|slowest]
+#          [--no-detect] [--obu-set KEY=VALUE]... [--chemu-set KEY=VALUE]...
+#          [--detect-set KEY=VALUE]... [--quiet]
+set -uo pipefail
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+BIN=${CPOBU_BUILD_DIR:-$ROOT/build}/bin
+OUT="" DURATION=30 SCENARIO=$ROOT/tools/scenarios/paper_foggy.json SEED=1 CHANNEL=emulated ALGO=ga
+DETECT=1 QUIET=0
+OBU_SETS=() CHEMU_SETS=() DETECT_SETS=()
+die() { echo "run_phase.sh: $*" >&2; exit 2; }
+need() { [ $# -ge 2 ] || die "$1 needs a value"; }
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --out) need "$@"; OUT=$2; shift 2 ;;
+    --duration) need "$@"; DURATION=$2; shift 2 ;;
+    --scenario) need "$@"; SCENARIO=$2; shift 2 ;;
+    --seed) need "$@"; SEED=$2; shift 2 ;;
+    --channel) need "$@"; CHANNEL=$2; shift 2 ;;
+    --algo) need "$@"; ALGO=$2; shift 2 ;;
+    --no-detect) DETECT=0; shift ;;
+    --obu-set) need "$@"; OBU_SETS+=(--set "$2"); shift 2 ;;
+    --chemu-set) need "$@"; CHEMU_SETS+=(--set "$2"); shift 2 ;;
+    --detect-set) need "$@"; DETECT_SETS+=(--set "$2"); shift 2 ;;
+    --quiet) QUIET=1; shift ;;
+    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    *) die "unknown option '$1' (see --help)" ;;
+  esac
+done
+[ -n "$OUT" ] || die "--out DIR is required"
+[[ "$DURATION" =~ ^[0-9]+$ ]] && [ "$DURATION" -ge 1 ] || die "--duration must be a whole number of seconds >= 1"
+[[ "$SEED" =~ ^[0-9]+$ ]] || die "--seed must be a non-negative integer"
+[ -f "$SCENARIO" ] || die "no such scenario file: $SCENARIO"
+case "$CHANNEL" in emulated|perfect) ;; *) die "--channel must be emulated or perfect" ;; esac
+case "$ALGO" in ga|exact|greedy|random|nearest|farthest|slowest) ;; *) die "--algo: unknown algorithm '$ALGO'" ;; esac
+[ "${CPOBU_NETNS:-}" = 1 ] || die "must run inside tools/netns.sh (LCM multicast stays on a private loopback)"
+for b in cp-world cp-chemu cp-obu; do [ -x "$BIN/$b" ] || die "$BIN/$b missing: build first"; done
+[ $DETECT = 0 ] || [ -x "$BIN/cp-detect" ] || die "$BIN/cp-detect missing: build first"
+
+mkdir -p "$OUT/logs" "$OUT/instances" || die "cannot create $OUT"
+say() { [ $QUIET = 1 ] || echo "$@"; }
+
+# Vehicles and roles come from the scenario: every vehicle with role ego or
+# helper gets an OBU.
+PY=${CPOBU_HOME:-$HOME/.cache/cpobu}/venv/bin/python
+mapfile -t OBUS < <("$PY" - "$SCENARIO" <<'PYEOF'
+import json, sys
+sc = json.load(open(sys.argv[1]))
+for v in sc.get("vehicles", []):
+    if v.get("role") in ("ego", "helper"):
+        print(v["id"], v["role"])
+PYEOF
+)
+[ ${#OBUS[@]} -ge 2 ] || die "scenario $SCENARIO has no ego and helpers"
+EGO=""
+for l in "${OBUS[@]}"; do set -- $l; [ "$2" = ego ] && EGO=$1; done
+[ -n "$EGO" ] || die "scenario $SCENARIO has no vehicle with role ego"
+
+PIDS=() NAMES=()
+start() { # name cmd...
+  local name=$1; shift
+  "$@" >"$OUT/logs/$name.log" 2>&1 &
+  PIDS+=($!); NAMES+=("$name")
+}
+stop_all() {
+  local unclean=0
+  for ((i=${#PIDS[@]}-1; i>=0; i--)); do
+    local pid=${PIDS[$i]} name=${NAMES[$i]}
+    kill -INT "$pid" 2>/dev/null
+    local t=0
+    while kill -0 "$pid" 2>/dev/null && [ $t -lt 100 ]; do sleep 0.1; t=$((t+1)); done
+    if kill -0 "$pid" 2>/dev/null; then
+      kill -KILL "$pid" 2>/dev/null; wait "$pid" 2>/dev/null
+      echo "run_phase.sh: $name did not stop within 10 s (killed)" >&2; unclean=$((unclean+1))
+      echo "$name killed" >>"$OUT/exit_status.txt"
+      continue
+    fi
+    wait "$pid"; local rc=$?
+    echo "$name $rc" >>"$OUT/exit_status.txt"
+    if [ $rc -ne 0 ]; then echo "run_phase.sh: $name exited with $rc (log: $OUT/logs/$name.log)" >&2; unclean=$((unclean+1)); fi
+  done
+  return $unclean
+}
+trap 'stop_all; exit 130' INT TERM
+: >"$OUT/exit_status.txt"
+
+# Bulk camera frames of non-ego vehicles stay out of the log (they are large
+# and only the helper frames that crossed the air matter); everything else is kept.
+start lcm-logger lcm-logger -f -q -c "^(?!CAM_(?!${EGO}\$)).*" "$OUT/run.lcmlog"
+CHEMU_ARGS=(--seed "$SEED" "${CHEMU_SETS[@]}")
+[ "$CHANNEL" = perfect ] && CHEMU_ARGS+=(--perfect)
+start cp-chemu "$BIN/cp-chemu" "${CHEMU_ARGS[@]}"
+[ $DETECT = 1 ] && start cp-detect "$BIN/cp-detect" --ego-id "$EGO" "${DETECT_SETS[@]}"
+sleep 0.5
+for l in "${OBUS[@]}"; do
+  set -- $l
+  extra=()
+  [ "$2" = ego ] && extra=(--set "algo=$ALGO" --set "instance_dir=$OUT/instances")
+  start "cp-obu.$1" "$BIN/cp-obu" --id "$1" --role "$2" --set "seed=$SEED" "${OBU_SETS[@]}" "${extra[@]}"
+done
+sleep 0.3
+start cp-world "$BIN/cp-world" --scenario "$SCENARIO" --live --seed "$SEED" --duration $((DURATION + 5))
+
+say "run: $((${#OBUS[@]})) OBUs (ego $EGO), channel $CHANNEL, selection $ALGO, ${DURATION} s -> $OUT"
+dead=0
+for ((t=1; t<=DURATION; t++)); do
+  sleep 1
+  for ((i=0; i<${#PIDS[@]}; i++)); do
+    if ! kill -0 "${PIDS[$i]}" 2>/dev/null; then dead=1; fi
+  done
+  [ $QUIET = 1 ] || printf '\r  t = %3d / %d s' "$t" "$DURATION"
+  [ $dead = 1 ] && break
+done
+[ $QUIET = 1 ] || echo
+if [ $dead = 1 ]; then echo "run_phase.sh: a daemon died early; see $OUT/logs" >&2; fi
+stop_all; unclean=$?
+trap - INT TERM
+[ $dead = 0 ] && [ $unclean = 0 ]
