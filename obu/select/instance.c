@@ -35,9 +35,7 @@ void sel_vehicle_defaults(sel_vehicle_t *v, int32_t id, double x)
     v->candidate = 1;
 }
 
-static int fail(char *err, size_t errlen, const char *fmt, ...)
-    __attribute__((format(printf, 3, 4)));
-static int fail(char *err, size_t errlen, const char *fmt, ...)
+int sel_fail(char *err, size_t errlen, int code, const char *fmt, ...)
 {
     if (err && errlen) {
         va_list ap;
@@ -45,7 +43,7 @@ static int fail(char *err, size_t errlen, const char *fmt, ...)
         (void)vsnprintf(err, errlen, fmt, ap);
         va_end(ap);
     }
-    return CP_ERR_RANGE;
+    return code;
 }
 
 /* lo <= v < hi or lo <= v <= hi, finite. */
@@ -57,14 +55,14 @@ static int in_range(double v, double lo, double hi, int hi_open)
 }
 
 #define BIG 1e12
-#define CHECK(cond, ...) do { if (!(cond)) return fail(err, errlen, __VA_ARGS__); } while (0)
+#define CHECK(cond, ...) do { if (!(cond)) return sel_fail(err, errlen, CP_ERR_RANGE, __VA_ARGS__); } while (0)
 
 int sel_validate(const sel_instance_t *in, char *err, size_t errlen)
 {
     if (err && errlen)
         err[0] = '\0';
     if (!in)
-        return fail(err, errlen, "instance: NULL");
+        return sel_fail(err, errlen, CP_ERR_RANGE, "instance: NULL");
     CHECK(in->M >= 0 && in->M <= SEL_MAX_SELECT, "M: %d outside [0, %d]", in->M, SEL_MAX_SELECT);
     CHECK(in->visibility_m > 0 && in->visibility_m <= BIG, "visibility_m: %g not in (0, %g]",
           in->visibility_m, BIG);

@@ -12,6 +12,7 @@
 #include <cjson/cJSON.h>
 
 #include "instance_json.h"
+#include "sel_priv.h"
 
 typedef enum { F_NUM, F_INT, F_BOOL, F_COVERAGE, F_OBJ } ftype_t;
 
@@ -24,17 +25,8 @@ typedef struct field {
     int *flag;                     /* set to 1 when present (optional) */
 } field_t;
 
-static int fail(char *err, size_t errlen, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static int fail(char *err, size_t errlen, const char *fmt, ...)
-{
-    if (err && errlen) {
-        va_list ap;
-        va_start(ap, fmt);
-        (void)vsnprintf(err, errlen, fmt, ap);
-        va_end(ap);
-    }
-    return CP_ERR_PARSE;
-}
+/* A malformed input file: a one-line message naming the field. */
+#define fail(err, errlen, ...) sel_fail(err, errlen, CP_ERR_PARSE, __VA_ARGS__)
 
 #define OFF(T, f) offsetof(T, f)
 

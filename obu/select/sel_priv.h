@@ -22,6 +22,9 @@ typedef struct {
     int64_t next_check;   /* ticks value at which to read the clock again */
 } sel_ctx_t;
 
+/* instance.c: writes a one-line message to err (if non-NULL), returns code. */
+int sel_fail(char *err, size_t errlen, int code, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+
 /* objective.c */
 void sel_prepare(const sel_instance_t *inst, sel_workspace_t *ws);
 double sel_cover(const sel_ctx_t *c, uint64_t bits);         /* a * f1 */
