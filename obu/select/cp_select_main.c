@@ -15,7 +15,8 @@
 static const char usage[] =
     "usage: cp-select --instance FILE.json [--algo ga|exact|greedy|random|nearest|farthest|slowest|enum]\n"
     "                 [--alloc exact|ga|uniform|random] [--joint] [--seed S] [--deadline-us D]\n"
-    "                 [--pop P] [--generations G]\n";
+    "                 [--pop P] [--generations G] [--stall S]\n"
+    "  --stall S: GA stops after S generations without improvement (0 = never; default 8)\n";
 
 static sel_instance_t inst;
 static sel_workspace_t ws;
@@ -69,7 +70,7 @@ int main(int argc, char **argv)
             continue;
         }
         static const char *const valued[] = {"--instance", "--algo", "--alloc", "--seed", "--deadline-us", "--pop",
-                                             "--generations"};
+                                             "--generations", "--stall"};
         int which = -1;
         for (int k = 0; k < (int)(sizeof valued / sizeof valued[0]); k++)
             if (strcmp(a, valued[k]) == 0)
@@ -105,10 +106,15 @@ int main(int argc, char **argv)
                 return bad("--pop: '%s' is not an integer in [2, %d]", v, SEL_MAX_POP);
             p.pop = (int)u;
             break;
-        default:
+        case 6:
             if (parse_u64(v, 1, 1000000, &u))
                 return bad("--generations: '%s' is not an integer in [1, 1000000]", v);
             p.generations = (int)u;
+            break;
+        default:
+            if (parse_u64(v, 0, 1000000, &u))
+                return bad("--stall: '%s' is not an integer in [0, 1000000]", v);
+            p.stall_generations = (int)u;
             break;
         }
     }

@@ -36,7 +36,7 @@ if out=$("$BIN" --instance "$T/good.json" --algo exact 2>"$T/err") && [ ! -s "$T
 else
   echo "FAIL good instance: $out $(cat "$T/err")"; fails=$((fails + 1))
 fi
-"$BIN" --instance "$T/good.json" --deadline-us 2000 --seed 5 --pop 16 --generations 10 --alloc ga --joint >/dev/null \
+"$BIN" --instance "$T/good.json" --deadline-us 2000 --seed 5 --pop 16 --generations 10 --stall 0 --alloc ga --joint >/dev/null \
   || { echo "FAIL all flags"; fails=$((fails + 1)); }
 
 expect_bad "missing file" "nope.json: cannot open" --instance "$T/nope.json"
@@ -72,6 +72,7 @@ expect_bad "bad --algo" "--algo: unknown algorithm 'best'" --instance "$T/good.j
 expect_bad "bad --alloc" "--alloc: unknown allocation 'fair'" --instance "$T/good.json" --alloc fair
 expect_bad "bad --pop" "--pop: '500'" --instance "$T/good.json" --pop 500
 expect_bad "bad --generations" "--generations: '0'" --instance "$T/good.json" --generations 0
+expect_bad "bad --stall" "--stall: 'x'" --instance "$T/good.json" --stall x
 expect_bad "bad --seed" "--seed: '-3'" --instance "$T/good.json" --seed -3
 expect_bad "bad --deadline-us" "--deadline-us: '10ms'" --instance "$T/good.json" --deadline-us 10ms
 big=$(for i in $(seq 0 59); do veh "$i" "$((i * 5))"; [ "$i" -lt 59 ] && printf ', '; done)
