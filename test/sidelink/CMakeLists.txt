@@ -3,3 +3,7 @@
 # time, the CLI, and the live daemon inside tools/netns.sh.
 cp_add_test(NAME test_sl_phy SOURCES test_sl_phy.c LIBS cp_sidelink LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_sl_analytical SOURCES test_sl_analytical.c LIBS cp_sidelink LABEL unit TIMEOUT 120)
+cp_add_test(NAME test_sl_sps SOURCES test_sl_sps.c LIBS cp_sidelink LABEL unit TIMEOUT 60)
+cp_add_test(NAME test_sl_reception SOURCES test_sl_reception.c LIBS cp_sidelink LABEL unit TIMEOUT 60)
+cp_add_test(NAME test_sl_highway SOURCES test_sl_highway.c LIBS cp_sidelink LABEL unit TIMEOUT 120)
+cp_add_test(NAME test_sl_validation SOURCES test_sl_validation.c LIBS cp_sidelink LABEL scenario TIMEOUT 180)

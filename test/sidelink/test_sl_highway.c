@@ -1,0 +1,82 @@
+/* The offline highway: determinism for a fixed seed (and a different
+ * result for another seed), and bad configurations. The validation against
+ * the model is test_sl_validation (label scenario). */
+#include "sl_test.h"
+
+#include "cp_err.h"
+#include "highway_sim.h"
+
+static sl_hw_state_t st;   /* a few MB */
+
+static void small_cfg(sl_hw_cfg_t *c, uint64_t seed)
+{
+    sl_hw_cfg_default(c);
+    c->density = 0.1;
+    c->road_m = 1500;
+    c->lanes = 2;
+    c->duration_s = 1.5;
+    c->warmup_s = 1.0;
+    c->seed = seed;
+}
+
+static void test_determinism(void **state)
+{
+    (void)state;
+    sl_hw_cfg_t c;
+    static sl_hw_result_t a, b, d;
+    small_cfg(&c, 42);
+    print_message("seed %llu\n", (unsigned long long)c.seed);
+    assert_int_equal(sl_hw_run(&c, &st, &a), 0);
+    assert_int_equal(sl_hw_run(&c, &st, &b), 0);
+    assert_memory_equal(&a, &b, sizeof a);
+    assert_true(a.packets > 1000);
+    assert_true(a.selections > 0);
+    c.seed = 43;
+    assert_int_equal(sl_hw_run(&c, &st, &d), 0);
+    assert_true(memcmp(&a.out, &d.out, sizeof a.out) != 0);
+    /* every pair is counted once, with one outcome */
+    for (int bin = 0; bin < SL_HW_NBINS; bin++) {
+        int64_t s = 0;
+        for (int o = 0; o < SL_RX_NOUTCOMES; o++)
+            s += a.out[bin][o];
+        assert_int_equal(s, a.n[bin]);
+    }
+    double pdr, hd, sen, pro, col;
+    sl_hw_bin_ratios(&a, 0, &pdr, &hd, &sen, &pro, &col);
+    assert_near(pdr + hd + sen + pro + col, 1.0, 1e-12);
+}
+
+static void test_bad_config(void **state)
+{
+    (void)state;
+    sl_hw_cfg_t c;
+    const char *why = NULL;
+    static sl_hw_result_t r;
+    small_cfg(&c, 1);
+    c.subchannels = 3;
+    assert_int_equal(sl_hw_cfg_check(&c, &why), CP_ERR_RANGE);
+    assert_non_null(why);
+    assert_int_equal(sl_hw_run(&c, &st, &r), CP_ERR_RANGE);
+    small_cfg(&c, 1);
+    c.rate_hz = 15;
+    assert_int_equal(sl_hw_cfg_check(&c, &why), CP_ERR_RANGE);
+    small_cfg(&c, 1);
+    c.density = 1.0;
+    c.road_m = 5000;   /* 5000 vehicles > capacity */
+    assert_int_equal(sl_hw_cfg_check(&c, &why), CP_ERR_RANGE);
+    small_cfg(&c, 1);
+    c.duration_s = NAN;
+    assert_int_equal(sl_hw_cfg_check(&c, &why), CP_ERR_RANGE);
+    small_cfg(&c, 1);
+    assert_int_equal(sl_hw_cfg_check(&c, &why), 0);
+    assert_null(why);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_determinism),
+        cmocka_unit_test(test_bad_config),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
