@@ -7,3 +7,4 @@ cp_add_test(NAME test_sl_sps SOURCES test_sl_sps.c LIBS cp_sidelink LABEL unit T
 cp_add_test(NAME test_sl_reception SOURCES test_sl_reception.c LIBS cp_sidelink LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_sl_highway SOURCES test_sl_highway.c LIBS cp_sidelink LABEL unit TIMEOUT 120)
 cp_add_test(NAME test_sl_validation SOURCES test_sl_validation.c LIBS cp_sidelink LABEL scenario TIMEOUT 180)
+cp_add_test(NAME test_sl_emu SOURCES test_sl_emu.c LIBS cp_sidelink LABEL unit TIMEOUT 120)

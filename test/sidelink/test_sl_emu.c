@@ -1,0 +1,259 @@
+/* The live emulator library driven with fake time (no clock, no sockets):
+ * delivery to the right receivers at the modelled time, perfect mode,
+ * multi-part packets, losses by distance, malformed/unknown/overflow
+ * counting, LINK_STATS contents, background load and determinism. */
+#include "sl_test.h"
+
+#include "cp_channels.h"
+#include "cp_link_stats_t.h"
+#include "cp_log.h"
+#include "emu.h"
+
+#define T0_NS 1000000000LL
+#define T0_US 1700000000000000LL
+
+static sl_emu_t emu;
+
+typedef struct {
+    int rx[8];                 /* deliveries per receiver id 0..7 */
+    int stats;
+    cp_link_stats_t last;
+    int64_t max_latency_us;    /* deliver_utime - utime */
+    int64_t min_latency_us;
+    uint64_t hash;
+} cap_t;
+
+static void capture(void *ctx, const char *channel, const void *buf, int len)
+{
+    cap_t *c = ctx;
+    for (int i = 0; i < len; i++)
+        c->hash = (c->hash ^ ((const uint8_t *)buf)[i]) * 1099511628211ULL;
+    if (!strcmp(channel, CP_CH_LINK_STATS)) {
+        assert_true(cp_link_stats_t_decode(buf, 0, len, &c->last) > 0);
+        c->stats++;
+        return;
+    }
+    int id = -1;
+    assert_int_equal(sscanf(channel, "OTA_RX_%d", &id), 1);
+    assert_true(id >= 0 && id < 8);
+    c->rx[id]++;
+    static cp_ota_packet_t p;
+    assert_true(cp_ota_packet_t_decode(buf, 0, len, &p) > 0);
+    int64_t lat = p.deliver_utime - p.utime;
+    if (lat > c->max_latency_us)
+        c->max_latency_us = lat;
+    if (lat < c->min_latency_us)
+        c->min_latency_us = lat;
+}
+
+static void state(int id, int role, double x, int64_t now_ns)
+{
+    cp_vehicle_state_t s;
+    memset(&s, 0, sizeof s);
+    s.vehicle_id = id;
+    s.role = (int8_t)role;
+    s.x = x;
+    s.y = 0;
+    sl_emu_on_vehicle_state(&emu, &s, now_ns);
+}
+
+static int send(int src, int dst, int air_bytes, int64_t sf)
+{
+    static cp_ota_packet_t p;
+    static uint8_t buf[2048];
+    memset(&p, 0, sizeof p);
+    p.utime = T0_US + sf * 1000;   /* wall clock of that subframe */
+    p.src_id = src;
+    p.dst_id = dst;
+    p.priority = 4;
+    p.air_bytes = (int16_t)air_bytes;
+    p.rri_ms = 100;
+    p.len = 10;
+    int len = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
+    return sl_emu_on_ota_tx(&emu, buf, len);
+}
+
+/* Runs subframes [from, to); OBUs 1..n_obu send every 100 ms (phase id)
+ * and refresh their state every 100 ms. */
+static void run(cap_t *c, int64_t from, int64_t to, const double *x, int n_obu, int dst,
+                int air_bytes, int *sent)
+{
+    for (int64_t sf = from; sf < to; sf++) {
+        int64_t now = T0_NS + sf * 1000000 + 20000;
+        for (int i = 1; i <= n_obu; i++) {
+            if (sf % 100 == 0)
+                state(i, i == 1 ? CP_VEHICLE_STATE_T_ROLE_EGO : CP_VEHICLE_STATE_T_ROLE_HELPER,
+                      x[i], now);
+            if (sent && sf % 100 == i * 7 && sf >= 0)
+                sent[i] += send(i, dst, air_bytes, sf) == 0;
+        }
+        sl_emu_tick(&emu, sf, now, capture, c);
+    }
+}
+
+static void init(int perfect, double bg_density, uint64_t seed)
+{
+    sl_emu_cfg_t cfg;
+    sl_emu_cfg_default(&cfg);
+    cfg.perfect = perfect;
+    cfg.bg_density = bg_density;
+    cfg.seed = (long long)seed;
+    assert_int_equal(sl_emu_init(&emu, &cfg, T0_NS, T0_US), 0);
+}
+
+static void test_perfect_broadcast(void **state_)
+{
+    (void)state_;
+    init(1, 0.0, 1);
+    cap_t c = {.min_latency_us = INT64_MAX};
+    double x[4] = {0, 0, 100, 3000};   /* OBU 3 far away: still delivered */
+    int sent[4] = {0};
+    run(&c, 0, 3050, x, 3, -1, 190, sent);
+    run(&c, 3050, 3250, x, 3, -1, 190, NULL);   /* drain: nothing new is sent */
+    assert_int_equal(sent[1], 31);
+    /* every OBU hears every other one; nobody hears itself */
+    assert_int_equal(c.rx[1], sent[2] + sent[3]);
+    assert_int_equal(c.rx[2], sent[1] + sent[3]);
+    assert_int_equal(c.rx[3], sent[1] + sent[2]);
+    assert_int_equal(c.stats, 3);
+    /* modelled time: after the next SPS occurrence, within one RRI + 1 ms */
+    assert_true(c.min_latency_us >= 2000);
+    assert_true(c.max_latency_us <= 102000);
+    assert_int_equal(c.last.n_links, 6);
+    for (int i = 0; i < c.last.n_links; i++) {
+        assert_int_equal(c.last.links[i].sent, c.last.links[i].delivered);
+        assert_true(c.last.links[i].sent >= 9 && c.last.links[i].sent <= 11);
+    }
+    assert_true(c.last.late_max_us <= 1000.0f);
+    assert_int_equal(c.last.rx_malformed, 0);
+}
+
+static void test_unicast_and_parts(void **state_)
+{
+    (void)state_;
+    init(1, 0.0, 2);
+    cap_t c = {.min_latency_us = INT64_MAX};
+    double x[4] = {0, 0, 50, 80};
+    int sent[4] = {0};
+    /* 1200 bytes: 7 slots, two resources of 4 sub-channels per RRI */
+    run(&c, 0, 1000, x, 3, 3, 1200, sent);
+    run(&c, 1000, 1200, x, 3, 3, 1200, NULL);
+    assert_int_equal(c.rx[3], sent[1] + sent[2]);
+    assert_int_equal(c.rx[2], 0);
+    assert_int_equal(c.rx[1], 0);
+    assert_int_equal(emu.obu[0].n_res, 2);
+    assert_int_equal(emu.obu[0].l_subch, 4);
+}
+
+static void test_losses_by_distance(void **state_)
+{
+    (void)state_;
+    init(0, 0.0, 3);
+    cap_t c = {.min_latency_us = INT64_MAX};
+    double x[3] = {0, 0, 2000};   /* -113 dBm: every packet below P_sen */
+    int sent[3] = {0};
+    run(&c, 0, 2001, x, 2, -1, 190, sent);
+    assert_int_equal(c.rx[1] + c.rx[2], 0);
+    assert_int_equal(c.last.n_links, 2);
+    for (int i = 0; i < 2; i++) {
+        assert_true(c.last.links[i].sent > 0);
+        assert_int_equal(c.last.links[i].lost_sen, c.last.links[i].sent);
+        assert_near(c.last.links[i].distance_m, 2000.0, 1.0);
+    }
+    /* close: nearly everything arrives (HD and the BLER floor remain) */
+    init(0, 0.0, 4);
+    memset(&c, 0, sizeof c);
+    c.min_latency_us = INT64_MAX;
+    double y[3] = {0, 0, 100};
+    memset(sent, 0, sizeof sent);
+    run(&c, 0, 10001, y, 2, -1, 190, sent);
+    run(&c, 10001, 10201, y, 2, -1, 190, NULL);
+    assert_true(c.rx[2] >= sent[1] - 3);
+}
+
+static void test_bad_input_counted(void **state_)
+{
+    (void)state_;
+    init(1, 0.0, 5);
+    cap_t c = {.min_latency_us = INT64_MAX};
+    double x[2] = {0, 0};
+    run(&c, 0, 101, x, 1, -1, 190, NULL);
+    uint8_t junk[40];
+    for (int i = 0; i < 40; i++)
+        junk[i] = (uint8_t)(i * 37);
+    assert_true(sl_emu_on_ota_tx(&emu, junk, 40) < 0);
+    assert_true(sl_emu_on_ota_tx(&emu, NULL, 0) < 0);
+    assert_int_equal(emu.rx_malformed, 2);
+    /* unknown sender */
+    assert_true(send(9, -1, 190, 101) < 0);
+    assert_int_equal(emu.rx_unknown, 1);
+    /* out-of-range fields */
+    static cp_ota_packet_t p;
+    static uint8_t buf[2048];
+    memset(&p, 0, sizeof p);
+    p.src_id = 1;
+    p.dst_id = -1;
+    p.air_bytes = 100;
+    p.len = 2000;   /* more than MAX_BYTES */
+    int len = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
+    assert_true(sl_emu_on_ota_tx(&emu, buf, len) < 0);
+    p.len = 10;
+    p.rri_ms = 33;
+    len = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
+    assert_true(sl_emu_on_ota_tx(&emu, buf, len) < 0);
+    p.rri_ms = 100;
+    p.air_bytes = 0;
+    len = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
+    assert_true(sl_emu_on_ota_tx(&emu, buf, len) < 0);
+    assert_int_equal(emu.rx_malformed, 5);
+    /* truncated valid message */
+    p.air_bytes = 100;
+    len = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
+    assert_true(sl_emu_on_ota_tx(&emu, buf, len - 5) < 0);
+    assert_int_equal(emu.rx_malformed, 6);
+    /* queue overflow: capacity SL_EMU_QUEUE_CAP */
+    int ok = 0;
+    for (int i = 0; i < SL_EMU_QUEUE_CAP + 8; i++)
+        ok += send(1, -1, 190, 101) == 0;
+    assert_int_equal(ok, SL_EMU_QUEUE_CAP);
+    assert_int_equal(emu.q_overflow, 8);
+    /* counters reach LINK_STATS */
+    run(&c, 101, 1001, x, 1, -1, 190, NULL);
+    assert_true(c.stats >= 1);
+    assert_int_equal(c.last.rx_malformed, 6);
+    assert_int_equal(c.last.rx_unknown_sender, 1);
+}
+
+static void test_background_and_determinism(void **state_)
+{
+    (void)state_;
+    uint64_t h[2];
+    float cbr = 0;
+    for (int k = 0; k < 2; k++) {
+        init(0, 0.1, 77);
+        cap_t c = {.min_latency_us = INT64_MAX};
+        double x[3] = {0, 0, 250};
+        int sent[3] = {0};
+        run(&c, 0, 3001, x, 2, -1, 190, sent);
+        h[k] = c.hash;
+        cbr = c.last.cbr;
+        assert_int_equal(c.last.n_background, 300);
+        assert_true(c.rx[1] > 0 && c.rx[2] > 0);
+    }
+    assert_true(h[0] == h[1]);
+    print_message("CBR with 0.1 veh/m background: %.3f\n", (double)cbr);
+    assert_true(cbr > 0.1f && cbr < 0.4f);
+}
+
+int main(void)
+{
+    cp_log_init("test_sl_emu", CP_LOG_ERROR);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_perfect_broadcast),
+        cmocka_unit_test(test_unicast_and_parts),
+        cmocka_unit_test(test_losses_by_distance),
+        cmocka_unit_test(test_bad_input_counted),
+        cmocka_unit_test(test_background_and_determinism),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
