@@ -1,0 +1,222 @@
+/* The live daemon inside tools/netns.sh: two OBU-like publishers (vehicle
+ * states on VEH_STATE_<id>, 10 Hz broadcast beacons on OTA_TX) exchange
+ * packets through a real cp-chemu process. Perfect mode must deliver every
+ * packet; the emulated channel at 300 m with 0.1 veh/m background must
+ * deliver the fraction the analytical model predicts (within binomial and
+ * model-versus-emulation margins), agree with its own LINK_STATS, and stop
+ * cleanly on SIGTERM. */
+#define _POSIX_C_SOURCE 200809L
+#include "sl_test.h"
+
+#include <lcm/lcm.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "cp_link_stats_t.h"
+#include "cp_ota_packet_t.h"
+#include "cp_vehicle_state_t.h"
+#include "sl_analytical.h"
+
+typedef struct {
+    int rx[3];                 /* deliveries to OBU 1 and 2 */
+    int stats;
+    int link_sent, link_delivered;   /* summed over LINK_STATS, 1 <-> 2 */
+    float late_p99_max, late_max;
+    int64_t deliver_before_tx; /* deliver_utime earlier than utime: wrong */
+} live_t;
+
+static int64_t now_us(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_REALTIME, &ts);
+    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
+}
+
+static void on_rx(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    live_t *l = u;
+    static cp_ota_packet_t p;
+    if (cp_ota_packet_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0)
+        return;
+    int id = ch[7] - '0';
+    if (id >= 1 && id <= 2)
+        l->rx[id]++;
+    if (p.deliver_utime < p.utime)
+        l->deliver_before_tx++;
+}
+
+static void on_stats(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    (void)ch;
+    live_t *l = u;
+    static cp_link_stats_t s;
+    if (cp_link_stats_t_decode(rb->data, 0, (int)rb->data_size, &s) < 0)
+        return;
+    l->stats++;
+    for (int i = 0; i < s.n_links; i++) {
+        l->link_sent += s.links[i].sent;
+        l->link_delivered += s.links[i].delivered;
+    }
+    if (s.late_p99_us > l->late_p99_max)
+        l->late_p99_max = s.late_p99_us;
+    if (s.late_max_us > l->late_max)
+        l->late_max = s.late_max_us;
+}
+
+static pid_t start_chemu(const char *const *extra)
+{
+    const char *bd = getenv("CPOBU_BUILD_DIR");
+    static char path[1024];
+    snprintf(path, sizeof path, "%s/bin/cp-chemu", bd ? bd : "build");
+    static char args[32][128];
+    static char *argv[32];
+    const char *fixed[] = {path, "--set", "log_level=warn", "--set", "seed=11"};
+    int n = 0;
+    for (int i = 0; i < 5; i++)
+        snprintf(args[n++], sizeof args[0], "%s", fixed[i]);
+    for (int i = 0; extra[i] && n < 30; i++)
+        snprintf(args[n++], sizeof args[0], "%s", extra[i]);
+    for (int i = 0; i < n; i++)
+        argv[i] = args[i];
+    argv[n] = NULL;
+    pid_t pid = fork();
+    if (pid == 0) {
+        execv(path, argv);
+        _exit(127);
+    }
+    return pid;
+}
+
+static void sleep_ms(int ms)
+{
+    struct timespec ts = {.tv_sec = ms / 1000, .tv_nsec = (long)(ms % 1000) * 1000000L};
+    nanosleep(&ts, NULL);
+}
+
+static int stop_chemu(pid_t pid)
+{
+    kill(pid, SIGTERM);
+    int st = 0;
+    for (int i = 0; i < 50; i++) {
+        if (waitpid(pid, &st, WNOHANG) == pid)
+            return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+        sleep_ms(100);
+    }
+    kill(pid, SIGKILL);
+    waitpid(pid, &st, 0);
+    return -1;
+}
+
+/* Publishes states and beacons of OBUs 1 (ego, x = 0) and 2 (helper, x = d)
+ * for seconds s; returns the beacons sent per OBU. */
+static int exchange(lcm_t *lc, double d, double seconds)
+{
+    static uint8_t buf[4096];
+    int sent = 0;
+    int64_t start = now_us();
+    int64_t next = start;
+    int64_t seq = 0;
+    while (now_us() - start < (int64_t)(seconds * 1e6)) {
+        if (now_us() >= next) {
+            for (int id = 1; id <= 2; id++) {
+                cp_vehicle_state_t s;
+                memset(&s, 0, sizeof s);
+                s.utime = now_us();
+                s.seq = seq;
+                s.vehicle_id = id;
+                s.role = id == 1 ? CP_VEHICLE_STATE_T_ROLE_EGO : CP_VEHICLE_STATE_T_ROLE_HELPER;
+                s.x = id == 1 ? 0.0 : d;
+                char ch[32];
+                snprintf(ch, sizeof ch, "VEH_STATE_%d", id);
+                int n = cp_vehicle_state_t_encode(buf, 0, (int)sizeof buf, &s);
+                lcm_publish(lc, ch, buf, (unsigned)n);
+                /* skip the first 0.5 s so the daemon knows both positions */
+                if (now_us() - start > 500000) {
+                    static cp_ota_packet_t p;
+                    memset(&p, 0, sizeof p);
+                    p.utime = now_us();
+                    p.src_id = id;
+                    p.dst_id = -1;
+                    p.seq = seq;
+                    p.priority = 4;
+                    p.air_bytes = 190;
+                    p.rri_ms = 100;
+                    p.len = 50;
+                    n = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
+                    lcm_publish(lc, "OTA_TX", buf, (unsigned)n);
+                    if (id == 1)
+                        sent++;
+                }
+            }
+            seq++;
+            next += 100000;
+        }
+        lcm_handle_timeout(lc, 10);
+    }
+    /* drain: deliveries in flight (one RRI) and the last LINK_STATS */
+    int64_t end = now_us();
+    while (now_us() - end < 1300000)
+        lcm_handle_timeout(lc, 10);
+    return sent;
+}
+
+static void test_perfect_and_channel(void **state)
+{
+    (void)state;
+    lcm_t *lc = lcm_create(NULL);
+    assert_non_null(lc);
+    static live_t l;
+    lcm_subscribe(lc, "OTA_RX_[12]", on_rx, &l);
+    lcm_subscribe(lc, "LINK_STATS", on_stats, &l);
+
+    /* 1. perfect mode, far apart: everything arrives */
+    const char *perfect[] = {"--perfect", NULL};
+    pid_t pid = start_chemu(perfect);
+    assert_true(pid > 0);
+    sleep_ms(300);
+    memset(&l, 0, sizeof l);
+    int sent = exchange(lc, 2000.0, 4.0);
+    assert_int_equal(stop_chemu(pid), 0);
+    print_message("perfect: sent %d per OBU, delivered %d and %d, stats %d, late p99 %.0f us "
+                  "max %.0f us\n", sent, l.rx[1], l.rx[2], l.stats, (double)l.late_p99_max,
+                  (double)l.late_max);
+    assert_true(sent >= 30);
+    assert_int_equal(l.rx[2], sent);
+    assert_int_equal(l.rx[1], sent);
+    assert_true(l.stats >= 3);
+    assert_int_equal(l.deliver_before_tx, 0);
+
+    /* 2. the emulated channel at 300 m with background traffic */
+    const double d = 300.0;
+    const char *chan[] = {"--set", "bg_density=0.1", NULL};
+    pid = start_chemu(chan);
+    assert_true(pid > 0);
+    sleep_ms(300);
+    memset(&l, 0, sizeof l);
+    sent = exchange(lc, d, 12.0);
+    assert_int_equal(stop_chemu(pid), 0);
+    sl_analytical_cfg_t ac;
+    sl_analytical_cfg_default(&ac);
+    sl_analytical_point_t p;
+    assert_int_equal(sl_analytical_eval(&ac, d, &p), 0);
+    double frac = (l.rx[1] + l.rx[2]) / (2.0 * sent);
+    double sigma = sqrt(p.pdr * (1 - p.pdr) / (2.0 * sent));
+    print_message("channel at %.0f m: sent %d per OBU, delivered %d + %d = %.3f, analytical PDR "
+                  "%.3f (binomial sigma %.3f); LINK_STATS sent %d delivered %d\n", d, sent,
+                  l.rx[1], l.rx[2], frac, p.pdr, sigma, l.link_sent, l.link_delivered);
+    /* 3 sigma plus the emulator's own MAD budget (3 points) */
+    assert_near(frac, p.pdr, 3.0 * sigma + 0.03);
+    assert_true(frac < 0.99);   /* a real channel loses packets here */
+    assert_int_equal(l.link_delivered, l.rx[1] + l.rx[2]);
+    assert_true(l.link_sent >= 2 * sent - 4 && l.link_sent <= 2 * sent);
+    lcm_destroy(lc);
+}
+
+int main(void)
+{
+    signal(SIGPIPE, SIG_IGN);
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_perfect_and_channel)};
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
