@@ -54,11 +54,26 @@ static void write_json(const std::string &path, cJSON *j)
     write_text(path, text + "\n");
 }
 
+/* cJSON's own number printer accepts a 15-digit form that is 1 ulp off
+ * (its round-trip check has an epsilon), so numbers go out as raw %.17g:
+ * replay must read back the very doubles live mode published. */
+static cJSON *exact(double v)
+{
+    char b[40];
+    (void)std::snprintf(b, sizeof b, "%.17g", std::isfinite(v) ? v : 0.0);
+    return cJSON_CreateRaw(b);
+}
+
+static void add_num(cJSON *o, const char *key, double v)
+{
+    cJSON_AddItemToObject(o, key, exact(v));
+}
+
 static cJSON *num_array(const double *v, int n)
 {
     cJSON *a = cJSON_CreateArray();
     for (int i = 0; i < n; ++i)
-        cJSON_AddItemToArray(a, cJSON_CreateNumber(v[i]));
+        cJSON_AddItemToArray(a, exact(v[i]));
     return a;
 }
 
@@ -88,12 +103,12 @@ DatasetWriter::DatasetWriter(const std::string &dir, const Scenario &sc, uint64_
             c->coco = cJSON_CreateObject();
             cJSON *info = cJSON_AddObjectToObject(c->coco, "info");
             cJSON_AddStringToObject(info, "description", ("cp-world " + sc.name + " " + camera_name(v.id)).c_str());
-            cJSON_AddNumberToObject(info, "vehicle_id", v.id);
+            add_num(info, "vehicle_id", v.id);
             c->images = cJSON_AddArrayToObject(c->coco, "images");
             c->annotations = cJSON_AddArrayToObject(c->coco, "annotations");
             cJSON *cats = cJSON_AddArrayToObject(c->coco, "categories");
             cJSON *person = cJSON_CreateObject();
-            cJSON_AddNumberToObject(person, "id", 1);
+            add_num(person, "id", 1);
             cJSON_AddStringToObject(person, "name", "person");
             cJSON_AddItemToArray(cats, person);
             c->role = role_name((int)v.role);
@@ -131,20 +146,20 @@ void DatasetWriter::add_frame(const FrameRecord &f)
     write_text(file.string(), std::string(f.jpeg.begin(), f.jpeg.end()));
     const long image_id = (long)f.frame_id + 1;
     cJSON *img = cJSON_CreateObject();
-    cJSON_AddNumberToObject(img, "id", (double)image_id);
+    add_num(img, "id", (double)image_id);
     cJSON_AddStringToObject(img, "file_name", name);
-    cJSON_AddNumberToObject(img, "width", f.cam.width);
-    cJSON_AddNumberToObject(img, "height", f.cam.height);
-    cJSON_AddNumberToObject(img, "frame_id", (double)f.frame_id);
-    cJSON_AddNumberToObject(img, "tick", (double)f.tick);
-    cJSON_AddNumberToObject(img, "sim_time_s", f.sim_time_s);
-    cJSON_AddNumberToObject(img, "speed_mps", f.speed_mps);
-    cJSON_AddNumberToObject(img, "visibility_m", f.visibility_m);
+    add_num(img, "width", f.cam.width);
+    add_num(img, "height", f.cam.height);
+    add_num(img, "frame_id", (double)f.frame_id);
+    add_num(img, "tick", (double)f.tick);
+    add_num(img, "sim_time_s", f.sim_time_s);
+    add_num(img, "speed_mps", f.speed_mps);
+    add_num(img, "visibility_m", f.visibility_m);
     cJSON *cam = cJSON_AddObjectToObject(img, "camera");
-    cJSON_AddNumberToObject(cam, "fx", f.cam.fx);
-    cJSON_AddNumberToObject(cam, "fy", f.cam.fy);
-    cJSON_AddNumberToObject(cam, "cx", f.cam.cx);
-    cJSON_AddNumberToObject(cam, "cy", f.cam.cy);
+    add_num(cam, "fx", f.cam.fx);
+    add_num(cam, "fy", f.cam.fy);
+    add_num(cam, "cx", f.cam.cx);
+    add_num(cam, "cy", f.cam.cy);
     double pos[3] = {f.cam.centre.x(), f.cam.centre.y(), f.cam.centre.z()};
     double rot[9];
     for (int r = 0; r < 3; ++r)
@@ -152,29 +167,29 @@ void DatasetWriter::add_frame(const FrameRecord &f)
             rot[r * 3 + k] = f.cam.R_cw(r, k);
     cJSON_AddItemToObject(cam, "position", num_array(pos, 3));
     cJSON_AddItemToObject(cam, "rotation", num_array(rot, 9));
-    cJSON_AddNumberToObject(cam, "exposure_s", f.cam.exposure_s);
-    cJSON_AddNumberToObject(cam, "pixel_m", f.cam.pixel_m);
+    add_num(cam, "exposure_s", f.cam.exposure_s);
+    add_num(cam, "pixel_m", f.cam.pixel_m);
     cJSON *oov = cJSON_AddArrayToObject(img, "out_of_view");
     for (size_t i = 0; i < f.gt.size(); ++i) {
         const GtPedestrian &g = f.gt[i];
         cJSON *e = cJSON_CreateObject();
-        cJSON_AddNumberToObject(e, "gt_index", (double)i);
-        cJSON_AddNumberToObject(e, "ped_id", g.ped_id);
-        cJSON_AddNumberToObject(e, "distance_m", g.distance_m);
+        add_num(e, "gt_index", (double)i);
+        add_num(e, "ped_id", g.ped_id);
+        add_num(e, "distance_m", g.distance_m);
         cJSON_AddItemToObject(e, "world", num_array(g.world, 3));
         if (!g.in_view) {
             cJSON_AddItemToArray(oov, e);
             continue;
         }
         double bbox[4] = {g.box[0], g.box[1], g.box[2], g.box[3]};
-        cJSON_AddNumberToObject(e, "id", (double)c.next_ann++);
-        cJSON_AddNumberToObject(e, "image_id", (double)image_id);
-        cJSON_AddNumberToObject(e, "category_id", 1);
+        add_num(e, "id", (double)c.next_ann++);
+        add_num(e, "image_id", (double)image_id);
+        add_num(e, "category_id", 1);
         cJSON_AddItemToObject(e, "bbox", num_array(bbox, 4));
-        cJSON_AddNumberToObject(e, "area", (double)g.box[2] * (double)g.box[3]);
-        cJSON_AddNumberToObject(e, "iscrowd", 0);
-        cJSON_AddNumberToObject(e, "ignore", gt_ignored(g) ? 1 : 0);
-        cJSON_AddNumberToObject(e, "visible_fraction", g.visible_fraction);
+        add_num(e, "area", (double)g.box[2] * (double)g.box[3]);
+        add_num(e, "iscrowd", 0);
+        add_num(e, "ignore", gt_ignored(g) ? 1 : 0);
+        add_num(e, "visible_fraction", g.visible_fraction);
         cJSON_AddItemToArray(c.annotations, e);
     }
     cJSON_AddItemToArray(c.images, img);
@@ -191,12 +206,12 @@ void DatasetWriter::finish(long ticks)
     }
     cJSON *idx = cJSON_CreateObject();
     cJSON_AddStringToObject(idx, "format", "cpobu-dataset");
-    cJSON_AddNumberToObject(idx, "version", kDatasetVersion);
+    add_num(idx, "version", kDatasetVersion);
     cJSON_AddStringToObject(idx, "name", sc_.name.c_str());
-    cJSON_AddNumberToObject(idx, "seed", (double)seed_);
-    cJSON_AddNumberToObject(idx, "rate_hz", sc_.rate_hz);
-    cJSON_AddNumberToObject(idx, "camera_hz", sc_.camera_hz);
-    cJSON_AddNumberToObject(idx, "ticks", (double)ticks);
+    add_num(idx, "seed", (double)seed_);
+    add_num(idx, "rate_hz", sc_.rate_hz);
+    add_num(idx, "camera_hz", sc_.camera_hz);
+    add_num(idx, "ticks", (double)ticks);
     cJSON_AddStringToObject(idx, "scenario", "scenario.json");
     cJSON_AddStringToObject(idx, "poses", "poses.csv");
     cJSON *cams = cJSON_AddArrayToObject(idx, "cameras");
@@ -205,9 +220,9 @@ void DatasetWriter::finish(long ticks)
         write_json((fs::path(dir_) / (n + ".json")).string(), kv.second->coco);
         cJSON *c = cJSON_CreateObject();
         cJSON_AddStringToObject(c, "name", n.c_str());
-        cJSON_AddNumberToObject(c, "vehicle_id", kv.first);
+        add_num(c, "vehicle_id", kv.first);
         cJSON_AddStringToObject(c, "role", kv.second->role.c_str());
-        cJSON_AddNumberToObject(c, "frames", (double)kv.second->frames);
+        add_num(c, "frames", (double)kv.second->frames);
         cJSON_AddStringToObject(c, "images", n.c_str());
         cJSON_AddStringToObject(c, "coco", (n + ".json").c_str());
         cJSON_AddItemToArray(cams, c);

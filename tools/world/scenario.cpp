@@ -42,6 +42,9 @@ void check_keys(const cJSON *obj, const std::string &path, std::initializer_list
     if (!cJSON_IsObject(obj))
         fail(path.empty() ? "(top level)" : path, "must be an object");
     for (const cJSON *c = obj->child; c; c = c->next) {
+        for (const cJSON *d = obj->child; d != c; d = d->next)
+            if (std::string(d->string) == c->string)
+                fail(join(path, c->string), "duplicate key");
         bool ok = false;
         for (const char *a : allowed)
             ok = ok || std::string(a) == c->string;

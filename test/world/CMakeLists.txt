@@ -1,0 +1,10 @@
+# cp-world tests (issue 6 item 8) and the render benchmark (label bench).
+foreach(t camera fog blur scenario occlusion replay)
+  cp_add_test(NAME test_world_${t} SOURCES test_world_${t}.cpp LIBS cp_world LABEL unit TIMEOUT 120)
+endforeach()
+target_include_directories(test_world_replay PRIVATE ${CMAKE_SOURCE_DIR}/lcmtypes)
+
+cp_add_script_test(NAME test_world_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_world_cli.sh
+  ${CMAKE_BINARY_DIR}/bin/cp-world LABEL scenario TIMEOUT 120)
+
+cp_add_test(NAME bench_world_render SOURCES bench_world_render.cpp LIBS cp_world LABEL bench TIMEOUT 600 SERIAL)
