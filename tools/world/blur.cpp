@@ -5,12 +5,11 @@
  * inversely proportional to depth. The renderer applies that phi = 0 case per
  * pixel, with z from the depth buffer, as a horizontal box kernel (the motion
  * taken parallel to the image plane, as the paper does): near road texture
- * smears, the sky does not. Lengths are quantised to a small set so each
- * length is one separable box filter over the rows that need it. */
+ * smears, the sky does not. Lengths are quantised to a small set (exact up to
+ * 8 px, then steps of 2 to 8 px), applied per pixel from row prefix sums. */
 #include "effects.h"
 
-#include <opencv2/imgproc.hpp>
-
+#include <algorithm>
 #include <array>
 #include <cmath>
 
@@ -46,43 +45,38 @@ void apply_motion_blur(cv::Mat &img, const cv::Mat &zbuf, double v, double T, do
     const double k = v * T * fx; /* b = k / z, since f / Q = fx in pixels */
     if (k <= 0)
         return;
-    /* Per row, the span of kernel lengths present (ground depth grows
-     * upward, so most lengths occupy a band of rows). */
-    const size_t nl = kLengths.size();
-    std::array<int, kLengths.size()> r0, r1;
-    r0.fill(img.rows);
-    r1.fill(-1);
-    cv::Mat idx(img.rows, img.cols, CV_8U);
+    /* Per row: prefix sums of the row extended by kMaxBlurPx replicated
+     * pixels on each side, then every pixel is the mean over its own window
+     * (cv::blur's anchor: L / 2 pixels before, L - 1 - L / 2 after). One pass,
+     * whatever the mix of lengths in the row. */
+    const int W = img.cols, pad = kMaxBlurPx;
+    scratch.create(1, (W + 2 * pad + 1) * 3, CV_64F);
+    double *P = scratch.ptr<double>(0);
+    std::array<int, 4 * kMaxBlurPx + 1> lut; /* quarter-pixel length -> applied length */
+    for (size_t q = 0; q < lut.size(); ++q)
+        lut[q] = blur_quantise(((double)q + 0.5) / 4.0); /* bin centre */
     for (int y = 0; y < img.rows; ++y) {
+        cv::Vec3f *row = img.ptr<cv::Vec3f>(y);
         const float *z = zbuf.ptr<float>(y);
-        uchar *ix = idx.ptr<uchar>(y);
-        for (int x = 0; x < img.cols; ++x) {
-            double len = std::isfinite(z[x]) && z[x] > 0 ? k / z[x] : 0.0;
-            int q = blur_quantise(len > kMaxBlurPx ? kMaxBlurPx : len);
-            size_t i = 0;
-            while (kLengths[i] != q)
-                ++i;
-            ix[x] = (uchar)i;
-            if (i > 0) {
-                r0[i] = std::min(r0[i], y);
-                r1[i] = std::max(r1[i], y);
-            }
-        }
-    }
-    img.copyTo(scratch);
-    for (size_t i = 1; i < nl; ++i) {
-        if (r1[i] < r0[i])
+        bool any = false;
+        for (int x = 0; x < W && !any; ++x)
+            any = std::isfinite(z[x]) && z[x] > 0 && k / z[x] >= 1.5;
+        if (!any)
             continue;
-        cv::Rect band(0, r0[i], img.cols, r1[i] - r0[i] + 1);
-        cv::Mat blurred;
-        cv::blur(scratch(band), blurred, cv::Size(kLengths[i], 1), cv::Point(-1, -1), cv::BORDER_REPLICATE);
-        for (int y = 0; y < band.height; ++y) {
-            const uchar *ix = idx.ptr<uchar>(band.y + y);
-            const cv::Vec3f *b = blurred.ptr<cv::Vec3f>(y);
-            cv::Vec3f *o = img.ptr<cv::Vec3f>(band.y + y);
-            for (int x = 0; x < img.cols; ++x)
-                if (ix[x] == i)
-                    o[x] = b[x];
+        P[0] = P[1] = P[2] = 0;
+        for (int j = 0; j < W + 2 * pad; ++j) {
+            const cv::Vec3f &c = row[std::clamp(j - pad, 0, W - 1)];
+            for (int ch = 0; ch < 3; ++ch)
+                P[(j + 1) * 3 + ch] = P[j * 3 + ch] + c[ch];
+        }
+        for (int x = 0; x < W; ++x) {
+            double len = std::isfinite(z[x]) && z[x] > 0 ? k / z[x] : 0.0;
+            int L = lut[(size_t)std::min(4.0 * kMaxBlurPx, std::max(0.0, len * 4.0))];
+            if (L <= 1)
+                continue;
+            int a = x - L / 2 + pad; /* first pixel of the window, extended index */
+            for (int ch = 0; ch < 3; ++ch)
+                row[x][ch] = (float)((P[(a + L) * 3 + ch] - P[a * 3 + ch]) / L);
         }
     }
 }
