@@ -1,1 +1,23 @@
-# The detector: OpenCV DNN detection, late fusion, cp-detect and cp-eval.
+# The detector (issue 5): OpenCV DNN pedestrian detection, late fusion (the
+# paper's oracle rule and ground-plane fusion), metrics; cp-detect and cp-eval
+# are thin mains over the cp_detect library.
+add_library(cp_detect STATIC
+  box.cpp
+  camera.cpp
+  classes.cpp
+  coco.cpp
+  detect_config.cpp
+  fusion_ground.cpp
+  fusion_oracle.cpp
+  letterbox.cpp
+  metrics.cpp
+  model.cpp
+  model_resolve.cpp
+  nms.cpp
+  ssd_decode.cpp
+  tiling.cpp
+  yolo_decode.cpp)
+target_include_directories(cp_detect PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(cp_detect PUBLIC cp_common cp_lcmtypes ${OpenCV_LIBS} Eigen3::Eigen PkgConfig::CJSON)
+target_include_directories(cp_detect SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
+cp_warnings(cp_detect)

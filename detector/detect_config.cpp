@@ -1,0 +1,81 @@
+/* The cp-detect / cp-eval config table. */
+#include "detect_config.h"
+
+#include <cstddef>
+
+namespace cpd {
+
+namespace {
+
+#define F(field) offsetof(DetectConfig, field)
+const cp_cfg_entry_t kTable[] = {
+    {"model", CP_CFG_STRING, F(model), 0, 0, "yolov3-tiny",
+     "model name (yolov3-tiny, yolov8-fall, ssdlite-person) or path (.cfg/.weights, .onnx, .pb)"},
+    {"models_dir", CP_CFG_STRING, F(models_dir), 0, 0, "", "models cache (empty: $CPOBU_HOME/models)"},
+    {"input_size", CP_CFG_INT, F(input_size), 0, 2048, "0", "network input side in px (0: the model's default)"},
+    {"score", CP_CFG_DOUBLE, F(score), 0.0, 1.0, "0.25", "score threshold of published detections"},
+    {"nms_iou", CP_CFG_DOUBLE, F(nms_iou), 0.05, 1.0, "0.45", "IoU above which NMS suppresses a box"},
+    {"person_classes", CP_CFG_STRING, F(person_classes), 0, 0, "", "model class ids meaning person, e.g. 0,1 (empty: model default)"},
+    {"tile_rows", CP_CFG_INT, F(tile_rows), 1, 4, "1", "tile grid rows over the ROI"},
+    {"tile_cols", CP_CFG_INT, F(tile_cols), 1, 4, "1", "tile grid columns over the ROI"},
+    {"tile_overlap", CP_CFG_DOUBLE, F(tile_overlap), 0.0, 0.9, "0.2", "fraction of a tile shared with its neighbour"},
+    {"tile_full", CP_CFG_BOOL, F(tile_full), 0, 1, "1", "also run the whole frame when tiling"},
+    {"roi_x0", CP_CFG_DOUBLE, F(roi_x0), 0.0, 1.0, "0", "tiled region, left (fraction of width)"},
+    {"roi_y0", CP_CFG_DOUBLE, F(roi_y0), 0.0, 1.0, "0", "tiled region, top (fraction of height)"},
+    {"roi_x1", CP_CFG_DOUBLE, F(roi_x1), 0.0, 1.0, "1", "tiled region, right (fraction of width)"},
+    {"roi_y1", CP_CFG_DOUBLE, F(roi_y1), 0.0, 1.0, "1", "tiled region, bottom (fraction of height)"},
+    {"batch_max", CP_CFG_INT, F(batch_max), 1, 16, "1", "network inputs per forward (frames x tiles)"},
+    {"threads", CP_CFG_INT, F(threads), 1, 2, "2", "OpenCV threads (cv::setNumThreads)"},
+    {"lcm_url", CP_CFG_STRING, F(lcm_url), 0, 0, "", "LCM provider URL (empty: LCM default / $LCM_DEFAULT_URL)"},
+    {"log_level", CP_CFG_STRING, F(log_level), 0, 0, "info", "error, warn, info or debug"},
+    {"fuse_max_age_ms", CP_CFG_INT, F(fuse_max_age_ms), 0, 10000, "500",
+     "helper detections older than this (capture time vs the ego frame) are not fused"},
+    {"fuse_gate_m", CP_CFG_DOUBLE, F(fuse_gate_m), 0.1, 20.0, "1.5", "association gate on the ground (m)"},
+    {"ped_height_m", CP_CFG_DOUBLE, F(ped_height_m), 0.5, 3.0, "1.7", "pedestrian height for re-projection (m)"},
+    {"ped_width_m", CP_CFG_DOUBLE, F(ped_width_m), 0.1, 2.0, "0.5", "pedestrian width for re-projection (m)"},
+    {"eval_iou", CP_CFG_DOUBLE, F(eval_iou), 0.1, 0.95, "0.5", "IoU of a true positive"},
+    {"eval_min_visible", CP_CFG_DOUBLE, F(eval_min_visible), 0.0, 1.0, "0.3",
+     "ground truth less visible than this is ignored (neither hit nor miss)"},
+    {"eval_fused_gate_m", CP_CFG_DOUBLE, F(eval_fused_gate_m), 0.1, 20.0, "1.0",
+     "a fused object within this ground distance of a pedestrian is a hit (m)"},
+    {"eval_every", CP_CFG_INT, F(eval_every), 1, 100000, "10", "publish EVAL every N ego frames"},
+    {"stats_every_s", CP_CFG_INT, F(stats_every_s), 0, 3600, "10", "log counters every N s (0: never)"},
+};
+#undef F
+
+} // namespace
+
+const cp_cfg_entry_t *detect_config_table(std::size_t *n)
+{
+    *n = sizeof kTable / sizeof kTable[0];
+    return kTable;
+}
+
+DetectorParams detector_params(const DetectConfig &c)
+{
+    DetectorParams p;
+    p.score_thr = static_cast<float>(c.score);
+    p.nms_iou = static_cast<float>(c.nms_iou);
+    p.batch_max = static_cast<int>(c.batch_max);
+    p.threads = static_cast<int>(c.threads);
+    p.tiles.rows = static_cast<int>(c.tile_rows);
+    p.tiles.cols = static_cast<int>(c.tile_cols);
+    p.tiles.overlap = static_cast<float>(c.tile_overlap);
+    p.tiles.full = c.tile_full != 0;
+    p.tiles.roi_x0 = static_cast<float>(c.roi_x0);
+    p.tiles.roi_y0 = static_cast<float>(c.roi_y0);
+    p.tiles.roi_x1 = static_cast<float>(c.roi_x1);
+    p.tiles.roi_y1 = static_cast<float>(c.roi_y1);
+    return p;
+}
+
+FusionParams fusion_params(const DetectConfig &c)
+{
+    FusionParams p;
+    p.gate_m = c.fuse_gate_m;
+    p.ped_height_m = c.ped_height_m;
+    p.ped_width_m = c.ped_width_m;
+    return p;
+}
+
+} // namespace cpd

@@ -1,0 +1,65 @@
+/* Real late fusion, no ground truth needed (issue 5 item 3): every person
+ * box's foot point (bottom centre) is cast onto the ground plane with its
+ * camera's intrinsics and pose (camera.h); points from different vehicles are
+ * associated by gating (distance < gate_m) and a greedy nearest-pair
+ * assignment (each cluster takes at most one point per vehicle), merged with
+ * confidence weights (score / sigma^2, sigma growing with range since a foot
+ * pixel error grows with distance), and reported in the ego frame (x ahead
+ * along the ego camera's heading, y left, origin under the ego camera) with
+ * their boxes re-projected into the ego image as a ped_height_m x ped_width_m
+ * upright rectangle. Fixed capacities, no allocation. */
+#ifndef CP_DETECT_FUSION_GROUND_H
+#define CP_DETECT_FUSION_GROUND_H
+
+#include <array>
+#include <cstddef>
+
+#include <Eigen/Core>
+
+#include "box.h"
+#include "camera.h"
+#include "cp_limits.h"
+
+namespace cpd {
+
+struct FusionParams {
+    double gate_m = 1.5;          /* association gate on the ground (m) */
+    double max_range_m = 120.0;   /* foot points farther than this are dropped (m) */
+    double ped_height_m = 1.7;    /* for re-projection (m) */
+    double ped_width_m = 0.5;     /* for re-projection (m) */
+    double sigma0_m = 0.2;        /* foot-point sigma at range 0 (m) */
+    double sigma_per_m = 0.03;    /* added sigma per metre of range (m/m) */
+};
+
+/* One vehicle's detections of one frame. */
+struct FusionInput {
+    int source_id = 0;
+    const Camera *camera = nullptr;
+    const Detections *dets = nullptr;
+};
+
+struct FusedObject {
+    Eigen::Vector2d world = Eigen::Vector2d::Zero();   /* ground point, world frame (m) */
+    Eigen::Vector2d ego = Eigen::Vector2d::Zero();     /* x ahead, y left of the ego (m) */
+    float confidence = 0;                              /* 1 - prod(1 - score) */
+    int n_sources = 0;
+    std::array<int, CP_MAX_SOURCES> source_ids{};
+    bool in_ego_image = false;
+    Box box;                                           /* ego image, clipped (px) */
+    double weight = 0;                                 /* sum of weights (internal) */
+};
+
+struct FusedList {
+    std::array<FusedObject, CP_MAX_FUSED> v{};
+    std::size_t n = 0;
+    std::size_t overflow = 0;      /* objects that did not fit */
+    std::size_t no_ground = 0;     /* boxes whose foot ray misses the ground or range */
+};
+
+/* Fuses in[0..n) (in[0] is the ego). Returns 0, or CP_ERR_ARG when the ego
+ * input or any camera is missing or invalid (camera_valid). */
+int fuse_ground(const FusionInput *in, int n, const FusionParams &p, FusedList &out);
+
+} // namespace cpd
+
+#endif
