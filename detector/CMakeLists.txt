@@ -7,6 +7,7 @@ add_library(cp_detect STATIC
   classes.cpp
   coco.cpp
   detect_config.cpp
+  eval_run.cpp
   fusion_ground.cpp
   fusion_oracle.cpp
   letterbox.cpp
@@ -21,3 +22,7 @@ target_include_directories(cp_detect PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cp_detect PUBLIC cp_common cp_lcmtypes ${OpenCV_LIBS} Eigen3::Eigen PkgConfig::CJSON)
 target_include_directories(cp_detect SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 cp_warnings(cp_detect)
+
+add_executable(cp-eval cp_eval_main.cpp)
+target_link_libraries(cp-eval PRIVATE cp_detect)
+cp_warnings(cp-eval)

@@ -8,7 +8,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "cp_err.h"
+#include "c_runtime.h"
 
 namespace cpd {
 

@@ -7,7 +7,7 @@
 
 #include <cstddef>
 
-#include "cp_config.h"
+#include "c_runtime.h"
 #include "model.h"
 #include "fusion_ground.h"
 

@@ -6,7 +6,7 @@
 
 #include <Eigen/Dense>
 
-#include "cp_err.h"
+#include "c_runtime.h"
 #include "letterbox.h"
 
 namespace cpd {

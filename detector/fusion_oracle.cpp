@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <array>
 
-#include "cp_err.h"
+#include "c_runtime.h"
 
 namespace cpd {
 

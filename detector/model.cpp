@@ -7,8 +7,7 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "cp_err.h"
-#include "cp_time.h"
+#include "c_runtime.h"
 #include "nms.h"
 #include "ssd_decode.h"
 #include "yolo_decode.h"

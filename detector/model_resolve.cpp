@@ -5,7 +5,7 @@
 #include <cstring>
 #include <sys/stat.h>
 
-#include "cp_err.h"
+#include "c_runtime.h"
 
 namespace cpd {
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "cp_err.h"
+#include "c_runtime.h"
 
 namespace cpd {
 

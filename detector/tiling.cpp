@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "cp_err.h"
+#include "c_runtime.h"
 
 namespace cpd {
 
