@@ -7,7 +7,9 @@ add_library(cp_detect STATIC
   classes.cpp
   coco.cpp
   detect_config.cpp
+  detect_node.cpp
   eval_run.cpp
+  fusion_eval.cpp
   fusion_ground.cpp
   fusion_oracle.cpp
   letterbox.cpp
@@ -26,3 +28,7 @@ cp_warnings(cp_detect)
 add_executable(cp-eval cp_eval_main.cpp)
 target_link_libraries(cp-eval PRIVATE cp_detect)
 cp_warnings(cp-eval)
+
+add_executable(cp-detect cp_detect_main.cpp)
+target_link_libraries(cp-detect PRIVATE cp_detect)
+cp_warnings(cp-detect)

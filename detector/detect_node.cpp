@@ -1,0 +1,581 @@
+/* cp-detect engine (behaviour in detect_node.h). */
+#include "detect_node.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "c_runtime.h"
+#include "cp_channels.h"
+#include "cp_decode_safe.h"
+#include "cp_detections_t.h"
+#include "cp_eval_metrics_t.h"
+#include "cp_fused_objects_t.h"
+#include "cp_ground_truth_t.h"
+#include "fusion_eval.h"
+#include "fusion_oracle.h"
+#include "model_resolve.h"
+
+namespace cpd {
+
+struct DetectNode::Slot {
+    bool full = false;
+    bool helper = false;
+    int vehicle_id = 0;
+    std::vector<std::uint8_t> jpeg;   /* CP_MAX_JPEG_BYTES, sized at init */
+    int jpeg_size = 0;
+    std::int64_t frame_id = 0, capture_utime = 0;
+    float missing = 0;
+    cp_camera_model_t cam{};
+    cp_mono_ns_t arrived = 0;
+};
+
+struct DetectNode::Source {
+    bool used = false;
+    bool helper = false;
+    int vehicle_id = 0;
+    bool have_dets = false;
+    bool cam_ok = false;
+    Camera cam;
+    Detections dets;
+    std::int64_t frame_id = 0, capture_utime = 0;
+    Counts counts;
+};
+
+struct DetectNode::GtEntry {
+    bool used = false;
+    cp_ground_truth_t gt{};
+};
+
+namespace {
+
+constexpr std::size_t kEncBytes = 64 * 1024;
+constexpr int kMaxGtVehicles = CP_MAX_VEHICLES;
+constexpr int kNoVehicle = -2147483647 - 1;
+
+bool to_camera(const cp_camera_model_t &m, int img_w, int img_h, Camera &c)
+{
+    c.width = m.width;
+    c.height = m.height;
+    c.fx = m.fx;
+    c.fy = m.fy;
+    c.cx = m.cx;
+    c.cy = m.cy;
+    c.position = Eigen::Vector3d(m.position[0], m.position[1], m.position[2]);
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k)
+            c.R(r, k) = m.rotation[3 * r + k];
+    /* Intrinsics must describe the image actually received. */
+    return camera_valid(c) && c.width == img_w && c.height == img_h;
+}
+
+void cam_cb(const lcm_recv_buf_t *rb, const char *, void *user)
+{
+    static_cast<DetectNode *>(user)->on_camera(rb->data, static_cast<int>(rb->data_size), cp_mono_now());
+}
+
+void helper_cb(const lcm_recv_buf_t *rb, const char *, void *user)
+{
+    static_cast<DetectNode *>(user)->on_helper(rb->data, static_cast<int>(rb->data_size), cp_mono_now());
+}
+
+void gt_cb(const lcm_recv_buf_t *rb, const char *, void *user)
+{
+    static_cast<DetectNode *>(user)->on_gt(rb->data, static_cast<int>(rb->data_size));
+}
+
+/* Ground truth of one camera frame as metric boxes: pedestrians in view;
+ * those less visible than min_visible are ignored. */
+std::size_t gt_boxes(const cp_ground_truth_t &g, double min_visible, GtBox *out)
+{
+    std::size_t n = 0;
+    const int np = std::clamp<int>(g.n, 0, CP_MAX_PEDESTRIANS);
+    for (int i = 0; i < np; ++i) {
+        const cp_gt_pedestrian_t &p = g.pedestrians[i];
+        if (!p.in_view || !(p.box[2] > 0) || !(p.box[3] > 0))
+            continue;
+        GtBox b;
+        b.box.x = p.box[0];
+        b.box.y = p.box[1];
+        b.box.w = p.box[2];
+        b.box.h = p.box[3];
+        b.id = p.ped_id;
+        b.ignore = p.visible_fraction < min_visible;
+        out[n++] = b;
+    }
+    return n;
+}
+
+} // namespace
+
+DetectNode::DetectNode() = default;
+DetectNode::~DetectNode() = default;
+
+int DetectNode::init(const DetectConfig &cfg, int ego_id, lcm_t *lc, std::string &err)
+{
+    cfg_ = cfg;
+    ego_id_ = ego_id;
+    lc_ = lc;
+    ModelSpec spec;
+    int rc = resolve_model(cfg.model, cfg.models_dir, static_cast<int>(cfg.input_size), cfg.person_classes, spec, err);
+    if (rc < 0)
+        return rc;
+    rc = det_.load(spec, detector_params(cfg), err);
+    if (rc < 0)
+        return rc;
+    fusion_ = fusion_params(cfg);
+    slots_.assign(kMaxSources, Slot());
+    for (Slot &s : slots_)
+        s.jpeg.resize(CP_MAX_JPEG_BYTES);
+    sources_.assign(kMaxSources, Source());
+    gt_.assign(static_cast<std::size_t>(kMaxGtVehicles * kGtRing), GtEntry());
+    gt_vid_.assign(static_cast<std::size_t>(kMaxGtVehicles), kNoVehicle);
+    enc_.resize(kEncBytes);
+    fused_.reset(new FusedList());
+    /* The ego is source 0. */
+    sources_[0].used = true;
+    sources_[0].vehicle_id = ego_id;
+    CP_INFO(EV_MODEL, "model %s (%s) input %d, %s%s", spec.name.c_str(), family_name(spec.family), spec.input,
+            spec.file_a.c_str(), spec.file_b.empty() ? "" : (" + " + spec.file_b).c_str());
+    return 0;
+}
+
+int DetectNode::subscribe(std::string &err)
+{
+    if (!lc_) {
+        err = "no LCM instance";
+        return CP_ERR_STATE;
+    }
+    char ch[CP_CHANNEL_MAX];
+    if (!lcm_subscribe(lc_, cp_channel(ch, CP_CH_CAM, ego_id_), cam_cb, this) ||
+        !lcm_subscribe(lc_, cp_channel(ch, CP_CH_HELPER_FRAME, ego_id_), helper_cb, this) ||
+        !lcm_subscribe(lc_, CP_CH_GT ".*", gt_cb, this)) {
+        err = "lcm_subscribe failed";
+        return CP_ERR_IO;
+    }
+    return 0;
+}
+
+DetectNode::Source *DetectNode::source(int vehicle_id, bool create)
+{
+    for (Source &s : sources_)
+        if (s.used && s.vehicle_id == vehicle_id)
+            return &s;
+    if (!create)
+        return nullptr;
+    for (Source &s : sources_)
+        if (!s.used) {
+            s = Source();
+            s.used = true;
+            s.helper = true;
+            s.vehicle_id = vehicle_id;
+            return &s;
+        }
+    return nullptr;
+}
+
+void DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
+                              std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now)
+{
+    Source *s = source(vehicle_id, true);
+    if (!s) {
+        if (stats_.sources_full++ == 0)
+            CP_WARN(EV_SOURCES_FULL, "more than %d sources: frames of vehicle %d ignored", kMaxSources, vehicle_id);
+        return;
+    }
+    Slot &slot = slots_[static_cast<std::size_t>(s - sources_.data())];
+    if (slot.full)
+        ++stats_.dropped;
+    slot.full = true;
+    slot.helper = helper;
+    slot.vehicle_id = vehicle_id;
+    std::memcpy(slot.jpeg.data(), jpeg, static_cast<std::size_t>(jpeg_size));
+    slot.jpeg_size = jpeg_size;
+    slot.frame_id = frame_id;
+    slot.capture_utime = capture_utime;
+    slot.missing = missing;
+    std::memcpy(&slot.cam, camera_model, sizeof slot.cam);
+    slot.arrived = now;
+}
+
+void DetectNode::on_camera(const void *buf, int len, cp_mono_ns_t now)
+{
+    ++stats_.cam_msgs;
+    cp_camera_frame_t m;
+    if (cp_camera_frame_t_decode_safe(buf, len, &m) < 0) {
+        ++stats_.bad_msgs;
+        CP_WARN(EV_BAD_MSG, "CAM_%d: malformed or truncated camera_frame_t (%d bytes) dropped", ego_id_, len);
+        return;
+    }
+    if (m.jpeg_size <= 0) {
+        ++stats_.bad_msgs;
+        CP_WARN(EV_BAD_MSG, "CAM_%d: frame %lld has no JPEG", ego_id_, static_cast<long long>(m.frame_id));
+    } else {
+        accept_frame(ego_id_, false, m.jpeg, m.jpeg_size, m.frame_id, m.capture_utime, 0.0f, &m.camera, now);
+    }
+    cp_camera_frame_t_decode_cleanup(&m);
+}
+
+void DetectNode::on_helper(const void *buf, int len, cp_mono_ns_t now)
+{
+    ++stats_.helper_msgs;
+    cp_helper_frame_t m;
+    if (cp_helper_frame_t_decode_safe(buf, len, &m) < 0) {
+        ++stats_.bad_msgs;
+        CP_WARN(EV_BAD_MSG, "HELPER_FRAME_%d: malformed or truncated helper_frame_t (%d bytes) dropped", ego_id_, len);
+        return;
+    }
+    if (m.ego_id != ego_id_ || m.helper_id == ego_id_ || m.jpeg_size <= 0 || !std::isfinite(m.missing_fraction)) {
+        ++stats_.bad_msgs;
+        CP_WARN(EV_BAD_MSG, "HELPER_FRAME_%d: frame of helper %d for ego %d (jpeg %d bytes) rejected", ego_id_,
+                m.helper_id, m.ego_id, m.jpeg_size);
+    } else {
+        accept_frame(m.helper_id, true, m.jpeg, m.jpeg_size, m.frame_id, m.capture_utime,
+                     std::clamp(m.missing_fraction, 0.0f, 1.0f), &m.camera, now);
+    }
+    cp_helper_frame_t_decode_cleanup(&m);
+}
+
+void DetectNode::on_gt(const void *buf, int len)
+{
+    ++stats_.gt_msgs;
+    cp_ground_truth_t g;
+    if (cp_ground_truth_t_decode(buf, 0, len, &g) < 0 || g.n < 0 || g.n > CP_MAX_PEDESTRIANS) {
+        ++stats_.bad_msgs;
+        CP_WARN(EV_BAD_MSG, "GT: malformed ground_truth_t (%d bytes) dropped", len);
+        return;
+    }
+    /* Vehicle v owns ring v of the table; a new vehicle takes a free ring. */
+    int ring = -1;
+    for (int v = 0; v < kMaxGtVehicles && ring < 0; ++v)
+        if (gt_vid_[static_cast<std::size_t>(v)] == g.vehicle_id)
+            ring = v;
+    for (int v = 0; v < kMaxGtVehicles && ring < 0; ++v)
+        if (gt_vid_[static_cast<std::size_t>(v)] == kNoVehicle) {
+            gt_vid_[static_cast<std::size_t>(v)] = g.vehicle_id;
+            ring = v;
+        }
+    if (ring < 0)
+        return;   /* more vehicles with truth than the table holds */
+    GtEntry &e = gt_[static_cast<std::size_t>(ring * kGtRing) +
+                     static_cast<std::size_t>(((g.frame_id % kGtRing) + kGtRing) % kGtRing)];
+    e.used = true;
+    e.gt = g;
+}
+
+const DetectNode::GtEntry *DetectNode::find_gt(int vehicle_id, std::int64_t frame_id) const
+{
+    for (int v = 0; v < kMaxGtVehicles; ++v) {
+        if (gt_vid_[static_cast<std::size_t>(v)] != vehicle_id)
+            continue;
+        const GtEntry &e = gt_[static_cast<std::size_t>(v * kGtRing) +
+                               static_cast<std::size_t>(((frame_id % kGtRing) + kGtRing) % kGtRing)];
+        return e.used && e.gt.frame_id == frame_id ? &e : nullptr;
+    }
+    return nullptr;
+}
+
+bool DetectNode::pending() const
+{
+    for (const Slot &s : slots_)
+        if (s.full)
+            return true;
+    return false;
+}
+
+const Counts *DetectNode::eval_counts(int source_id) const
+{
+    if (source_id == CP_EVAL_METRICS_T_SOURCE_FUSED)
+        return &fused_counts_;
+    if (source_id == CP_EVAL_METRICS_T_SOURCE_ORACLE)
+        return &oracle_counts_;
+    for (const Source &s : sources_)
+        if (s.used && s.vehicle_id == source_id)
+            return &s.counts;
+    return nullptr;
+}
+
+void DetectNode::publish_detections(const Source &s, const Slot &slot, const Detections &d, const StageTimes &t)
+{
+    if (!lc_)
+        return;
+    cp_detections_t m;
+    std::memset(&m, 0, sizeof m);
+    m.utime = cp_wall_now();
+    m.seq = seq_det_++;
+    m.ego_id = ego_id_;
+    m.source_id = s.vehicle_id;
+    m.frame_id = slot.frame_id;
+    m.capture_utime = slot.capture_utime;
+    m.missing_fraction = slot.missing;
+    m.pre_ms = static_cast<float>(t.pre_ms);
+    m.forward_ms = static_cast<float>(t.forward_ms);
+    m.post_ms = static_cast<float>(t.post_ms);
+    m.n = static_cast<int16_t>(std::min<std::size_t>(d.n, CP_MAX_DETECTIONS));
+    for (int i = 0; i < m.n; ++i) {
+        const Box &b = d[static_cast<std::size_t>(i)];
+        m.dets[i].x = b.x;
+        m.dets[i].y = b.y;
+        m.dets[i].w = b.w;
+        m.dets[i].h = b.h;
+        m.dets[i].score = b.score;
+        m.dets[i].class_id = 0;
+    }
+    char ch[CP_CHANNEL_MAX];
+    if (CP_PUBLISH(lc_, cp_channel(ch, CP_CH_DETECTIONS, ego_id_), cp_detections_t, &m, enc_.data(), enc_.size()) < 0)
+        ++stats_.publish_fail;
+    else
+        ++stats_.published;
+}
+
+void DetectNode::evaluate_source(Source &s)
+{
+    if (stats_.gt_msgs == 0)
+        return;
+    const GtEntry *g = find_gt(s.vehicle_id, s.frame_id);
+    if (!g) {
+        ++stats_.eval_no_gt;
+        return;
+    }
+    std::array<GtBox, CP_MAX_PEDESTRIANS> boxes;
+    const std::size_t ng = gt_boxes(g->gt, cfg_.eval_min_visible, boxes.data());
+    (void)count_image(s.dets.v.data(), s.dets.n, boxes.data(), ng, static_cast<float>(cfg_.eval_iou), 0.0f, s.counts);
+}
+
+void DetectNode::fuse_and_evaluate(Source &ego)
+{
+    std::array<FusionInput, kMaxSources> in;
+    std::array<const Source *, kMaxSources> used;
+    int n = 0;
+    std::int64_t oldest = ego.capture_utime;
+    if (ego.cam_ok) {
+        in[0] = FusionInput{ego.vehicle_id, &ego.cam, &ego.dets};
+        used[0] = &ego;
+        n = 1;
+        const std::int64_t max_age_us = cfg_.fuse_max_age_ms * 1000;
+        for (const Source &s : sources_) {
+            if (!s.used || !s.helper || !s.have_dets || !s.cam_ok)
+                continue;
+            if (std::llabs(s.capture_utime - ego.capture_utime) > max_age_us)
+                continue;
+            in[static_cast<std::size_t>(n)] = FusionInput{s.vehicle_id, &s.cam, &s.dets};
+            used[static_cast<std::size_t>(n++)] = &s;
+            oldest = std::min(oldest, s.capture_utime);
+        }
+        if (fuse_ground(in.data(), n, fusion_, *fused_) < 0)
+            fused_->n = 0;
+    } else {
+        fused_->n = 0;
+    }
+    ++stats_.fused_cycles;
+    if (lc_) {
+        cp_fused_objects_t m;
+        std::memset(&m, 0, sizeof m);
+        m.utime = cp_wall_now();
+        m.seq = seq_fused_++;
+        m.ego_id = ego_id_;
+        m.ego_frame_id = ego.frame_id;
+        m.oldest_capture_utime = oldest;
+        m.n_frames = static_cast<int16_t>(n);
+        m.n = static_cast<int16_t>(std::min<std::size_t>(fused_->n, CP_MAX_FUSED));
+        for (int i = 0; i < m.n; ++i) {
+            const FusedObject &o = fused_->v[static_cast<std::size_t>(i)];
+            cp_fused_object_t &f = m.objects[i];
+            f.object_id = i;
+            f.x = o.ego.x();
+            f.y = o.ego.y();
+            f.world_x = o.world.x();
+            f.world_y = o.world.y();
+            f.confidence = o.confidence;
+            f.n_sources = static_cast<int8_t>(o.n_sources);
+            for (int k = 0; k < o.n_sources; ++k)
+                f.source_ids[k] = o.source_ids[static_cast<std::size_t>(k)];
+            f.in_ego_image = o.in_ego_image;
+            f.box[0] = o.box.x;
+            f.box[1] = o.box.y;
+            f.box[2] = o.box.w;
+            f.box[3] = o.box.h;
+        }
+        char ch[CP_CHANNEL_MAX];
+        if (CP_PUBLISH(lc_, cp_channel(ch, CP_CH_FUSED, ego_id_), cp_fused_objects_t, &m, enc_.data(), enc_.size()) < 0)
+            ++stats_.publish_fail;
+        else
+            ++stats_.published;
+    }
+
+    /* Evaluation of both fusions when the ego frame's truth is known. */
+    if (stats_.gt_msgs > 0 && n > 0) {
+        const GtEntry *eg = find_gt(ego.vehicle_id, ego.frame_id);
+        if (eg) {
+            constexpr std::size_t kPeds = kMaxOraclePeds;
+            std::array<OracleSource, kMaxSources> os;
+            std::array<std::array<GtBox, CP_MAX_PEDESTRIANS>, kMaxSources> boxes;
+            std::array<WorldPed, kPeds> peds;
+            std::array<float, kPeds> best_vis;
+            std::size_t np = 0;
+            int no = 0;
+            for (int k = 0; k < n; ++k) {
+                const Source &s = *used[static_cast<std::size_t>(k)];
+                const GtEntry *g = k == 0 ? eg : find_gt(s.vehicle_id, s.frame_id);
+                if (!g)
+                    continue;
+                const std::size_t ng = gt_boxes(g->gt, cfg_.eval_min_visible, boxes[static_cast<std::size_t>(no)].data());
+                os[static_cast<std::size_t>(no++)] = OracleSource{&s.dets, boxes[static_cast<std::size_t>(no - 1)].data(), ng};
+                const int gn = std::clamp<int>(g->gt.n, 0, CP_MAX_PEDESTRIANS);
+                for (int i = 0; i < gn; ++i) {
+                    const cp_gt_pedestrian_t &p = g->gt.pedestrians[i];
+                    if (!p.in_view)
+                        continue;
+                    std::size_t j = 0;
+                    while (j < np && peds[j].ped_id != p.ped_id)
+                        ++j;
+                    if (j == np) {
+                        if (np >= kPeds)
+                            continue;
+                        peds[np] = WorldPed();
+                        peds[np].ped_id = p.ped_id;
+                        peds[np].x = p.world[0];
+                        peds[np].y = p.world[1];
+                        best_vis[np] = 0.0f;
+                        ++np;
+                    }
+                    best_vis[j] = std::max(best_vis[j], p.visible_fraction);
+                    if (k == 0) {
+                        peds[j].has_ego_box = true;
+                        peds[j].ego_box.x = p.box[0];
+                        peds[j].ego_box.y = p.box[1];
+                        peds[j].ego_box.w = p.box[2];
+                        peds[j].ego_box.h = p.box[3];
+                    }
+                }
+            }
+            for (std::size_t j = 0; j < np; ++j)
+                peds[j].ignore = best_vis[j] < cfg_.eval_min_visible;
+            (void)oracle_fuse(os.data(), no, static_cast<float>(cfg_.eval_iou), oracle_counts_, nullptr, nullptr);
+            (void)eval_fused(*fused_, peds.data(), np, cfg_.eval_fused_gate_m, fused_counts_, &fused_n_iou_);
+        } else {
+            ++stats_.eval_no_gt;
+        }
+    }
+    ++ego_frames_;
+    if (stats_.gt_msgs > 0 && ego_frames_ % cfg_.eval_every == 0)
+        publish_eval();
+}
+
+void DetectNode::publish_eval()
+{
+    if (!lc_)
+        return;
+    char ch[CP_CHANNEL_MAX];
+    (void)cp_channel(ch, CP_CH_EVAL, ego_id_);
+    auto pub = [&](int source_id, const Counts &c, double mean_iou) {
+        cp_eval_metrics_t m;
+        std::memset(&m, 0, sizeof m);
+        m.utime = cp_wall_now();
+        m.seq = seq_eval_++;
+        m.ego_id = ego_id_;
+        m.source_id = source_id;
+        m.n_frames = static_cast<int32_t>(c.n_frames);
+        m.n_gt = static_cast<int32_t>(c.n_gt);
+        m.n_det = static_cast<int32_t>(c.n_det);
+        m.tp = static_cast<int32_t>(c.tp);
+        m.precision = static_cast<float>(c.precision());
+        m.recall = static_cast<float>(c.recall());
+        m.f1 = static_cast<float>(c.f1());
+        m.mean_iou = static_cast<float>(mean_iou);
+        if (CP_PUBLISH(lc_, ch, cp_eval_metrics_t, &m, enc_.data(), enc_.size()) < 0)
+            ++stats_.publish_fail;
+        else
+            ++stats_.published;
+    };
+    for (const Source &s : sources_)
+        if (s.used && s.counts.n_frames > 0)
+            pub(s.vehicle_id, s.counts, s.counts.mean_iou());
+    pub(CP_EVAL_METRICS_T_SOURCE_FUSED, fused_counts_,
+        fused_n_iou_ ? fused_counts_.iou_sum / static_cast<double>(fused_n_iou_) : 0.0);
+    pub(CP_EVAL_METRICS_T_SOURCE_ORACLE, oracle_counts_, oracle_counts_.mean_iou());
+}
+
+int DetectNode::step(cp_mono_ns_t now)
+{
+    (void)now;
+    /* The ego frame first (the fusion is anchored on it), then helpers by arrival. */
+    std::array<int, kMaxSources> order;
+    int np = 0;
+    for (int i = 0; i < kMaxSources; ++i)
+        if (slots_[static_cast<std::size_t>(i)].full)
+            order[static_cast<std::size_t>(np++)] = i;
+    if (np == 0)
+        return 0;
+    std::sort(order.begin(), order.begin() + np, [this](int a, int b) {
+        const Slot &x = slots_[static_cast<std::size_t>(a)], &y = slots_[static_cast<std::size_t>(b)];
+        if (x.helper != y.helper)
+            return !x.helper;
+        return x.arrived < y.arrived;
+    });
+    std::array<int, kMaxBatchFrames> batch;
+    int nb = 0;
+    for (int k = 0; k < np && nb < kMaxBatchFrames; ++k) {
+        const int i = order[static_cast<std::size_t>(k)];
+        Slot &slot = slots_[static_cast<std::size_t>(i)];
+        cv::Mat &img = frames_[static_cast<std::size_t>(nb)];
+        try {
+            cv::imdecode(cv::Mat(1, slot.jpeg_size, CV_8U, slot.jpeg.data()), cv::IMREAD_COLOR, &img);
+        } catch (const cv::Exception &e) {
+            img.release();
+        }
+        if (img.empty() || img.cols < 8 || img.rows < 8) {
+            ++stats_.bad_jpeg;
+            CP_WARN(EV_BAD_JPEG, "frame %lld of vehicle %d: JPEG (%d bytes) does not decode; dropped",
+                    static_cast<long long>(slot.frame_id), slot.vehicle_id, slot.jpeg_size);
+            slot.full = false;
+            continue;
+        }
+        batch[static_cast<std::size_t>(nb++)] = i;
+    }
+    if (nb == 0)
+        return 0;
+    std::array<Detections, kMaxBatchFrames> dets;
+    std::array<StageTimes, kMaxBatchFrames> times;
+    std::string err;
+    if (det_.detect(frames_.data(), nb, dets.data(), times.data(), err) < 0) {
+        ++stats_.detect_fail;
+        CP_ERROR(EV_DETECT_FAIL, "detection failed on %d frame(s): %s", nb, err.c_str());
+        for (int k = 0; k < nb; ++k)
+            slots_[static_cast<std::size_t>(batch[static_cast<std::size_t>(k)])].full = false;
+        return nb;
+    }
+    Source *ego_done = nullptr;
+    for (int k = 0; k < nb; ++k) {
+        const std::size_t i = static_cast<std::size_t>(batch[static_cast<std::size_t>(k)]);
+        Slot &slot = slots_[i];
+        Source &s = sources_[i];
+        const cv::Mat &img = frames_[static_cast<std::size_t>(k)];
+        s.dets = dets[static_cast<std::size_t>(k)];
+        s.have_dets = true;
+        s.frame_id = slot.frame_id;
+        s.capture_utime = slot.capture_utime;
+        const bool ok = to_camera(slot.cam, img.cols, img.rows, s.cam);
+        if (!ok && s.cam_ok != ok)
+            CP_WARN(EV_BAD_CAMERA, "vehicle %d: camera model invalid or not matching its %dx%d image; not fused",
+                    s.vehicle_id, img.cols, img.rows);
+        if (!ok)
+            ++stats_.bad_camera;
+        s.cam_ok = ok;
+        publish_detections(s, slot, s.dets, times[static_cast<std::size_t>(k)]);
+        evaluate_source(s);
+        ++stats_.frames_detected;
+        if (!s.helper)
+            ego_done = &s;
+        slot.full = false;
+        const double lat = static_cast<double>(cp_mono_now() - slot.arrived) / static_cast<double>(CP_NS_PER_MS);
+        stats_.max_latency_ms = std::max(stats_.max_latency_ms, lat);
+    }
+    if (ego_done)
+        fuse_and_evaluate(*ego_done);
+    return nb;
+}
+
+} // namespace cpd

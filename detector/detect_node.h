@@ -1,0 +1,131 @@
+/* cp-detect's engine (issue 5 item 4), a library so tests drive it over
+ * memq:// with no daemon: takes raw LCM payloads of CAM_<ego>,
+ * HELPER_FRAME_<ego> and GT_<vehicle>, keeps only the newest pending frame
+ * per source (a frame overwritten before it was detected is counted as
+ * dropped, so memory is bounded whatever the arrival rate), and step() runs
+ * the detector on pending frames, publishes DETECTIONS_<ego> per frame,
+ * FUSED_<ego> per ego frame (ground-plane fusion with the latest detections
+ * of each helper captured within fuse_max_age_ms of it), and, when ground
+ * truth is on the bus, EVAL_<ego> every eval_every ego frames: one report per
+ * source vehicle, SOURCE_FUSED (fusion vs world positions) and SOURCE_ORACLE
+ * (the paper's max-IoU rule). Every malformed input is counted and logged,
+ * never fatal. Time comes in as arguments. */
+#ifndef CP_DETECT_NODE_H
+#define CP_DETECT_NODE_H
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <lcm/lcm.h>
+#include <opencv2/core.hpp>
+
+#include "box.h"
+#include "camera.h"
+#include "detect_config.h"
+#include "fusion_ground.h"
+#include "metrics.h"
+#include "model.h"
+
+namespace cpd {
+
+/* Log event ids of cp-detect (cp_log.h). */
+enum DetectEvent {
+    EV_START = 500,
+    EV_MODEL = 501,
+    EV_BAD_MSG = 502,
+    EV_BAD_JPEG = 503,
+    EV_DETECT_FAIL = 504,
+    EV_BAD_CAMERA = 505,
+    EV_SOURCES_FULL = 506,
+    EV_STATS = 507,
+    EV_PUBLISH_FAIL = 508,
+    EV_STOP = 509
+};
+
+constexpr int kMaxSources = 1 + CP_MAX_HELPERS;   /* ego + helpers */
+constexpr int kGtRing = 8;   /* ground-truth frames kept per vehicle (CP_MAX_VEHICLES vehicles) */
+
+struct DetectStats {
+    long long cam_msgs = 0, helper_msgs = 0, gt_msgs = 0;
+    long long bad_msgs = 0;        /* truncated / malformed / wrong ego id */
+    long long bad_jpeg = 0;        /* JPEG that does not decode */
+    long long bad_camera = 0;      /* camera model unusable for fusion */
+    long long dropped = 0;         /* pending frames replaced by a newer one */
+    long long sources_full = 0;    /* frames of a helper beyond kMaxSources */
+    long long detect_fail = 0;
+    long long frames_detected = 0;
+    long long fused_cycles = 0;
+    long long eval_no_gt = 0;      /* detections with no matching ground truth */
+    long long published = 0, publish_fail = 0;
+    double max_latency_ms = 0;     /* arrival -> published, high-water mark */
+};
+
+class DetectNode {
+public:
+    DetectNode();
+    ~DetectNode();
+    DetectNode(const DetectNode &) = delete;
+    DetectNode &operator=(const DetectNode &) = delete;
+
+    /* Loads the model and sizes every buffer. lc may be null (nothing is
+     * published; tests). Returns 0 or a negative cp_err_t with err set. */
+    int init(const DetectConfig &cfg, int ego_id, lcm_t *lc, std::string &err);
+
+    /* Raw payload handlers; now is the monotonic arrival time. */
+    void on_camera(const void *buf, int len, cp_mono_ns_t now);
+    void on_helper(const void *buf, int len, cp_mono_ns_t now);
+    void on_gt(const void *buf, int len);
+
+    /* Detects pending frames (up to kMaxBatchFrames per call, oldest arrival
+     * first) and publishes the results. Returns frames processed (0: none
+     * pending). */
+    int step(cp_mono_ns_t now);
+
+    bool pending() const;
+    const DetectStats &stats() const { return stats_; }
+    int ego_id() const { return ego_id_; }
+    /* Subscribes the three inputs on lc (raw lcm_subscribe). */
+    int subscribe(std::string &err);
+
+    /* Accumulated evaluation of a source (vehicle id, or SOURCE_FUSED /
+     * SOURCE_ORACLE); null if none. For tests and the final log. */
+    const Counts *eval_counts(int source_id) const;
+
+private:
+    struct Slot;
+    struct Source;
+    struct GtEntry;
+    Source *source(int vehicle_id, bool create);
+    void accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
+                      std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now);
+    const GtEntry *find_gt(int vehicle_id, std::int64_t frame_id) const;
+    void publish_detections(const Source &s, const Slot &slot, const Detections &d, const StageTimes &t);
+    void evaluate_source(Source &s);
+    void fuse_and_evaluate(Source &ego);
+    void publish_eval();
+
+    DetectConfig cfg_{};
+    int ego_id_ = 0;
+    lcm_t *lc_ = nullptr;
+    Detector det_;
+    FusionParams fusion_;
+    std::vector<Slot> slots_;        /* kMaxSources pending frames */
+    std::vector<Source> sources_;    /* kMaxSources */
+    std::vector<GtEntry> gt_;        /* CP_MAX_VEHICLES rings of kGtRing */
+    std::vector<int> gt_vid_;        /* vehicle id owning each ring */
+    std::vector<std::uint8_t> enc_;  /* encode buffer for publishing */
+    std::array<cv::Mat, kMaxBatchFrames> frames_;
+    std::unique_ptr<FusedList> fused_;
+    Counts fused_counts_, oracle_counts_;
+    long long fused_n_iou_ = 0;
+    long long ego_frames_ = 0;
+    long long seq_det_ = 0, seq_fused_ = 0, seq_eval_ = 0;
+    DetectStats stats_;
+};
+
+} // namespace cpd
+
+#endif
