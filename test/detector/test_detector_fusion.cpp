@@ -1,0 +1,278 @@
+/* Ground-plane fusion on synthetic camera geometry, and the oracle max-IoU
+ * rule on hand-made boxes (fusion_ground.h, fusion_oracle.h). */
+#include <cmath>
+
+#include <Eigen/Dense>
+
+#include "c_runtime.h"
+#include "camera.h"
+#include "fusion_eval.h"
+#include "fusion_ground.h"
+#include "fusion_oracle.h"
+
+extern "C" {
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+}
+
+using namespace cpd;
+
+static void assert_near(double a, double b, double tol)
+{
+    if (std::fabs(a - b) > tol) {
+        print_error("expected %.6f, got %.6f (tol %.6f)\n", b, a, tol);
+        fail();
+    }
+}
+
+static const double kPi = 3.14159265358979323846;
+
+/* The box a camera sees of a 1.7 m x 0.5 m pedestrian standing at (x, y). */
+static Box seen(const Camera &c, double x, double y, float score)
+{
+    double uf, vf, uh, vh;
+    assert_true(world_to_pixel(c, Eigen::Vector3d(x, y, 0), uf, vf));
+    assert_true(world_to_pixel(c, Eigen::Vector3d(x, y, 1.7), uh, vh));
+    const double h = vf - vh, w = h * 0.5 / 1.7;
+    Box b;
+    b.x = static_cast<float>(uf - w / 2);
+    b.y = static_cast<float>(vh);
+    b.w = static_cast<float>(w);
+    b.h = static_cast<float>(h);
+    b.score = score;
+    return b;
+}
+
+static void test_camera_geometry(void **)
+{
+    Camera c = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, 0);
+    assert_true(camera_valid(c));
+    assert_near(c.fx, 320 / std::tan(30 * kPi / 180), 1e-9);   /* 554.26 */
+    /* A point 10 m ahead on the axis projects to the principal point row + f*1.5/10. */
+    double u, v;
+    assert_true(world_to_pixel(c, Eigen::Vector3d(10, 0, 0), u, v));
+    assert_near(u, 320, 1e-9);
+    assert_near(v, 240 + c.fy * 0.15, 1e-9);
+    /* A point 2 m to the left appears left of centre. */
+    assert_true(world_to_pixel(c, Eigen::Vector3d(10, 2, 0), u, v));
+    assert_true(u < 320);
+    Eigen::Vector3d g;
+    assert_true(pixel_to_ground(c, u, v, g));
+    assert_near(g.x(), 10, 1e-9);
+    assert_near(g.y(), 2, 1e-9);
+    /* Above the horizon the ray never meets the ground; behind is not visible. */
+    assert_false(pixel_to_ground(c, 320, 200, g));
+    assert_false(world_to_pixel(c, Eigen::Vector3d(-5, 0, 0), u, v));
+    /* Pitch down, yaw: still a rotation, and the round trip holds. */
+    Camera d = make_camera(640, 480, 1.0, 30, -3, 2.0, kPi * 0.8, 0.05);
+    assert_true(camera_valid(d));
+    assert_true(world_to_pixel(d, Eigen::Vector3d(20, -1, 0), u, v));
+    assert_true(pixel_to_ground(d, u, v, g));
+    assert_near(g.x(), 20, 1e-9);
+    assert_near(g.y(), -1, 1e-9);
+    Camera bad = c;
+    bad.R(0, 0) = 2;
+    assert_false(camera_valid(bad));
+}
+
+/* Ego at x=0 looking along +x, a helper at x=35 looking back (yaw pi), both
+ * see pedestrians at (15, 1) and (22, -2): two fused objects, each from both
+ * vehicles, at the right place. */
+static void test_fusion_two_views(void **)
+{
+    const Camera ego = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, 0);
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 35, 0.5, 1.5, kPi, 0);
+    Detections de, dh;
+    de.push(seen(ego, 15, 1, 0.8f));
+    de.push(seen(ego, 22, -2, 0.4f));
+    dh.push(seen(hel, 22, -2, 0.9f));
+    dh.push(seen(hel, 15, 1, 0.7f));
+    FusionInput in[2] = {{1, &ego, &de}, {7, &hel, &dh}};
+    FusionParams p;
+    FusedList out;
+    assert_int_equal(fuse_ground(in, 2, p, out), 0);
+    assert_int_equal(out.n, 2);
+    const FusedObject &a = out.v[0], &b = out.v[1];
+    assert_near(a.world.x(), 15, 1e-3);
+    assert_near(a.world.y(), 1, 1e-3);
+    assert_near(a.ego.x(), 15, 1e-3);
+    assert_near(a.ego.y(), 1, 1e-3);
+    assert_int_equal(a.n_sources, 2);
+    assert_int_equal(a.source_ids[0], 1);
+    assert_int_equal(a.source_ids[1], 7);
+    assert_near(a.confidence, 1 - 0.2 * 0.3, 1e-6);   /* 0.94 */
+    assert_near(b.world.x(), 22, 1e-3);
+    assert_near(b.world.y(), -2, 1e-3);
+    assert_int_equal(b.n_sources, 2);
+    /* Re-projected into the ego image it is the ego's own box. */
+    assert_true(a.in_ego_image);
+    assert_true(iou(a.box, de[0]) > 0.999f);
+    assert_int_equal(out.no_ground, 0);
+}
+
+/* The same single pedestrian with the helper's pose wrong by 4 m sideways:
+ * the two ground points are 4 m apart, beyond the gate, so two objects. */
+static void test_fusion_wrong_pose(void **)
+{
+    const Camera ego = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, 0);
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 35, 0.5, 1.5, kPi, 0);
+    Detections de, dh;
+    de.push(seen(ego, 18, 0.5, 0.8f));
+    dh.push(seen(hel, 18, 0.5, 0.7f));
+    FusionParams p;
+    FusedList out;
+    FusionInput right[2] = {{1, &ego, &de}, {7, &hel, &dh}};
+    assert_int_equal(fuse_ground(right, 2, p, out), 0);
+    assert_int_equal(out.n, 1);
+    assert_near(out.v[0].world.x(), 18, 1e-3);
+
+    Camera wrong = hel;
+    wrong.position.y() += 4.0;
+    FusionInput bad[2] = {{1, &ego, &de}, {7, &wrong, &dh}};
+    assert_int_equal(fuse_ground(bad, 2, p, out), 0);
+    assert_int_equal(out.n, 2);
+    assert_int_equal(out.v[0].n_sources, 1);
+    assert_int_equal(out.v[1].n_sources, 1);
+    assert_int_equal(out.v[1].source_ids[0], 7);
+    assert_near(out.v[1].world.y(), 4.5, 1e-3);
+    /* An invalid camera is refused. */
+    Camera broken = hel;
+    broken.fx = 0;
+    FusionInput inv[2] = {{1, &ego, &de}, {7, &broken, &dh}};
+    assert_int_equal(fuse_ground(inv, 2, p, out), CP_ERR_ARG);
+}
+
+/* Weighted merge: noisy views 0.6 m apart within the gate average towards
+ * the nearer (more certain) camera. */
+static void test_fusion_weights(void **)
+{
+    const Camera ego = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, 0);
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 14, 0, 1.5, kPi, 0);
+    Detections de, dh;
+    de.push(seen(ego, 10.0, 0, 0.5f));   /* range 10 m: sigma 0.2+0.3 = 0.5 */
+    dh.push(seen(hel, 10.6, 0, 0.5f));   /* range 3.4 m: sigma 0.302 */
+    FusionParams p;
+    FusedList out;
+    FusionInput in[2] = {{1, &ego, &de}, {2, &hel, &dh}};
+    assert_int_equal(fuse_ground(in, 2, p, out), 0);
+    assert_int_equal(out.n, 1);
+    const double w1 = 0.5 / (0.5 * 0.5), w2 = 0.5 / (0.302 * 0.302);
+    assert_near(out.v[0].world.x(), (10.0 * w1 + 10.6 * w2) / (w1 + w2), 1e-3);
+}
+
+static Box bx(float x, float y, float w, float h, float s = 0.9f)
+{
+    Box b;
+    b.x = x;
+    b.y = y;
+    b.w = w;
+    b.h = h;
+    b.score = s;
+    return b;
+}
+
+static GtBox gb(int id, Box b, bool ignore = false)
+{
+    GtBox g;
+    g.id = id;
+    g.box = b;
+    g.ignore = ignore;
+    return g;
+}
+
+/* Hand-made boxes, values worked by hand:
+ *  ego GT: p1 (0,0,10,10), p2 (100,0,10,20); ego dets: (1,0,10,10) IoU 90/110
+ *  with p1; (200,200,10,10) a false positive.
+ *  helper GT: p2 (50,50,20,20), p3 (0,100,10,10); helper dets: (50,50,20,20)
+ *  IoU 1 with p2; (0,100,10,5) IoU 50/100 = 0.5 with p3.
+ *  Oracle: peds {1,2,3}, IoU_s = 0.818, 1.0, 0.5; tp 3, fp 1, n_det 4. */
+static void test_oracle_rule(void **)
+{
+    Detections de, dh;
+    de.push(bx(1, 0, 10, 10));
+    de.push(bx(200, 200, 10, 10));
+    dh.push(bx(50, 50, 20, 20));
+    dh.push(bx(0, 100, 10, 5));
+    GtBox ge[2] = {gb(1, bx(0, 0, 10, 10)), gb(2, bx(100, 0, 10, 20))};
+    GtBox gh[2] = {gb(2, bx(50, 50, 20, 20)), gb(3, bx(0, 100, 10, 10))};
+    OracleSource src[2] = {{&de, ge, 2}, {&dh, gh, 2}};
+    Counts c;
+    OraclePed peds[kMaxOraclePeds];
+    std::size_t np = 0;
+    assert_int_equal(oracle_fuse(src, 2, 0.5f, c, peds, &np), 0);
+    assert_int_equal(np, 3);
+    assert_int_equal(c.n_gt, 3);
+    assert_int_equal(c.tp, 3);
+    assert_int_equal(c.n_det, 4);
+    assert_near(peds[0].iou_s, 90.0 / 110.0, 1e-6);
+    assert_int_equal(peds[0].source, 0);
+    assert_near(peds[1].iou_s, 1.0, 1e-6);
+    assert_int_equal(peds[1].source, 1);
+    assert_near(peds[2].iou_s, 0.5, 1e-6);
+    assert_near(c.precision(), 0.75, 1e-9);
+    assert_near(c.recall(), 1.0, 1e-9);
+    assert_near(c.mean_iou(), (90.0 / 110.0 + 1.0 + 0.5) / 3.0, 1e-6);
+
+    /* The ego alone: p1 only (tp 1 of 2, fp 1). */
+    Counts e;
+    assert_int_equal(oracle_fuse(src, 1, 0.5f, e, nullptr, nullptr), 0);
+    assert_int_equal(e.n_gt, 2);
+    assert_int_equal(e.tp, 1);
+    assert_int_equal(e.n_det, 2);
+
+    /* Max rule: helper sees p2 at IoU 0.25 (no match), ego at 0.6 -> IoU_s
+     * from the ego. Ego det (100,0,10,12): IoU 120/200 = 0.6. Helper det
+     * (50,50,10,10): IoU 100/400 = 0.25. */
+    Detections de2, dh2;
+    de2.push(bx(100, 0, 10, 12));
+    dh2.push(bx(50, 50, 10, 10));
+    OracleSource s2[2] = {{&de2, ge, 2}, {&dh2, gh, 2}};
+    Counts c2;
+    assert_int_equal(oracle_fuse(s2, 2, 0.5f, c2, peds, &np), 0);
+    assert_int_equal(c2.tp, 1);
+    assert_near(peds[1].iou_s, 0.6, 1e-6);
+    assert_int_equal(peds[1].source, 0);
+    assert_near(peds[1].best_iou, 0.6, 1e-6);
+    assert_int_equal(c2.n_det, 2);   /* tp 1 + helper's false positive */
+}
+
+/* Fused objects against world truth: hit within the gate, ignored
+ * pedestrian neither hit nor miss, the rest false alarms. */
+static void test_eval_fused(void **)
+{
+    FusedList f;
+    f.n = 3;
+    f.v[0].world = Eigen::Vector2d(10, 0);
+    f.v[0].confidence = 0.9f;
+    f.v[1].world = Eigen::Vector2d(20.5, 1);
+    f.v[1].confidence = 0.8f;
+    f.v[2].world = Eigen::Vector2d(40, 0);
+    f.v[2].confidence = 0.7f;
+    WorldPed p[3];
+    p[0].x = 10.3;   /* 0.3 m from object 0 */
+    p[1].x = 20;
+    p[1].y = 1;
+    p[1].ignore = true;
+    p[2].x = 30;     /* missed */
+    Counts c;
+    long long n_iou = 0;
+    assert_int_equal(eval_fused(f, p, 3, 1.0, c, &n_iou), 0);
+    assert_int_equal(c.n_gt, 2);
+    assert_int_equal(c.tp, 1);
+    assert_int_equal(c.n_det, 2);
+    assert_int_equal(c.n_ignored_det, 1);
+    assert_near(c.recall(), 0.5, 1e-9);
+    assert_near(c.precision(), 0.5, 1e-9);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_camera_geometry),  cmocka_unit_test(test_fusion_two_views),
+        cmocka_unit_test(test_fusion_wrong_pose), cmocka_unit_test(test_fusion_weights),
+        cmocka_unit_test(test_oracle_rule),      cmocka_unit_test(test_eval_fused),
+    };
+    return cmocka_run_group_tests(tests, nullptr, nullptr);
+}
