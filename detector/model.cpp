@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <sys/stat.h>
 
 #include <opencv2/imgproc.hpp>
 
@@ -16,9 +17,47 @@ namespace cpd {
 
 namespace {
 
+/* OpenCV's messages end in newlines; errors here are one line. */
+std::string one_line(const std::string &msg)
+{
+    std::string s = msg;
+    for (char &c : s)
+        if (c == '\n' || c == '\r')
+            c = ' ';
+    while (!s.empty() && s.back() == ' ')
+        s.pop_back();
+    return s;
+}
+
 double ms_since(cp_mono_ns_t t0)
 {
     return static_cast<double>(cp_mono_now() - t0) / static_cast<double>(CP_NS_PER_MS);
+}
+
+/* OpenCV's Darknet importer reads a truncated .weights file without a word
+ * and leaves the rest of the network uninitialised. The file is a 20-byte
+ * header and then every parameter as float32, so its size must match the
+ * loaded network's parameter count; OpenCV also holds a few non-file blobs
+ * (the YOLO anchors), hence the small slack. */
+int check_darknet_size(cv::dnn::Net &net, const std::string &weights, std::string &err)
+{
+    struct stat st;
+    if (::stat(weights.c_str(), &st) != 0) {
+        err = "cannot stat " + weights;
+        return CP_ERR_IO;
+    }
+    std::size_t params = 0;
+    for (const cv::String &name : net.getLayerNames())
+        for (const cv::Mat &b : net.getLayer(net.getLayerId(name))->blobs)
+            params += b.total();
+    const long long expect = 20 + 4 * static_cast<long long>(params);
+    const long long got = static_cast<long long>(st.st_size);
+    if (got + 4096 < expect || got > expect + 4096) {
+        err = weights + ": " + std::to_string(got) + " bytes, the cfg needs about " + std::to_string(expect) +
+              " (truncated or for another cfg)";
+        return CP_ERR_IO;
+    }
+    return 0;
 }
 
 } // namespace
@@ -63,12 +102,17 @@ int Detector::load(const ModelSpec &spec, const DetectorParams &params, std::str
         }
     } catch (const cv::Exception &e) {
         err = "cannot load " + spec.name + " (" + family_name(spec.family) + ") from " + spec.file_a +
-              ": " + e.msg;
+              ": " + one_line(e.msg);
         return CP_ERR_IO;
     }
     if (net_.empty()) {
         err = "cannot load " + spec.name + " from " + spec.file_a + ": empty network";
         return CP_ERR_IO;
+    }
+    if (spec.family == Family::DarknetYolo) {
+        const int rc = check_darknet_size(net_, spec.file_b, err);
+        if (rc < 0)
+            return rc;
     }
     net_.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
     net_.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
@@ -118,7 +162,7 @@ int Detector::forward(int count, std::string &err)
         net_.setInput(blob_);
         net_.forward(outs_, out_names_);
     } catch (const cv::Exception &e) {
-        err = "forward failed: " + e.msg;
+        err = "forward failed: " + one_line(e.msg);
         return CP_ERR_STATE;
     }
     return 0;
