@@ -521,9 +521,12 @@ int DetectNode::step(cp_mono_ns_t now)
         const int i = order[static_cast<std::size_t>(k)];
         Slot &slot = slots_[static_cast<std::size_t>(i)];
         cv::Mat &img = frames_[static_cast<std::size_t>(nb)];
+        /* OpenCV 4.6's imdecode(buf, flags, &dst) returns dst unchanged when
+         * decoding fails, so dst is emptied first. */
+        img.release();
         try {
             cv::imdecode(cv::Mat(1, slot.jpeg_size, CV_8U, slot.jpeg.data()), cv::IMREAD_COLOR, &img);
-        } catch (const cv::Exception &e) {
+        } catch (const cv::Exception &) {
             img.release();
         }
         if (img.empty() || img.cols < 8 || img.rows < 8) {

@@ -4,3 +4,4 @@ cp_add_test(NAME test_detector_decode SOURCES test_detector_decode.cpp LIBS cp_d
 cp_add_test(NAME test_detector_fusion SOURCES test_detector_fusion.cpp LIBS cp_detect LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_detector_metrics SOURCES test_detector_metrics.cpp LIBS cp_detect LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_detector_model SOURCES test_detector_model.cpp LIBS cp_detect LABEL unit TIMEOUT 120)
+cp_add_test(NAME test_detector_node SOURCES test_detector_node.cpp LIBS cp_detect LABEL unit TIMEOUT 120)

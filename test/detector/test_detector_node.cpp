@@ -1,0 +1,305 @@
+/* cp-detect's engine over memq:// (detect_node.h): frames in, DETECTIONS /
+ * FUSED / EVAL out; newest-frame-per-source with drop counting; malformed
+ * messages, corrupt JPEG and bad camera models counted, never a crash. Uses
+ * the default model and bus.jpg from tools/setup.sh. */
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "c_runtime.h"
+#include "camera.h"
+#include "cp_channels.h"
+#include "cp_detections_t.h"
+#include "cp_eval_metrics_t.h"
+#include "cp_fused_objects_t.h"
+#include "cp_ground_truth_t.h"
+#include "cp_camera_frame_t.h"
+#include "cp_helper_frame_t.h"
+#include "detect_node.h"
+#include "testdata.h"
+
+extern "C" {
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+}
+
+using namespace cpd;
+
+static const double kPi = 3.14159265358979323846;
+
+struct Sink {
+    int dets = 0, fused = 0, eval = 0;
+    cp_detections_t last_det;
+    cp_fused_objects_t last_fused;
+    std::vector<cp_eval_metrics_t> evals;
+};
+
+static void on_det(const lcm_recv_buf_t *, const char *, const cp_detections_t *m, void *u)
+{
+    Sink *s = static_cast<Sink *>(u);
+    ++s->dets;
+    s->last_det = *m;
+}
+static void on_fused(const lcm_recv_buf_t *, const char *, const cp_fused_objects_t *m, void *u)
+{
+    Sink *s = static_cast<Sink *>(u);
+    ++s->fused;
+    s->last_fused = *m;
+}
+static void on_eval(const lcm_recv_buf_t *, const char *, const cp_eval_metrics_t *m, void *u)
+{
+    Sink *s = static_cast<Sink *>(u);
+    ++s->eval;
+    s->evals.push_back(*m);
+}
+
+static void drain(lcm_t *lc)
+{
+    while (lcm_handle_timeout(lc, 0) > 0) {
+    }
+}
+
+static void set_model(cp_camera_model_t &m, const Camera &c)
+{
+    std::memset(&m, 0, sizeof m);
+    m.width = c.width;
+    m.height = c.height;
+    m.fx = c.fx;
+    m.fy = c.fy;
+    m.cx = c.cx;
+    m.cy = c.cy;
+    for (int i = 0; i < 3; ++i)
+        m.position[i] = c.position[i];
+    for (int r = 0; r < 3; ++r)
+        for (int k = 0; k < 3; ++k)
+            m.rotation[3 * r + k] = c.R(r, k);
+}
+
+struct Fixture {
+    lcm_t *lc = nullptr;
+    DetectNode *node = nullptr;
+    Sink sink;
+    std::vector<std::uint8_t> jpeg;   /* bus.jpg scaled to 640x480 */
+    Camera cam;
+};
+
+static int setup(void **state)
+{
+    Fixture *f = new Fixture();
+    f->lc = lcm_create("memq://");
+    std::size_t n;
+    const cp_cfg_entry_t *tab = detect_config_table(&n);
+    DetectConfig cfg;
+    if (!f->lc || cp_config_defaults(tab, n, &cfg) < 0)
+        return -1;
+    char err[128];
+    (void)cp_config_set_pair(tab, n, &cfg, "eval_every=1", err, sizeof err);
+    f->node = new DetectNode();
+    std::string e;
+    if (f->node->init(cfg, 1, f->lc, e) < 0) {
+        std::fprintf(stderr, "init: %s (run tools/setup.sh)\n", e.c_str());
+        return -1;
+    }
+    cp_detections_t_subscribe(f->lc, "DETECTIONS_1", on_det, &f->sink);
+    cp_fused_objects_t_subscribe(f->lc, "FUSED_1", on_fused, &f->sink);
+    cp_eval_metrics_t_subscribe(f->lc, "EVAL_1", on_eval, &f->sink);
+    cv::Mat img = cv::imread(cp_testdata("bus.jpg")), small;
+    if (img.empty())
+        return -1;
+    cv::resize(img, small, cv::Size(640, 480));
+    cv::imencode(".jpg", small, f->jpeg);
+    f->cam = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, 0.02);
+    *state = f;
+    return 0;
+}
+
+static int teardown(void **state)
+{
+    Fixture *f = static_cast<Fixture *>(*state);
+    delete f->node;
+    lcm_destroy(f->lc);
+    delete f;
+    return 0;
+}
+
+static std::vector<std::uint8_t> cam_msg(Fixture &f, std::int64_t frame_id, const std::vector<std::uint8_t> &jpeg)
+{
+    cp_camera_frame_t m;
+    std::memset(&m, 0, sizeof m);
+    m.vehicle_id = 1;
+    m.frame_id = frame_id;
+    m.capture_utime = 1000000 + frame_id * 100000;
+    set_model(m.camera, f.cam);
+    m.jpeg_size = static_cast<int32_t>(jpeg.size());
+    m.jpeg = const_cast<uint8_t *>(jpeg.data());
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_camera_frame_t_encoded_size(&m)));
+    assert_true(cp_camera_frame_t_encode(buf.data(), 0, static_cast<int>(buf.size()), &m) > 0);
+    return buf;
+}
+
+static std::vector<std::uint8_t> helper_msg(Fixture &f, int ego, int helper, std::int64_t frame_id,
+                                            const std::vector<std::uint8_t> &jpeg, const Camera &c)
+{
+    cp_helper_frame_t m;
+    std::memset(&m, 0, sizeof m);
+    m.ego_id = ego;
+    m.helper_id = helper;
+    m.frame_id = frame_id;
+    m.capture_utime = 1000000 + frame_id * 100000;
+    set_model(m.camera, c);
+    m.frag_count = 4;
+    m.n_missing = 1;
+    m.missing[2] = 1;
+    m.missing_fraction = 0.25f;
+    m.jpeg_size = static_cast<int32_t>(jpeg.size());
+    m.jpeg = const_cast<uint8_t *>(jpeg.data());
+    (void)f;
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_helper_frame_t_encoded_size(&m)));
+    assert_true(cp_helper_frame_t_encode(buf.data(), 0, static_cast<int>(buf.size()), &m) > 0);
+    return buf;
+}
+
+static void test_frames_and_drops(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    const DetectStats before = f.node->stats();
+    /* Two ego frames before the detector runs: the first is dropped. */
+    auto a = cam_msg(f, 1, f.jpeg), b = cam_msg(f, 2, f.jpeg);
+    f.node->on_camera(a.data(), static_cast<int>(a.size()), cp_mono_now());
+    f.node->on_camera(b.data(), static_cast<int>(b.size()), cp_mono_now());
+    assert_true(f.node->pending());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    assert_false(f.node->pending());
+    assert_int_equal(f.node->step(cp_mono_now()), 0);
+    drain(f.lc);
+    const DetectStats &s = f.node->stats();
+    assert_int_equal(s.dropped - before.dropped, 1);
+    assert_int_equal(s.frames_detected - before.frames_detected, 1);
+    assert_int_equal(f.sink.dets, 1);
+    assert_int_equal(f.sink.last_det.frame_id, 2);
+    assert_int_equal(f.sink.last_det.source_id, 1);
+    assert_int_equal(f.sink.last_det.ego_id, 1);
+    assert_true(f.sink.last_det.n >= 2);   /* bus.jpg at 640x480: the two big men at least */
+    assert_true(f.sink.last_det.forward_ms > 0);
+    assert_int_equal(f.sink.fused, 1);
+    assert_int_equal(f.sink.last_fused.ego_frame_id, 2);
+    assert_int_equal(f.sink.last_fused.n_frames, 1);
+}
+
+static void test_bad_inputs(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    const DetectStats b = f.node->stats();
+    auto good = cam_msg(f, 3, f.jpeg);
+    /* Truncated, empty and garbage messages. */
+    f.node->on_camera(good.data(), static_cast<int>(good.size() / 2), cp_mono_now());
+    f.node->on_camera(good.data(), 0, cp_mono_now());
+    std::vector<std::uint8_t> junk(300, 0xff);
+    f.node->on_camera(junk.data(), static_cast<int>(junk.size()), cp_mono_now());
+    f.node->on_helper(junk.data(), static_cast<int>(junk.size()), cp_mono_now());
+    f.node->on_gt(junk.data(), 10);
+    assert_int_equal(f.node->stats().bad_msgs - b.bad_msgs, 5);
+    assert_false(f.node->pending());
+    /* A well-formed message whose JPEG is garbage, and one cut short. */
+    std::vector<std::uint8_t> notjpeg(5000, 0x42);
+    auto m1 = cam_msg(f, 4, notjpeg);
+    f.node->on_camera(m1.data(), static_cast<int>(m1.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 0);
+    assert_int_equal(f.node->stats().bad_jpeg - b.bad_jpeg, 1);
+    /* A helper frame for another ego, and one claiming to be from the ego. */
+    auto h1 = helper_msg(f, 9, 5, 1, f.jpeg, f.cam), h2 = helper_msg(f, 1, 1, 1, f.jpeg, f.cam);
+    f.node->on_helper(h1.data(), static_cast<int>(h1.size()), cp_mono_now());
+    f.node->on_helper(h2.data(), static_cast<int>(h2.size()), cp_mono_now());
+    assert_int_equal(f.node->stats().bad_msgs - b.bad_msgs, 7);
+    /* A camera model that does not match the image: detected, not fused. */
+    Camera wrong = make_camera(1280, 720, 1.0, 0, 0, 1.5, 0, 0);
+    auto h3 = helper_msg(f, 1, 6, 1, f.jpeg, wrong);
+    f.node->on_helper(h3.data(), static_cast<int>(h3.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    assert_int_equal(f.node->stats().bad_camera - b.bad_camera, 1);
+    drain(f.lc);
+    assert_int_equal(f.sink.last_det.source_id, 6);
+    assert_true(std::fabs(f.sink.last_det.missing_fraction - 0.25f) < 1e-6f);
+}
+
+/* Ego and helper frames with ground truth: detections per source, fusion
+ * with the helper, EVAL for each source, SOURCE_FUSED and SOURCE_ORACLE. */
+static void test_fusion_and_eval(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    f.sink.evals.clear();
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 0, 0.2, 1.5, 0, 0.02);
+    /* Truth: the 640x480 bus frame's left man, scaled from the regression
+     * box (45,400,164,488) in 810x1080 by (0.790, 0.444). */
+    cp_ground_truth_t g;
+    std::memset(&g, 0, sizeof g);
+    g.n = 2;
+    g.pedestrians[0].ped_id = 11;
+    g.pedestrians[0].in_view = 1;
+    g.pedestrians[0].box[0] = 35.6f;
+    g.pedestrians[0].box[1] = 177.8f;
+    g.pedestrians[0].box[2] = 129.6f;
+    g.pedestrians[0].box[3] = 216.9f;
+    g.pedestrians[0].visible_fraction = 1.0f;
+    g.pedestrians[1] = g.pedestrians[0];
+    g.pedestrians[1].ped_id = 12;
+    g.pedestrians[1].box[0] = 500;   /* nobody there: a miss */
+    g.pedestrians[1].box[1] = 50;
+    g.pedestrians[1].box[2] = 20;
+    g.pedestrians[1].box[3] = 40;
+    std::uint8_t buf[8192];
+    for (int veh : {1, 5}) {
+        g.vehicle_id = veh;
+        g.frame_id = 10;
+        const int len = cp_ground_truth_t_encode(buf, 0, sizeof buf, &g);
+        assert_true(len > 0);
+        f.node->on_gt(buf, len);
+    }
+    auto h = helper_msg(f, 1, 5, 10, f.jpeg, hel);
+    f.node->on_helper(h.data(), static_cast<int>(h.size()), cp_mono_now());
+    auto e = cam_msg(f, 10, f.jpeg);
+    f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 2);
+    drain(f.lc);
+    assert_int_equal(f.sink.last_fused.ego_frame_id, 10);
+    assert_int_equal(f.sink.last_fused.n_frames, 2);
+    /* The same image from a camera 0.2 m to the left: most objects were seen by both. */
+    int both = 0;
+    for (int i = 0; i < f.sink.last_fused.n; ++i)
+        both += f.sink.last_fused.objects[i].n_sources == 2;
+    assert_true(both >= 1);
+    bool ego = false, helper = false, fused = false, oracle = false;
+    for (const cp_eval_metrics_t &m : f.sink.evals) {
+        if (m.source_id == 1) {
+            ego = true;
+            assert_int_equal(m.n_gt, 2);
+            assert_int_equal(m.tp, 1);
+            assert_true(std::fabs(m.recall - 0.5f) < 1e-6f);
+        }
+        helper |= m.source_id == 5;
+        std::printf("# eval source %d: frames %d gt %d det %d tp %d\n", m.source_id, m.n_frames, m.n_gt, m.n_det, m.tp);
+        if (m.source_id == CP_EVAL_METRICS_T_SOURCE_ORACLE) {
+            oracle = true;
+            assert_int_equal(m.n_gt, 2);
+            assert_int_equal(m.tp, 1);
+        }
+        fused |= m.source_id == CP_EVAL_METRICS_T_SOURCE_FUSED;
+    }
+    assert_true(ego && helper && fused && oracle);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_frames_and_drops),
+        cmocka_unit_test(test_bad_inputs),
+        cmocka_unit_test(test_fusion_and_eval),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}
