@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <opencv2/core/utils/logger.hpp>
+
 #include "c_runtime.h"
 #include "detect_config.h"
 #include "detect_node.h"
@@ -41,6 +43,8 @@ void log_stats(const cpd::DetectStats &s, const char *when)
 
 int main(int argc, char **argv)
 {
+    /* OpenCV's own warnings would break the one-line error rule. */
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
     std::size_t ntab;
     const cp_cfg_entry_t *tab = cpd::detect_config_table(&ntab);
     cpd::DetectConfig cfg;

@@ -11,6 +11,8 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <opencv2/core/utils/logger.hpp>
+
 #include "coco.h"
 #include "detect_config.h"
 #include "eval_run.h"
@@ -66,6 +68,8 @@ void json_string(const char *key, const std::string &v, bool comma)
 
 int main(int argc, char **argv)
 {
+    /* OpenCV's own warnings would break the one-line error rule. */
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
     std::size_t ntab;
     const cp_cfg_entry_t *tab = cpd::detect_config_table(&ntab);
     cpd::DetectConfig cfg;

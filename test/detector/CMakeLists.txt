@@ -5,3 +5,5 @@ cp_add_test(NAME test_detector_fusion SOURCES test_detector_fusion.cpp LIBS cp_d
 cp_add_test(NAME test_detector_metrics SOURCES test_detector_metrics.cpp LIBS cp_detect LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_detector_model SOURCES test_detector_model.cpp LIBS cp_detect LABEL unit TIMEOUT 120)
 cp_add_test(NAME test_detector_node SOURCES test_detector_node.cpp LIBS cp_detect LABEL unit TIMEOUT 120)
+cp_add_test(NAME test_detector_eval SOURCES test_detector_eval.cpp LIBS PkgConfig::CJSON LABEL unit TIMEOUT 120)
+add_dependencies(test_detector_eval cp-eval)
