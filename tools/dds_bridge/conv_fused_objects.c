@@ -1,0 +1,63 @@
+/* cp_fused_objects_t <-> cpobu_msgs::msg::dds_::FusedObjects_. */
+#include <string.h>
+
+#include "convert.h"
+#include "cp_err.h"
+
+typedef cpobu_msgs_msg_dds__FusedObjects_ dds_fused_t;
+typedef cpobu_msgs_msg_dds__FusedObject_ dds_object_t;
+
+_Static_assert(CP_FUSED_OBJECTS_T_MAX_OBJECTS == cpobu_msgs_msg_MAX_OBJECTS, "MAX_OBJECTS");
+_Static_assert(CP_FUSED_OBJECT_T_MAX_SOURCES == cpobu_msgs_msg_MAX_SOURCES, "MAX_SOURCES");
+
+/* The fields both directions copy alike (every name matches). */
+#define FUSED_HEADER()                                                        \
+    do {                                                                      \
+        CPB_COPY(utime); CPB_COPY(seq); CPB_COPY(ego_id);                     \
+        CPB_COPY(ego_frame_id); CPB_COPY(oldest_capture_utime);               \
+        CPB_COPY(n_frames); CPB_COPY(n);                                      \
+    } while (0)
+#define FUSED_OBJECT()                                                        \
+    do {                                                                      \
+        CPB_COPY(object_id); CPB_COPY(x); CPB_COPY(y);                        \
+        CPB_COPY(world_x); CPB_COPY(world_y); CPB_COPY(confidence);           \
+        CPB_COPY(n_sources); CPB_COPY_ARRAY(source_ids); CPB_COPY_ARRAY(box); \
+    } while (0)
+
+static void object_to_dds(const cp_fused_object_t *in, dds_object_t *out)
+{
+    FUSED_OBJECT();
+    out->in_ego_image = in->in_ego_image != 0;
+}
+
+static void object_to_lcm(const dds_object_t *in, cp_fused_object_t *out)
+{
+    FUSED_OBJECT();
+    out->in_ego_image = in->in_ego_image ? 1 : 0;
+}
+
+int cpb_fused_objects_to_dds(const cp_fused_objects_t *in, dds_fused_t *out)
+{
+    if (cpb_check_count(in->n, cpobu_msgs_msg_MAX_OBJECTS))
+        return CP_ERR_RANGE;
+    for (int i = 0; i < in->n; i++)
+        if (cpb_check_count(in->objects[i].n_sources, cpobu_msgs_msg_MAX_SOURCES))
+            return CP_ERR_RANGE;
+    FUSED_HEADER();
+    for (int i = 0; i < cpobu_msgs_msg_MAX_OBJECTS; i++)
+        object_to_dds(&in->objects[i], &out->objects[i]);
+    return CP_OK;
+}
+
+int cpb_fused_objects_to_lcm(const dds_fused_t *in, cp_fused_objects_t *out)
+{
+    if (cpb_check_count(in->n, cpobu_msgs_msg_MAX_OBJECTS))
+        return CP_ERR_RANGE;
+    for (int i = 0; i < in->n; i++)
+        if (cpb_check_count(in->objects[i].n_sources, cpobu_msgs_msg_MAX_SOURCES))
+            return CP_ERR_RANGE;
+    FUSED_HEADER();
+    for (int i = 0; i < cpobu_msgs_msg_MAX_OBJECTS; i++)
+        object_to_lcm(&in->objects[i], &out->objects[i]);
+    return CP_OK;
+}
