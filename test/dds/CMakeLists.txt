@@ -1,0 +1,18 @@
+# Tests of cp-dds-bridge (tools/dds_bridge). Unit tests link the library;
+# test_dds_bridge_loop and _status run a real DDS participant, so they run
+# in a private loopback namespace (NETNS) with a loopback-only Cyclone config
+# (notes/ecosystem.md 5.3). two_hosts.sh builds two namespaces joined by a veth
+# pair. The benchmark (label bench) is tools/bench/dds.sh.
+add_library(dds_probe_msgs STATIC probe_msgs.c)
+target_link_libraries(dds_probe_msgs PUBLIC cp_dds_bridge cp_common)
+cp_warnings(dds_probe_msgs)
+
+add_executable(dds_probe dds_probe.c)
+target_link_libraries(dds_probe PRIVATE dds_probe_msgs m)
+set_target_properties(dds_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
+cp_warnings(dds_probe)
+
+# Two hosts on one machine: needs root (ip netns add) and the independent
+# DDS client from tools/setup.d/60-dds.sh. Runs its own namespaces, so no NETNS.
+cp_add_script_test(NAME test_dds_two_hosts
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts.sh LABEL scenario TIMEOUT 90 SERIAL)
