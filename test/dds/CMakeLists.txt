@@ -16,3 +16,10 @@ cp_warnings(dds_probe)
 # DDS client from tools/setup.d/60-dds.sh. Runs its own namespaces, so no NETNS.
 cp_add_script_test(NAME test_dds_two_hosts
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts.sh LABEL scenario TIMEOUT 90 SERIAL)
+
+cp_add_test(NAME test_dds_convert SOURCES test_dds_convert.c LIBS dds_probe_msgs
+  LABEL unit TIMEOUT 30 WRAP malloc)
+cp_add_test(NAME test_dds_routes SOURCES test_dds_routes.c LIBS cp_dds_bridge
+  LABEL unit TIMEOUT 30)
+cp_add_test(NAME test_dds_loopguard SOURCES test_dds_loopguard.c LIBS cp_dds_bridge
+  LABEL unit TIMEOUT 30)
