@@ -23,3 +23,5 @@ cp_add_test(NAME test_dds_routes SOURCES test_dds_routes.c LIBS cp_dds_bridge
   LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_dds_loopguard SOURCES test_dds_loopguard.c LIBS cp_dds_bridge
   LABEL unit TIMEOUT 30)
+cp_add_test(NAME test_dds_bridge SOURCES test_dds_bridge.c LIBS dds_probe_msgs
+  LABEL unit TIMEOUT 60 NETNS)
