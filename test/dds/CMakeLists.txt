@@ -25,3 +25,8 @@ cp_add_test(NAME test_dds_loopguard SOURCES test_dds_loopguard.c LIBS cp_dds_bri
   LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_dds_bridge SOURCES test_dds_bridge.c LIBS dds_probe_msgs
   LABEL unit TIMEOUT 60 NETNS)
+
+# The benchmark (not run by tools/test.sh): ctest -L bench -R bench_dds, or
+# run tools/bench/dds.sh directly and read its lines.
+cp_add_script_test(NAME bench_dds COMMAND ${CMAKE_SOURCE_DIR}/tools/bench/dds.sh
+  LABEL bench TIMEOUT 600 SERIAL)

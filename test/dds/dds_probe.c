@@ -9,6 +9,8 @@
  *                   namespaces share the kernel clock); sub reports latency
  *     --linger MS   sub: keep listening MS after the last expected message
  *                   to catch duplicates (default 300)
+ *     --idle MS     sub: give up MS after the last message once one arrived
+ *                   (throughput runs with losses end early; default off)
  *     --url URL     LCM URL (default $LCM_DEFAULT_URL / LCM's default)
  *
  * sub prints one line "probe CHANNEL type=... received=R expected=N
@@ -112,7 +114,7 @@ static double pct(const double *sorted, long long n, double q)
 static int usage(void)
 {
     (void)fprintf(stderr, "usage: dds_probe pub|sub TYPE CHANNEL COUNT RATE_HZ|TIMEOUT_S "
-                          "[--seed N] [--jpeg N] [--stamp] [--linger MS] [--url URL]\n");
+                          "[--seed N] [--jpeg N] [--stamp] [--linger MS] [--idle MS] [--url URL]\n");
     return 2;
 }
 
@@ -140,7 +142,7 @@ int main(int argc, char **argv)
     }
     p.seed = 1;
     p.jpeg_bytes = 100000;
-    long long linger_ms = 300;
+    long long linger_ms = 300, idle_ms = 0;
     for (int i = 6; i < argc; i++) {
         if (!strcmp(argv[i], "--stamp"))
             p.stamp = 1;
@@ -150,6 +152,8 @@ int main(int argc, char **argv)
             p.jpeg_bytes = (int32_t)atol(argv[++i]);
         else if (i + 1 < argc && !strcmp(argv[i], "--linger"))
             linger_ms = atoll(argv[++i]);
+        else if (i + 1 < argc && !strcmp(argv[i], "--idle"))
+            idle_ms = atoll(argv[++i]);
         else if (i + 1 < argc && !strcmp(argv[i], "--url"))
             url = argv[++i];
         else {
@@ -175,7 +179,8 @@ int main(int argc, char **argv)
     if (!strcmp(mode, "pub")) {
         cp_period_t per;
         cp_mono_ns_t period = arg5 > 0 ? (cp_mono_ns_t)(1e9 / arg5) : 0;
-        cp_period_init(&per, cp_mono_now(), period > 0 ? period : 1);
+        const cp_mono_ns_t t0 = cp_mono_now();
+        cp_period_init(&per, t0, period > 0 ? period : 1);
         for (long long s = 0; s < p.count && !cp_stop_signal; s++) {
             if (period > 0)
                 (void)cp_period_wait(&per, &cp_stop_signal);
@@ -189,7 +194,10 @@ int main(int argc, char **argv)
                 break;
             }
         }
-        (void)printf("probe-pub %s type=%s sent=%lld\n", channel, p.t->name, p.count);
+        double span = (double)(cp_mono_now() - t0) / 1e9;
+        (void)printf("probe-pub %s type=%s sent=%lld span_s=%.3f rate_hz=%.1f slips=%lld\n", channel,
+                     p.t->name, p.count, span, span > 0 ? (double)p.count / span : 0.0,
+                     (long long)per.slips);
     } else if (!strcmp(mode, "sub")) {
         p.seen = calloc((size_t)p.count, 1);
         p.lat_us = calloc((size_t)p.count, sizeof(double));
@@ -198,9 +206,15 @@ int main(int argc, char **argv)
         if (!lcm_subscribe(lc, channel, on_msg, &p))
             return 1;
         cp_mono_ns_t deadline = cp_mono_now() + (cp_mono_ns_t)(arg5 * 1e9);
-        while (!cp_stop_signal && p.received < p.count && cp_mono_now() < deadline)
-            if (cp_lcm_handle_once(lc, deadline) < 0)
+        for (;;) {
+            cp_mono_ns_t until = deadline;
+            if (idle_ms > 0 && p.received > 0 && p.last_ns + idle_ms * CP_NS_PER_MS < until)
+                until = p.last_ns + idle_ms * CP_NS_PER_MS;
+            if (cp_stop_signal || p.received >= p.count || cp_mono_now() >= until)
                 break;
+            if (cp_lcm_handle_once(lc, until) < 0)
+                break;
+        }
         cp_mono_ns_t linger = cp_mono_now() + linger_ms * CP_NS_PER_MS;
         while (!cp_stop_signal && cp_mono_now() < linger)
             if (cp_lcm_handle_once(lc, linger) < 0)

@@ -14,7 +14,7 @@ BRIDGE=$BUILD/bin/cp-dds-bridge
 PROBE=$BUILD/test/dds_probe
 VENV=${CPOBU_HOME:-$HOME/.cache/cpobu}/venv-dds
 IDL=$ROOT/tools/dds_bridge/idl/cpobu_msgs.idl
-. "$ROOT/test/dds/netns_pair.sh"
+. "$ROOT/tools/dds_bridge/netns_pair.sh"
 [ -x "$BRIDGE" ] && [ -x "$PROBE" ] || { echo "two_hosts: build first ($BRIDGE, $PROBE)" >&2; exit 2; }
 [ -x "$VENV/bin/python" ] || { echo "two_hosts: independent DDS client missing: $VENV (run tools/setup.sh)" >&2; exit 2; }
 

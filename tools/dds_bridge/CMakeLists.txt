@@ -9,8 +9,12 @@ add_library(cp_dds_bridge STATIC
   conv_common.c conv_fused_objects.c conv_detections.c conv_ego_cycle.c
   conv_link_stats.c conv_grant.c conv_vehicle_state.c conv_camera_frame.c
   conv_bridge_status.c)
-target_include_directories(cp_dds_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cp_dds_bridge PUBLIC cp_dds_idl cp_common cp_lcmtypes CycloneDDS::ddsc)
+# The idlc target carries its generated .c as an interface source; link it
+# PRIVATE so that source is compiled here only (its GENERATED property is
+# visible in this directory alone), and export the generated header's dir.
+target_include_directories(cp_dds_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
+target_link_libraries(cp_dds_bridge PRIVATE cp_dds_idl)
+target_link_libraries(cp_dds_bridge PUBLIC cp_common cp_lcmtypes CycloneDDS::ddsc)
 cp_warnings(cp_dds_bridge)
 
 add_executable(cp-dds-bridge main.c)

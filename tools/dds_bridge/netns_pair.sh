@@ -1,4 +1,4 @@
-# netns_pair.sh: sourced by two_hosts.sh and tools/bench/dds.sh. Two network
+# netns_pair.sh: sourced by test/dds/two_hosts.sh and tools/bench/dds.sh. Two network
 # namespaces ("hosts") joined by a veth pair, 10.231.0.1/24 and .2, each with
 # lo up and multicast routed to lo, so LCM udpm stays on each host's
 # loopback while Cyclone DDS talks unicast over the veth only (no multicast,
