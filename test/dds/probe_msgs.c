@@ -43,7 +43,8 @@ static void fill_detections(cp_rng_t *r, cp_detections_t *m)
 static void fill_ego_cycle(cp_rng_t *r, cp_ego_cycle_t *m)
 {
     m->ego_id = i32(r); m->request_id = i64(r); m->deadline_us = i32(r); m->collect_us = i32(r);
-    m->estimate_us = i32(r); m->select_us = i32(r); m->alloc_us = i32(r); m->total_us = i32(r);
+    m->estimate_us = i32(r); m->solve_us = i32(r); m->grant_us = i32(r); m->total_us = i32(r);
+    m->needed_help = b01(r);
     m->deadline_hit = b01(r); m->missed = b01(r); m->misses = i64(r); m->slips = i64(r);
     m->max_total_us = i32(r); m->evaluations = i32(r); m->F1 = f64(r); m->F2 = f64(r);
     m->n_candidates = cnt(r, CP_EGO_CYCLE_T_MAX_CANDIDATES);

@@ -13,7 +13,7 @@ _Static_assert(CP_EGO_CYCLE_T_MAX_HELPERS == cpobu_msgs_msg_MAX_HELPERS, "MAX_HE
     do {                                                                      \
         CPB_COPY(utime); CPB_COPY(seq); CPB_COPY(ego_id);                     \
         CPB_COPY(request_id); CPB_COPY(deadline_us); CPB_COPY(collect_us);    \
-        CPB_COPY(estimate_us); CPB_COPY(select_us); CPB_COPY(alloc_us);       \
+        CPB_COPY(estimate_us); CPB_COPY(solve_us); CPB_COPY(grant_us);        \
         CPB_COPY(total_us); CPB_COPY(misses); CPB_COPY(slips);                \
         CPB_COPY(max_total_us); CPB_COPY(evaluations); CPB_COPY(F1);          \
         CPB_COPY(F2); CPB_COPY(n_candidates); CPB_COPY_ARRAY(candidate_ids);  \
@@ -35,6 +35,7 @@ int cpb_ego_cycle_to_dds(const cp_ego_cycle_t *in, dds_cycle_t *out)
         return CP_ERR_RANGE;
     EGO_CYCLE();
     out->deadline_hit = in->deadline_hit != 0;
+    out->needed_help = in->needed_help != 0;
     out->missed = in->missed != 0;
     return CP_OK;
 }
@@ -45,6 +46,7 @@ int cpb_ego_cycle_to_lcm(const dds_cycle_t *in, cp_ego_cycle_t *out)
         return CP_ERR_RANGE;
     EGO_CYCLE();
     out->deadline_hit = in->deadline_hit ? 1 : 0;
+    out->needed_help = in->needed_help ? 1 : 0;
     out->missed = in->missed ? 1 : 0;
     return CP_OK;
 }
