@@ -303,7 +303,7 @@ static void start_cycle(obu_t *o)
     req.ack_window_ms = (int32_t)o->cfg.ack_window_ms;
     req.max_helpers = (int32_t)o->cfg.max_helpers;
     int len = cp_help_request_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, &req);
-    if (len < 0 || obu_send_ota(o, CP_OTA_PACKET_T_BROADCAST, o->inner_buf, len, len, 0, 0) != CP_OK) {
+    if (len < 0 || obu_send_control(o, o->inner_buf, len) != CP_OK) {
         CP_WARN(OBU_EV_REQUEST, "cycle %lld: sending the help request failed", (long long)e->cycle);
         publish_report(o);
         return;
@@ -313,6 +313,31 @@ static void start_cycle(obu_t *o)
     e->phase = EGO_COLLECT;
     e->window_end_ns = o->now.mono_ns + o->cfg.ack_window_ms * CP_NS_PER_MS;
     CP_DEBUG(OBU_EV_REQUEST, "cycle %lld: request %lld", (long long)e->cycle, (long long)e->request_id);
+}
+
+/* Hysteresis for the optimising solvers: last cycle's helpers stay when
+ * they are still feasible and the new set is not better by switch_margin
+ * (relative), since every switch costs a grant round trip and a partial
+ * frame. The baselines are left as they are, for honest comparisons. */
+static void keep_previous_if_close(obu_t *o)
+{
+    ego_t *e = &o->ego;
+    sel_algo_t a = e->params.algo;
+    if (e->prev_n == 0 || (a != SEL_ALGO_GA && a != SEL_ALGO_EXACT && a != SEL_ALGO_GREEDY))
+        return;
+    if (e->prev_n == e->res.n_selected &&
+        memcmp(e->prev_ids, e->res.selected, sizeof(int32_t) * (size_t)e->prev_n) == 0)
+        return;
+    sel_result_t prev;
+    if (sel_evaluate(&e->inst, e->prev_ids, e->prev_n, NULL, &e->ws, &prev) != CP_OK)
+        return;                            /* a previous helper is gone or infeasible */
+    if (prev.F >= e->res.F - o->cfg.switch_margin * fabs(e->res.F)) {
+        prev.evaluations += e->res.evaluations;
+        prev.deadline_hit = e->res.deadline_hit;
+        e->res = prev;
+        e->kept_previous = 1;
+        e->decisions_kept++;
+    }
 }
 
 static void decide(obu_t *o)
@@ -326,6 +351,10 @@ static void decide(obu_t *o)
     int64_t t1 = clock_now(o);
     e->params.deadline_ns = t0 + o->cfg.solver_budget_us * CP_NS_PER_US;
     int rc = sel_solve(&e->inst, &e->params, &e->ws, &e->res);
+    e->solver_res = e->res;
+    e->kept_previous = 0;
+    if (rc == CP_OK)
+        keep_previous_if_close(o);
     int64_t t2 = clock_now(o);
     cp_grant_t *g = &e->grant;
     memset(g, 0, sizeof *g);
@@ -350,7 +379,7 @@ static void decide(obu_t *o)
     g->valid_from_utime = o->now.wall_us;
     g->valid_until_utime = o->now.wall_us + o->cfg.grant_validity_ms * 1000;
     int len = cp_grant_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, g);
-    if (len < 0 || obu_send_ota(o, CP_OTA_PACKET_T_BROADCAST, o->inner_buf, len, len, 0, 0) != CP_OK)
+    if (len < 0 || obu_send_control(o, o->inner_buf, len) != CP_OK)
         CP_WARN(OBU_EV_DECISION, "cycle %lld: sending the grant failed", (long long)e->cycle);
     int64_t t3 = clock_now(o);
 
@@ -375,13 +404,17 @@ static void decide(obu_t *o)
         r->selected_ids[k] = e->res.selected[k];
         r->slots[k] = e->res.slots[k];
     }
+    e->prev_n = e->res.n_selected;
+    memcpy(e->prev_ids, e->res.selected, sizeof e->prev_ids);
     e->cycles_helped++;
     publish_report(o);
-    CP_INFO(OBU_EV_DECISION, "cycle %lld: %d Acks of %d vehicles, selected %d (F1 %.4f F2 %.4f, %d us%s)",
+    CP_INFO(OBU_EV_DECISION, "cycle %lld: %d Acks of %d vehicles, selected %d (F1 %.4f F2 %.4f, %d us%s%s)",
             (long long)e->cycle, e->n_acks, e->inst.n_vehicles, e->res.n_selected, e->res.F1, e->res.F2,
-            r->total_us, e->res.deadline_hit ? ", solver budget hit" : "");
+            r->total_us, e->res.deadline_hit ? ", solver budget hit" : "",
+            e->kept_previous ? ", kept last cycle's helpers" : "");
     if (o->cfg.instance_dir[0])      /* after the deadline-bound work */
-        (void)instance_dump(o->cfg.instance_dir, e->cycle, &e->inst, &e->params, &e->res);
+        (void)instance_dump(o->cfg.instance_dir, e->cycle, &e->inst, &e->params, &e->solver_res,
+                            &e->res, e->kept_previous);
 }
 
 void ego_tick(obu_t *o)

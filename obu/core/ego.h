@@ -42,7 +42,12 @@ typedef struct {
     sel_instance_t inst;
     sel_params_t params;
     sel_workspace_t ws;
-    sel_result_t res;
+    sel_result_t res;           /* the decision taken */
+    sel_result_t solver_res;    /* what the solver chose this cycle */
+    int kept_previous;          /* the decision kept last cycle's helpers */
+    int prev_n;
+    int32_t prev_ids[SEL_MAX_SELECT];
+    int64_t decisions_kept;
     sl_analytical_table_t prior;
 
     reasm_t reasm;

@@ -16,6 +16,8 @@ static int fragment_header_bytes(void)
     return cp_frame_fragment_t_encoded_size(&f) - CP_FRAG_MAX_PAYLOAD;
 }
 
+static int64_t fragment_cost_bits(const obu_t *o, int air_bytes);
+
 void helper_init(obu_t *o)
 {
     helper_t *h = &o->helper;
@@ -44,8 +46,11 @@ void helper_on_request(obu_t *o, const cp_help_request_t *req)
         return;
     h->last_request_id = req->request_id;
     h->ego_id = req->ego_id;
-    if (obu_send_beacon(o, req->request_id) == CP_OK)
+    if (obu_send_beacon(o, req->request_id) == CP_OK) {
         h->requests_answered++;
+        if (o->skip_beacons < 2)      /* the Ack takes the next beacon's place */
+            o->skip_beacons++;
+    }
 }
 
 void helper_on_grant(obu_t *o, const cp_grant_t *g)
@@ -102,7 +107,14 @@ void helper_on_camera(obu_t *o, int64_t frame_id, int64_t capture_utime,
     h->last_camera_ns = o->now.mono_ns;
     if (!h->granted)
         return;
-    if (h->have_frame) {             /* the newest frame wins over an unsent old one */
+    /* A frame in flight is finished first: a whole older frame is worth more
+     * than two halves. Only when it has been in flight too long does the new
+     * one replace it. */
+    if (h->have_frame) {
+        if (o->now.mono_ns - h->frame_start_ns < o->cfg.max_frame_age_ms * CP_NS_PER_MS) {
+            h->frames_skipped++;
+            return;
+        }
         h->frames_dropped++;
         CP_DEBUG(OBU_EV_FRAME_DROP, "frame %lld dropped with %d of %d fragments unsent",
                  (long long)h->frame_id, h->stripes.n - h->next_stripe, h->stripes.n);
@@ -119,6 +131,7 @@ void helper_on_camera(obu_t *o, int64_t frame_id, int64_t capture_utime,
         return;
     }
     h->have_frame = 1;
+    h->frame_start_ns = o->now.mono_ns;
     h->next_stripe = 0;
     h->frame_id = frame_id;
     h->capture_utime = capture_utime;
@@ -138,11 +151,26 @@ void helper_on_camera(obu_t *o, int64_t frame_id, int64_t capture_utime,
     if (h->camera_hz > 0.0 && h->period_ns > 0) {
         double periods = 1e9 / h->camera_hz / (double)h->period_ns;
         double budget = (double)h->slots * h->slot_bits * periods;
-        if ((double)bits > budget && h->quality > 20)
-            h->quality -= 5;
-        else if ((double)bits < 0.7 * budget && h->quality < (int)o->cfg.stream_quality)
+        double cost = 0.0;
+        for (int k = 0; k < h->stripes.n; k++)
+            cost += (double)fragment_cost_bits(o, fragment_header_bytes() + h->stripes.len[k]);
+        if (cost > budget && h->quality > 15)
+            h->quality -= cost > 1.5 * budget ? 15 : 5;
+        else if (cost < 0.6 * budget && h->quality < (int)o->cfg.stream_quality)
             h->quality += 5;
+        if (h->quality < 15)
+            h->quality = 15;
     }
+}
+
+/* What a fragment takes from the budget: the sidelink carries a packet on
+ * whole resources of S sub-channel slots, so its slots round up to those. */
+static int64_t fragment_cost_bits(const obu_t *o, int air_bytes)
+{
+    const helper_t *h = &o->helper;
+    int64_t S = o->cfg.sl_subchannels, bits = (int64_t)air_bytes * 8;
+    int64_t slots = (bits + h->slot_bits - 1) / h->slot_bits;
+    return (slots + S - 1) / S * S * h->slot_bits;
 }
 
 /* Sends the fragments that fit this period's budget. */
@@ -155,7 +183,7 @@ static void send_period(obu_t *o)
     while (h->have_frame && h->next_stripe < h->stripes.n) {
         int k = h->next_stripe;
         int air = hdr + h->stripes.len[k];
-        if ((int64_t)air * 8 > budget_bits)
+        if (fragment_cost_bits(o, air) > budget_bits)
             break;
         memset(&f, 0, offsetof(cp_frame_fragment_t, payload));
         f.utime = o->now.wall_us;
@@ -174,10 +202,9 @@ static void send_period(obu_t *o)
         f.payload_len = h->stripes.len[k];
         memcpy(f.payload, h->stripes.data[k], (size_t)h->stripes.len[k]);
         int len = cp_frame_fragment_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, &f);
-        if (len < 0 || obu_send_ota(o, h->ego_id, o->inner_buf, len, air, h->slots,
-                                    (int)(h->period_ns / CP_NS_PER_MS)) != CP_OK)
+        if (len < 0 || obu_send_ota(o, h->ego_id, o->inner_buf, len, air) != CP_OK)
             break;
-        budget_bits -= (int64_t)air * 8;
+        budget_bits -= fragment_cost_bits(o, air);
         h->fragments_sent++;
         h->next_stripe++;
     }

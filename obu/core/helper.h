@@ -28,6 +28,7 @@ typedef struct {
     int have_frame;             /* stripes holds a frame not yet fully sent */
     int next_stripe;
     int64_t frame_id, capture_utime;
+    int64_t frame_start_ns;     /* when the frame in flight was taken */
     cp_camera_model_t camera;   /* of the frame being sent, scaled to its size */
     int64_t last_frame_bits;    /* size of the newest encoded frame */
     double camera_hz;           /* measured camera rate */
@@ -35,7 +36,8 @@ typedef struct {
     stripe_set_t stripes;
     uint8_t rgb[OBU_MAX_FRAME_W * OBU_MAX_FRAME_H * 3];
     /* counters */
-    int64_t grants, frames_sent, frames_dropped, fragments_sent, encode_failures, requests_answered;
+    int64_t grants, frames_sent, frames_dropped, frames_skipped, fragments_sent, encode_failures,
+        requests_answered;
     int64_t budget_exhausted;   /* periods that ended with fragments left */
 } helper_t;
 

@@ -6,7 +6,7 @@
 #include "cp_err.h"
 
 int instance_dump(const char *dir, int64_t cycle, const sel_instance_t *in, const sel_params_t *p,
-                  const sel_result_t *res)
+                  const sel_result_t *solver, const sel_result_t *taken, int kept)
 {
     char path[512];
     (void)snprintf(path, sizeof path, "%s/cycle_%lld.json", dir, (long long)cycle);
@@ -48,15 +48,21 @@ int instance_dump(const char *dir, int64_t cycle, const sel_instance_t *in, cons
     if (!f)
         return CP_ERR_IO;
     fprintf(f, "{\"algo\": \"%s\", \"alloc\": \"%s\", \"seed\": %llu, \"pop\": %d, \"generations\": %d, "
-               "\"deadline_hit\": %s, \"selected\": [",
+               "\"stall_generations\": %d, \"deadline_hit\": %s, \"kept_previous\": %s,\n",
             sel_algo_name(p->algo), sel_alloc_name(p->alloc), (unsigned long long)p->seed, p->pop,
-            p->generations, res->deadline_hit ? "true" : "false");
-    for (int k = 0; k < res->n_selected; k++)
-        fprintf(f, "%s%d", k ? ", " : "", res->selected[k]);
-    fprintf(f, "], \"slots\": [");
-    for (int k = 0; k < res->n_selected; k++)
-        fprintf(f, "%s%d", k ? ", " : "", res->slots[k]);
-    fprintf(f, "], \"F1\": %.17g, \"F2\": %.17g}\n", res->F1, res->F2);
+            p->generations, p->stall_generations, solver->deadline_hit ? "true" : "false", kept ? "true" : "false");
+    const sel_result_t *r[2] = {solver, taken};
+    const char *name[2] = {"solver", "taken"};
+    for (int j = 0; j < 2; j++) {
+        fprintf(f, " \"%s\": {\"selected\": [", name[j]);
+        for (int k = 0; k < r[j]->n_selected; k++)
+            fprintf(f, "%s%d", k ? ", " : "", r[j]->selected[k]);
+        fprintf(f, "], \"slots\": [");
+        for (int k = 0; k < r[j]->n_selected; k++)
+            fprintf(f, "%s%d", k ? ", " : "", r[j]->slots[k]);
+        fprintf(f, "], \"F1\": %.17g, \"F2\": %.17g, \"F\": %.17g}%s\n", r[j]->F1, r[j]->F2, r[j]->F,
+                j == 0 ? "," : "}");
+    }
     bad = ferror(f);
     bad |= fclose(f);
     return bad ? CP_ERR_IO : CP_OK;

@@ -9,7 +9,9 @@
 
 #include "select.h"
 
+/* solver: what sel_solve chose; taken: the decision (differs when the ego
+ * kept last cycle's helpers, kept != 0). */
 int instance_dump(const char *dir, int64_t cycle, const sel_instance_t *in, const sel_params_t *p,
-                  const sel_result_t *res);
+                  const sel_result_t *solver, const sel_result_t *taken, int kept);
 
 #endif

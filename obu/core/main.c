@@ -138,18 +138,20 @@ int main(int argc, char **argv)
     if (role == OBU_ROLE_EGO) {
         const ego_t *e = &obu.ego;
         const reasm_t *r = &e->reasm;
-        CP_INFO(OBU_EV_STOP, "ego: %lld cycles (%lld helped, %lld skipped), %lld misses, %lld slips, max decision %d us; "
+        CP_INFO(OBU_EV_STOP, "ego: %lld cycles (%lld helped, %lld skipped, %lld kept last helpers), %lld misses, %lld slips, max decision %d us; "
                 "frames %lld (%lld whole, %lld partial); fragments accepted %lld dup %lld stale %lld invalid %lld corrupt %lld",
                 (long long)e->cycle, (long long)e->cycles_helped, (long long)e->cycles_skipped,
+                (long long)e->decisions_kept,
                 (long long)e->misses, (long long)e->slips, e->max_total_us, (long long)e->frames_published,
                 (long long)e->frames_whole, (long long)e->frames_partial, (long long)r->accepted,
                 (long long)r->duplicates, (long long)r->stale, (long long)r->invalid, (long long)r->corrupt);
     } else {
         const helper_t *h = &obu.helper;
         CP_INFO(OBU_EV_STOP, "helper: %lld requests answered, %lld grants, %lld frames sent, %lld dropped, "
-                "%lld fragments, %lld encode failures",
+                "%lld skipped while sending, %lld fragments, %lld encode failures, quality %d",
                 (long long)h->requests_answered, (long long)h->grants, (long long)h->frames_sent,
-                (long long)h->frames_dropped, (long long)h->fragments_sent, (long long)h->encode_failures);
+                (long long)h->frames_dropped, (long long)h->frames_skipped, (long long)h->fragments_sent,
+                (long long)h->encode_failures, h->quality);
     }
     obu_fini(&obu);
     lcm_destroy(lc);

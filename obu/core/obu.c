@@ -51,9 +51,20 @@ double obu_visual_range(const obu_t *o)
     return o->cfg.visual_range_m;
 }
 
-int obu_send_ota(obu_t *o, int32_t dst, const void *inner, int len, int air_bytes, int rsv_slots,
-                 int rri_ms)
+void obu_reservation(const obu_t *o, int *rsv_slots, int *rri_ms)
 {
+    int S = (int)o->cfg.sl_subchannels;
+    int rsv = S;
+    if (o->role == OBU_ROLE_HELPER && o->helper.granted)
+        rsv += (o->helper.slots + S - 1) / S * S;
+    *rsv_slots = rsv;
+    *rri_ms = (int)o->cfg.beacon_period_ms;
+}
+
+int obu_send_ota(obu_t *o, int32_t dst, const void *inner, int len, int air_bytes)
+{
+    int rsv_slots, rri_ms;
+    obu_reservation(o, &rsv_slots, &rri_ms);
     int rc = ota_wrap(&o->ota_tx, o->id, dst, o->ota_seq, inner, len, air_bytes, rsv_slots, rri_ms,
                       o->now.wall_us);
     if (rc == CP_OK)
@@ -101,10 +112,17 @@ int obu_send_beacon(obu_t *o, int64_t request_id)
     int len = cp_beacon_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, &b);
     if (len < 0)
         return CP_ERR_FULL;
-    int rc = obu_send_ota(o, CP_OTA_PACKET_T_BROADCAST, o->inner_buf, len, len, 0,
-                          (int)o->cfg.beacon_period_ms);
+    int rc = obu_send_ota(o, CP_OTA_PACKET_T_BROADCAST, o->inner_buf, len, len);
     if (rc == CP_OK)
         o->beacon_seq++;
+    return rc;
+}
+
+int obu_send_control(obu_t *o, const void *inner, int len)
+{
+    int rc = obu_send_ota(o, CP_OTA_PACKET_T_BROADCAST, inner, len, len);
+    if (rc == CP_OK && o->skip_beacons < 2)
+        o->skip_beacons++;
     return rc;
 }
 
@@ -342,7 +360,9 @@ void obu_set_time(obu_t *o, obu_time_t now) { o->now = now; }
 void obu_tick(obu_t *o)
 {
     if (o->now.mono_ns >= o->next_beacon_ns) {
-        if (o->have_self)
+        if (o->skip_beacons > 0)
+            o->skip_beacons--;
+        else if (o->have_self)
             (void)obu_send_beacon(o, -1);
         int64_t period = o->cfg.beacon_period_ms * CP_NS_PER_MS;
         o->next_beacon_ns += period;

@@ -86,6 +86,7 @@ typedef struct obu {
     int64_t ota_seq;
     int64_t beacon_seq;
     int64_t next_beacon_ns;
+    int skip_beacons;           /* periodic beacons replaced by control messages */
 
     obu_neighbour_t nb[OBU_MAX_NEIGHBOURS];
     link_est_t links;
@@ -116,9 +117,17 @@ double obu_visual_range(const obu_t *o);
 /* Neighbour entry by id (NULL if unknown or silent longer than silent_ms). */
 const obu_neighbour_t *obu_neighbour(const obu_t *o, int32_t id);
 
-/* Wraps an encoded inner message and publishes it on OTA_TX. */
-int obu_send_ota(obu_t *o, int32_t dst, const void *inner, int len, int air_bytes, int rsv_slots,
-                 int rri_ms);
+/* Wraps an encoded inner message and publishes it on OTA_TX, with the
+ * OBU's current SPS reservation request (obu_reservation). */
+int obu_send_ota(obu_t *o, int32_t dst, const void *inner, int len, int air_bytes);
+/* A control message (Ack, request, grant) goes out at once and takes the
+ * place of the next periodic beacon, so the OBU's packet rate, and with it
+ * its semi-persistent reservation, stays that of its beacons. */
+int obu_send_control(obu_t *o, const void *inner, int len);
+/* The reservation the OBU asks of the sidelink: one resource of S
+ * sub-channels per beacon period for beacons and control, plus the granted
+ * stream slots rounded up to whole resources while streaming. */
+void obu_reservation(const obu_t *o, int *rsv_slots, int *rri_ms);
 /* Sends a beacon; request_id -1 for a periodic one. */
 int obu_send_beacon(obu_t *o, int64_t request_id);
 

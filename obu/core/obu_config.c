@@ -18,16 +18,18 @@ const cp_cfg_entry_t obu_config_table[] = {
     {"silent_ms", CP_CFG_INT, F(silent_ms), 100, 10000, "600", "a neighbour unheard this long is not a candidate"},
     {"seed", CP_CFG_INT, F(seed), 0, 4e18, "1", "PRNG seed (logged)"},
     {"volunteer", CP_CFG_BOOL, F(volunteer), 0, 0, "true", "helper: offer help when asked"},
-    {"stream_quality", CP_CFG_INT, F(stream_quality), 10, 95, "70", "helper: JPEG quality of streamed stripes"},
+    {"stream_quality", CP_CFG_INT, F(stream_quality), 10, 95, "60", "helper: JPEG quality of streamed stripes"},
     {"stream_scale", CP_CFG_INT, F(stream_scale), 1, 4, "1", "helper: stream at 1/scale of the camera size (1, 2, 4)"},
     {"stripe_rows", CP_CFG_INT, F(stripe_rows), 8, 64, "16", "helper: rows per fragment stripe"},
     {"base_delay_ms", CP_CFG_DOUBLE, F(base_delay_ms), 0, 1000, "20", "helper: delay estimate floor in Acks"},
+    {"max_frame_age_ms", CP_CFG_INT, F(max_frame_age_ms), 10, 60000, "1500", "helper: a frame in flight longer is replaced by a newer one"},
     {"demand_bits", CP_CFG_INT, F(demand_bits), 1000, 10000000, "80000", "helper: bits per period before a frame is measured"},
     {"cycle_ms", CP_CFG_INT, F(cycle_ms), 200, 60000, "1000", "ego: selection cycle"},
-    {"ack_window_ms", CP_CFG_INT, F(ack_window_ms), 10, 5000, "250", "ego: Ack collection window"},
+    {"ack_window_ms", CP_CFG_INT, F(ack_window_ms), 10, 5000, "350", "ego: Ack collection window"},
     {"deadline_us", CP_CFG_INT, F(deadline_us), 100, 1000000, "10000", "ego: decision deadline after the window"},
     {"solver_budget_us", CP_CFG_INT, F(solver_budget_us), 10, 1000000, "2000", "ego: GA budget inside the deadline"},
     {"max_helpers", CP_CFG_INT, F(max_helpers), 0, SEL_MAX_SELECT, "3", "ego: M, helpers recruited per cycle"},
+    {"switch_margin", CP_CFG_DOUBLE, F(switch_margin), 0, 1, "0.03", "ego: keep last cycle's helpers unless a new set is this much better (relative F)"},
     {"help_mode", CP_CFG_STRING, F(help_mode), 0, 0, "always", "ego: always, visibility or detections"},
     {"help_visibility_m", CP_CFG_DOUBLE, F(help_visibility_m), 0, 1000, "100", "ego: ask when the own range is below this"},
     {"help_min_detections", CP_CFG_INT, F(help_min_detections), 0, 64, "1", "ego: ask when the own frames show fewer persons"},
@@ -93,6 +95,16 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
     }
     if (c->stream_scale != 1 && c->stream_scale != 2 && c->stream_scale != 4) {
         (void)snprintf(err, errlen, "stream_scale: %lld is not 1, 2 or 4", c->stream_scale);
+        return CP_ERR_RANGE;
+    }
+    long long bp = c->beacon_period_ms;
+    if (!(bp == 20 || bp == 50 || (bp % 100 == 0 && bp <= 1000))) {
+        (void)snprintf(err, errlen, "beacon_period_ms: %lld is not an SPS reservation interval (20, 50, 100, 200, ... 1000)", bp);
+        return CP_ERR_RANGE;
+    }
+    if (c->grant_period_ms != bp) {
+        (void)snprintf(err, errlen, "grant_period_ms: %lld must equal beacon_period_ms %lld (one reservation interval)",
+                       c->grant_period_ms, bp);
         return CP_ERR_RANGE;
     }
     if (c->sl_subchannels != 2 && c->sl_subchannels != 4) {

@@ -27,6 +27,7 @@ typedef struct {
     long long stream_scale;      /* decode camera frames at 1/scale (1, 2, 4) */
     long long stripe_rows;       /* rows per fragment stripe (halved when too big) */
     double base_delay_ms;        /* delay estimate floor reported in Acks */
+    long long max_frame_age_ms;  /* a frame in flight longer is replaced by a newer one */
     long long demand_bits;       /* bits per grant period, before a frame was measured */
     /* ego */
     long long cycle_ms;          /* selection cycle */
@@ -34,6 +35,7 @@ typedef struct {
     long long deadline_us;       /* decision deadline after the window closes */
     long long solver_budget_us;  /* GA budget inside the deadline */
     long long max_helpers;       /* M */
+    double switch_margin;        /* keep last cycle's helpers unless the new set is this much better */
     char help_mode[CP_CFG_STRING_MAX];
     double help_visibility_m;    /* help when the own range is below this */
     long long help_min_detections;
