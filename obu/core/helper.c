@@ -32,10 +32,13 @@ void helper_init(obu_t *o)
 int64_t helper_demand_bits(const obu_t *o)
 {
     const helper_t *h = &o->helper;
-    if (h->last_frame_bits <= 0 || h->camera_hz <= 0.0)
+    /* The demand is what the stream needs at its nominal quality, not at the
+     * quality rate control fell back to (else a small grant would shrink the
+     * next demand, and the next grant, in a spiral). */
+    if (h->nominal_frame_bits <= 0 || h->camera_hz <= 0.0)
         return o->cfg.demand_bits;
     /* bits per grant period = bits per frame * frames per period */
-    double per_period = (double)h->last_frame_bits * h->camera_hz * (double)o->cfg.grant_period_ms / 1000.0;
+    double per_period = (double)h->nominal_frame_bits * h->camera_hz * (double)o->cfg.grant_period_ms / 1000.0;
     return (int64_t)per_period;
 }
 
@@ -154,6 +157,8 @@ void helper_on_camera(obu_t *o, int64_t frame_id, int64_t capture_utime,
         double cost = 0.0;
         for (int k = 0; k < h->stripes.n; k++)
             cost += (double)fragment_cost_bits(o, fragment_header_bytes() + h->stripes.len[k]);
+        if (h->quality == (int)o->cfg.stream_quality)
+            h->nominal_frame_bits = (int64_t)cost;
         if (cost > budget && h->quality > 15)
             h->quality -= cost > 1.5 * budget ? 15 : 5;
         else if (cost < 0.6 * budget && h->quality < (int)o->cfg.stream_quality)
@@ -199,6 +204,7 @@ static void send_period(obu_t *o)
         f.height = (int16_t)h->stripes.height;
         f.stripe_y = h->stripes.y[k];
         f.stripe_h = h->stripes.h[k];
+        f.jpeg_quality = h->stripes.quality[k];
         f.payload_len = h->stripes.len[k];
         memcpy(f.payload, h->stripes.data[k], (size_t)h->stripes.len[k]);
         int len = cp_frame_fragment_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, &f);

@@ -30,7 +30,8 @@ typedef struct {
     int64_t frame_id, capture_utime;
     int64_t frame_start_ns;     /* when the frame in flight was taken */
     cp_camera_model_t camera;   /* of the frame being sent, scaled to its size */
-    int64_t last_frame_bits;    /* size of the newest encoded frame */
+    int64_t last_frame_bits;    /* air cost of the newest encoded frame */
+    int64_t nominal_frame_bits; /* air cost of the newest frame at the nominal quality */
     double camera_hz;           /* measured camera rate */
     int64_t last_camera_ns;
     stripe_set_t stripes;

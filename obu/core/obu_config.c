@@ -47,7 +47,7 @@ const cp_cfg_entry_t obu_config_table[] = {
     {"max_delay_ms", CP_CFG_DOUBLE, F(max_delay_ms), 0, 10000, "100", "ego: feasibility bound on E[D]"},
     {"prior_weight", CP_CFG_DOUBLE, F(prior_weight), 0, 1000, "10", "ego: beacons the analytical prior is worth"},
     {"link_memory", CP_CFG_DOUBLE, F(link_memory), 1, 100000, "200", "ego: beacons the loss evidence remembers (forgetting)"},
-    {"frame_timeout_ms", CP_CFG_INT, F(frame_timeout_ms), 10, 10000, "400", "ego: reassembly timeout"},
+    {"frame_timeout_ms", CP_CFG_INT, F(frame_timeout_ms), 10, 10000, "1200", "ego: reassembly timeout"},
     {"out_jpeg_quality", CP_CFG_INT, F(out_jpeg_quality), 10, 100, "90", "ego: quality of reassembled frames"},
     {"instance_dir", CP_CFG_STRING, F(instance_dir), 0, 0, "", "ego: write each cycle's instance and decision (JSON) here"},
     {"sl_density", CP_CFG_DOUBLE, F(sl_density), 0.001, 1, "0.1", "prior: vehicles per metre"},

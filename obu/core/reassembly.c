@@ -18,6 +18,7 @@ void reasm_init(reasm_t *r, jpeg_codec_t *codec, int64_t timeout_ns, reasm_done_
     r->codec = codec;
     r->accepted = r->duplicates = r->stale = r->invalid = r->corrupt = 0;
     r->evicted = r->closed_whole = r->closed_partial = 0;
+    memset(r->tables.len, 0, sizeof r->tables.len);
 }
 
 static reasm_helper_t *helper_entry(reasm_t *r, int32_t id, int create)
@@ -127,8 +128,11 @@ reasm_status_t reasm_fragment(reasm_t *r, const cp_frame_fragment_t *f, int64_t 
     if (!fr)
         fr = open_frame(r, f, now_ns);
     int w = 0, hgt = 0;
-    int rc = jpeg_decode(r->codec, f->payload, f->payload_len, 1, r->stripe_rgb, OBU_MAX_FRAME_W,
-                         MAX_STRIPE_ROWS, &w, &hgt);
+    int n = jpeg_restore(&r->tables, r->codec, f->jpeg_quality, f->payload, f->payload_len,
+                         r->stripe_jpeg, (int)sizeof r->stripe_jpeg);
+    int rc = n < 0 ? n
+                   : jpeg_decode(r->codec, r->stripe_jpeg, n, 1, r->stripe_rgb, OBU_MAX_FRAME_W,
+                                 MAX_STRIPE_ROWS, &w, &hgt);
     fr->stripe_y[f->frag_index] = f->stripe_y;
     fr->stripe_h[f->frag_index] = f->stripe_h;
     if (rc != 0 || w != f->width || hgt != f->stripe_h) {

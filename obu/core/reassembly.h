@@ -11,6 +11,7 @@
 
 #include "cp_camera_model_t.h"
 #include "cp_frame_fragment_t.h"
+#include "jpeg_abbrev.h"
 #include "jpeg_codec.h"
 #include "obu_limits.h"
 
@@ -54,6 +55,8 @@ typedef struct {
     void *done_ctx;
     jpeg_codec_t *codec;
     uint8_t stripe_rgb[OBU_MAX_FRAME_W * 64 * 3]; /* decode scratch: one stripe */
+    uint8_t stripe_jpeg[CP_FRAG_MAX_PAYLOAD + JPEG_TABLES_MAX]; /* with its tables back */
+    jpeg_tables_t tables;
     /* counters */
     int64_t accepted, duplicates, stale, invalid, corrupt, evicted, closed_whole, closed_partial;
 } reasm_t;

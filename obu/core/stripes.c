@@ -1,6 +1,7 @@
 #include "stripes.h"
 
 #include "cp_err.h"
+#include "jpeg_abbrev.h"
 
 #define MIN_STRIPE_ROWS 8
 #define MIN_QUALITY 10
@@ -15,8 +16,11 @@ static int encode_rows(stripe_set_t *s, jpeg_codec_t *c, const uint8_t *rgb, int
     for (int q = quality;; q -= 15) {
         if (q < MIN_QUALITY)
             q = MIN_QUALITY;
-        int len = jpeg_encode(c, src, w, w * 3, rows, q, s->data[s->n], OBU_MAX_STRIPE_BYTES);
+        int len = jpeg_encode(c, src, w, w * 3, rows, q, s->scratch, (int)sizeof s->scratch);
+        if (len >= 0)
+            len = jpeg_abbreviate(s->scratch, len, s->data[s->n], OBU_MAX_STRIPE_BYTES);
         if (len >= 0) {
+            s->quality[s->n] = (int8_t)q;
             s->y[s->n] = (int16_t)y;
             s->h[s->n] = (int16_t)rows;
             s->len[s->n] = (int16_t)len;

@@ -1,8 +1,9 @@
 /* The helper's frame cut into fragments: each an independently decodable
  * JPEG of a horizontal stripe, so a lost fragment leaves a hole of its rows
- * (the paper's packet-drop figure) and spoils nothing else. A stripe whose
- * JPEG exceeds one fragment's payload is halved (down to 8 rows), then
- * re-encoded at lower quality. */
+ * (the paper's packet-drop figure) and spoils nothing else. Stripes are kept
+ * abbreviated (no tables, jpeg_abbrev.h). A stripe whose JPEG exceeds one
+ * fragment's payload is halved (down to 8 rows), then re-encoded at lower
+ * quality. */
 #ifndef OBU_STRIPES_H
 #define OBU_STRIPES_H
 
@@ -17,7 +18,9 @@ typedef struct {
     int total_bytes;                             /* sum of len */
     int16_t y[CP_MAX_FRAGMENTS];                 /* first row */
     int16_t h[CP_MAX_FRAGMENTS];                 /* rows */
-    int16_t len[CP_MAX_FRAGMENTS];               /* JPEG bytes */
+    int16_t len[CP_MAX_FRAGMENTS];               /* abbreviated JPEG bytes */
+    int8_t quality[CP_MAX_FRAGMENTS];            /* quality each stripe was coded at */
+    uint8_t scratch[OBU_MAX_FRAME_W * 64 * 3];   /* one stripe's full JPEG */
     uint8_t data[CP_MAX_FRAGMENTS][OBU_MAX_STRIPE_BYTES];
 } stripe_set_t;
 

@@ -170,6 +170,7 @@ static void test_bad_fragments(void **state)
     send_ota("OTA_RX_0", 1, inner, len, 0);
     assert_int_equal(ego.ego.reasm.invalid - invalid, 3);
     f.width = 320;                                     /* well formed, garbage JPEG */
+    f.jpeg_quality = 50;
     len = cp_frame_fragment_t_encode(inner, 0, (int)sizeof inner, &f);
     int64_t corrupt = ego.ego.reasm.corrupt;
     send_ota("OTA_RX_0", 1, inner, len, 0);

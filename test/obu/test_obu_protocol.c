@@ -183,7 +183,7 @@ static void test_lost_fragments_leave_holes(void **state)
     drop_frags_of = h->id;
     int before = n_frames;
     tb_publish_camera(&tb, h->id, 2, 320, 240, 1);
-    tb_run(&tb, 600);                                     /* past the reassembly timeout */
+    tb_run(&tb, 1500);                                    /* past the reassembly timeout */
     drop_frags_of = -1;
     assert_int_equal(n_frames, before + 1);
     assert_int_equal(last_frame.helper_id, h->id);

@@ -41,6 +41,7 @@ static void make_fragment(cp_frame_fragment_t *f, int helper, int64_t frame, int
     f->height = 240;
     f->stripe_y = stripes.y[k];
     f->stripe_h = stripes.h[k];
+    f->jpeg_quality = stripes.quality[k];
     f->payload_len = stripes.len[k];
     memcpy(f->payload, stripes.data[k], (size_t)stripes.len[k]);
 }
