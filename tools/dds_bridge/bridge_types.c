@@ -41,7 +41,7 @@ CPB_FIXED_TYPE(bridge_status, cpobu_msgs_msg_dds__BridgeStatus_)
  * JPEG length against the buffer and CP_MAX_JPEG_BYTES before allocating. */
 static int camera_frame_l2d(const void *buf, int len, void *sample, cpb_scratch_t *s)
 {
-    cp_camera_frame_t *m = &s->lcm.camera_frame;
+    cp_camera_frame_t *m = &s->frame_in;
     if (cp_camera_frame_t_decode_safe(buf, len, m) != len) {
         memset(m, 0, sizeof *m);
         return CP_ERR_DECODE;
@@ -59,8 +59,8 @@ static void camera_frame_release(void *sample, cpb_scratch_t *s)
     cpobu_msgs_msg_dds__CameraFrame_ *d = sample;
     d->jpeg._buffer = NULL;
     d->jpeg._length = d->jpeg._maximum = 0;
-    (void)cp_camera_frame_t_decode_cleanup(&s->lcm.camera_frame);
-    memset(&s->lcm.camera_frame, 0, sizeof s->lcm.camera_frame);
+    (void)cp_camera_frame_t_decode_cleanup(&s->frame_in);
+    memset(&s->frame_in, 0, sizeof s->frame_in);
 }
 
 static int camera_frame_d2l(const void *sample, void *out, int cap, cpb_scratch_t *s)

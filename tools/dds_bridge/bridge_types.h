@@ -54,7 +54,9 @@ typedef union {
 } cpb_dds_any_t;
 
 typedef struct {
-    cpb_lcm_any_t lcm;
+    cpb_lcm_any_t lcm;            /* decode / encode of one message */
+    cp_camera_frame_t frame_in;   /* a decoded frame whose JPEG a DDS sample
+                                     borrows until ->release */
 } cpb_scratch_t;
 
 typedef struct cpb_type {

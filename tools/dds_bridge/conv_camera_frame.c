@@ -41,7 +41,8 @@ int cpb_camera_frame_to_lcm(const dds_frame_t *in, cp_camera_frame_t *out)
     if (cpb_check_count(in->jpeg_size, CP_MAX_JPEG_BYTES) ||
         in->jpeg._length != (uint32_t)in->jpeg_size || (in->jpeg_size > 0 && !in->jpeg._buffer))
         return CP_ERR_RANGE;
+    static uint8_t empty[1]; /* lcm-gen's encoder memcpy()s even 0 bytes */
     CAMERA_FRAME();
-    out->jpeg = in->jpeg._buffer;
+    out->jpeg = in->jpeg_size > 0 ? in->jpeg._buffer : empty;
     return CP_OK;
 }
