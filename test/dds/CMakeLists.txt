@@ -11,6 +11,8 @@ add_executable(dds_probe dds_probe.c)
 target_link_libraries(dds_probe PRIVATE dds_probe_msgs m)
 set_target_properties(dds_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/test)
 cp_warnings(dds_probe)
+cp_add_script_test(NAME test_dds_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh
+  LABEL unit TIMEOUT 30)
 
 # Two hosts on one machine: needs root (ip netns add) and the independent
 # DDS client from tools/setup.d/60-dds.sh. Runs its own namespaces, so no NETNS.
