@@ -13,6 +13,8 @@ set_target_properties(dds_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINA
 cp_warnings(dds_probe)
 cp_add_script_test(NAME test_dds_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli.sh
   LABEL unit TIMEOUT 30)
+cp_add_script_test(NAME test_dds_ros2_msgs COMMAND ${Python3_EXECUTABLE}
+  ${CMAKE_CURRENT_SOURCE_DIR}/check_ros2_msgs.py LABEL unit TIMEOUT 30)
 
 # Two hosts on one machine: needs root (ip netns add) and the independent
 # DDS client from tools/setup.d/60-dds.sh. Runs its own namespaces, so no NETNS.

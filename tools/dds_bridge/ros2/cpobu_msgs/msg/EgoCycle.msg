@@ -1,0 +1,26 @@
+# Generated from tools/dds_bridge/idl/cpobu_msgs.idl (check_ros2_msgs.py --write);
+# same fields, order and units as the LCM type.
+int64 utime  # wall-clock stamp (us since epoch)
+int64 seq  # cycle number (count)
+int32 ego_id  # ego (unitless)
+int64 request_id  # help request of this cycle (count)
+int32 deadline_us  # decision deadline (us)
+int32 collect_us  # Ack collection phase (us)
+int32 estimate_us  # link estimation phase (us)
+int32 select_us  # selection phase (us)
+int32 alloc_us  # allocation phase (us)
+int32 total_us  # decision total (us)
+bool deadline_hit  # the solver stopped at its deadline
+bool missed  # the cycle finished after its deadline
+int64 misses  # cycles that missed, cumulative (count)
+int64 slips  # late wake-ups, cumulative (count)
+int32 max_total_us  # high-water mark of total_us (us)
+int32 evaluations  # objective evaluations (count)
+float64 f1  # selection objective (unitless)
+float64 f2  # allocation objective (unitless)
+int16 n_candidates  # valid entries in candidate_ids / per_est (count)
+int32[64] candidate_ids  # volunteers (unitless)
+float32[64] per_est  # estimated PER (0..1)
+int16 n_selected  # valid entries in selected_ids / slots (count)
+int32[16] selected_ids  # helpers granted (unitless)
+int32[16] slots  # slots per helper (count)

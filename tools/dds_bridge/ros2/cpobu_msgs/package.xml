@@ -1,0 +1,13 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>cpobu_msgs</name>
+  <version>0.1.0</version>
+  <description>ROS 2 messages matching the DDS topics of cpobu's cp-dds-bridge (rt/cpobu/...).</description>
+  <maintainer email="cpobu@example.invalid">cpobu</maintainer>
+  <license>Apache-2.0</license>
+  <buildtool_depend>ament_cmake</buildtool_depend>
+  <buildtool_depend>rosidl_default_generators</buildtool_depend>
+  <exec_depend>rosidl_default_runtime</exec_depend>
+  <member_of_group>rosidl_interface_packages</member_of_group>
+  <export><build_type>ament_cmake</build_type></export>
+</package>
