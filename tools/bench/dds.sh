@@ -7,7 +7,7 @@
 # frame-sized camera_frame_t (JPEG of --jpeg bytes, default 100000):
 #   latency     LCM publish -> LCM receive at a paced rate, p50 / p99 / max
 #               (the sender stamps CLOCK_MONOTONIC, shared by the namespaces)
-#   throughput  paced steps (fused 1-8 kHz, frames 100-1600 Hz): offered and
+#   throughput  paced steps (fused 1-8 kHz, frames 100-3200 Hz): offered and
 #               received rate, losses; sustained = highest step with no loss
 # Every number printed is measured in this run.
 #
@@ -78,7 +78,7 @@ for path in bridge lcm; do
   for rate in 1000 2000 4000 8000; do
     run "$path" rate="$rate" fused_objects FUSED_1 $((rate * SWEEP_S)) "$rate"
   done
-  for rate in 100 200 400 800 1600; do
+  for rate in 100 200 400 800 1600 3200; do
     run "$path" rate="$rate" camera_frame CAM_1 $((rate * SWEEP_S)) "$rate"
   done
 done
