@@ -25,9 +25,10 @@ def parse_idl(text):
             code = line.split("//", 1)[0].strip()
             if not code:
                 continue
-            m = re.fullmatch(r"sequence<(\w+),\s*(\w+)>\s+(\w+);", code)
+            m = re.fullmatch(r"sequence<(\w+)(?:,\s*(\w+))?>\s+(\w+);", code)
             if m:
-                fields.append((m[3], f"{PRIM[m[1]]}[<={consts.get(m[2], m[2])}]", comment))
+                bound = f"<={consts.get(m[2], m[2])}" if m[2] else ""
+                fields.append((m[3], f"{PRIM[m[1]]}[{bound}]", comment))
                 continue
             m = re.fullmatch(r"(\w+)\s+(\w+)(?:\[(\w+)\])?;", code)
             if not m:

@@ -5,7 +5,8 @@
 # byte-identical, in both directions; that no injected message loops back
 # (the "both" routes, and sender-side subscribers that would see echoes);
 # that the bridges' final counters are exact; and that an independent DDS
-# client (PyPI cyclonedds + idlc's Python backend, IDL only) reads a topic.
+# client (PyPI cyclonedds + idlc's Python backend, IDL only) reads two topics
+# (fused objects, and camera frames with their JPEG sequence).
 # Bounded: about 15 s.
 set -u
 ROOT=${CPOBU_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
@@ -87,9 +88,13 @@ sub a grant        grant         GRANT_2      20
 sub a fused-echo   fused_objects FUSED_1      100
 sub b vstate-echo  vehicle_state VEH_STATE_2  100
 in_b "$VENV/bin/python" "$ROOT/test/dds/dds_read.py" "$WORK/idlpy" rt/cpobu/veh1/fused_objects FusedObjects_ 100 20 \
-  > "$WORK/indep.out" 2>&1 &
-for i in $(seq 1 100); do grep -q ready "$WORK/indep.out" 2>/dev/null && break; sleep 0.1; done
-grep -q ready "$WORK/indep.out" || fail "independent DDS reader did not start: $(cat "$WORK/indep.out")"
+  > "$WORK/indep-fused.out" 2>&1 &
+in_b "$VENV/bin/python" "$ROOT/test/dds/dds_read.py" "$WORK/idlpy" rt/cpobu/veh1/camera_frame CameraFrame_ 20 20 \
+  > "$WORK/indep-cam.out" 2>&1 &
+for f in "$WORK/indep-fused.out" "$WORK/indep-cam.out"; do
+  for i in $(seq 1 100); do grep -q ready "$f" 2>/dev/null && break; sleep 0.1; done
+  grep -q ready "$f" || fail "independent DDS reader did not start: $(cat "$f")"
+done
 sleep 1  # the reader's discovery by bridge A's writer (volatile durability)
 
 pub a fused_objects FUSED_1      100 100
@@ -102,14 +107,14 @@ pub b grant         GRANT_2      20  20
 wait_subs() {
   for i in $(seq 1 250); do
     local n=0
-    for f in "$WORK"/sub-*.out "$WORK/indep.out"; do grep -qE ' (OK|FAIL)$' "$f" && n=$((n + 1)); done
-    [ "$n" -ge 10 ] && return 0
+    for f in "$WORK"/sub-*.out "$WORK"/indep-*.out; do grep -qE ' (OK|FAIL)$' "$f" && n=$((n + 1)); done
+    [ "$n" -ge 11 ] && return 0
     sleep 0.1
   done
   return 1
 }
 wait_subs || fail "not every subscriber finished within 25 s"
-for f in "$WORK"/sub-*.out "$WORK/indep.out"; do
+for f in "$WORK"/sub-*.out "$WORK"/indep-*.out; do
   line=$(tail -1 "$f")
   echo "  $line"
   case "$line" in *" OK") ;; *) fail "$(basename "$f" .out): $line";; esac

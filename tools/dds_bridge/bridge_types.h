@@ -73,7 +73,7 @@ typedef struct cpb_type {
     int (*dds_to_lcm)(const void *sample, void *out, int cap, cpb_scratch_t *s);
 } cpb_type_t;
 
-/* The table, terminated by nothing: cpb_types[0 .. cpb_n_types-1]. */
+/* The table: cpb_types[0 .. cpb_n_types-1]. */
 extern const cpb_type_t cpb_types[];
 extern const size_t cpb_n_types;
 

@@ -9,4 +9,4 @@ float64 sim_time_s  # scenario time of capture (s)
 float64 speed_mps  # vehicle speed at capture (m/s)
 CameraModel camera  # intrinsics and pose at capture
 int32 jpeg_size  # length of jpeg (bytes), equals jpeg.length
-uint8[<=524288] jpeg  # baseline JPEG image
+uint8[] jpeg  # baseline JPEG image
