@@ -41,6 +41,9 @@ trap 'exit 130' INT TERM
 pair_up "$WORK"
 
 URL='udpm://239.255.76.67:7667?ttl=0&recv_buf_size=4194304'
+# The plain-LCM baseline uses another port, so the idle bridges' sockets
+# never see (or spend CPU on) its traffic.
+URL_LCM='udpm://239.255.76.67:7668?ttl=0&recv_buf_size=4194304'
 route() { printf '[route]\nchannel = %s\ntopic = %s\ntype = %s\ndirection = %s\nhistory = 64\n\n' "$@"; }
 { route FUSED_1 rt/cpobu/veh1/fused_objects fused_objects lcm_to_dds
   route CAM_1   rt/cpobu/veh1/camera_frame  camera_frame  lcm_to_dds; } > "$WORK/routes-a.conf"
@@ -56,13 +59,13 @@ done
 # run PATH(bridge|lcm) KIND TYPE CHANNEL COUNT RATE -> one result line:
 # path, kind, type, then the publisher's and the subscriber's own lines.
 run() {
-  local path=$1 kind=$2 type=$3 ch=$4 count=$5 rate=$6 subns
-  [ "$path" = bridge ] && subns=in_b || subns=in_a
+  local path=$1 kind=$2 type=$3 ch=$4 count=$5 rate=$6 subns url
+  if [ "$path" = bridge ]; then subns=in_b url=$URL; else subns=in_a url=$URL_LCM; fi
   "$subns" "$PROBE" sub "$type" "$ch" "$count" 60 --stamp --jpeg "$JPEG" --linger 200 --idle 1500 \
-    --url "$URL" > "$WORK/sub.out" 2>&1 &
+    --url "$url" > "$WORK/sub.out" 2>&1 &
   local sp=$!
   sleep 0.5
-  in_a "$PROBE" pub "$type" "$ch" "$count" "$rate" --stamp --jpeg "$JPEG" --url "$URL" > "$WORK/pub.out" 2>&1
+  in_a "$PROBE" pub "$type" "$ch" "$count" "$rate" --stamp --jpeg "$JPEG" --url "$url" > "$WORK/pub.out" 2>&1
   wait "$sp"
   local pl sl
   pl=$(tail -1 "$WORK/pub.out" | sed 's/^probe-pub [^ ]* type=[^ ]* //')
@@ -90,8 +93,15 @@ awk '$2 ~ /^rate=/ {
        match($0, /mbit_s=[0-9.]+ (OK|FAIL)$/); m = substr($0, RSTART, RLENGTH); sub(/mbit_s=/, "", m); sub(/ .*/, "", m);
        if (ok && r[2] + 0 > best[key] + 0) { best[key] = r[2]; rate[key] = s; mb[key] = m }
        if (!(key in best)) best[key] = 0 }
-     END { for (k in best) printf "  %-22s step %s Hz: received %s msg/s, %s Mbit/s\n", k, best[k], rate[k] == "" ? "-" : rate[k], mb[k] == "" ? "-" : mb[k] }' "$WORK/results" | sort
+     END { for (k in best)
+             if (best[k] > 0) printf "  %-22s step %s Hz: received %s msg/s, %s Mbit/s\n", k, best[k], rate[k], mb[k]
+             else printf "  %-22s no step delivered every message\n", k }' "$WORK/results" | sort
 for p in $(ip netns pids "$NSA") $(ip netns pids "$NSB"); do kill -TERM "$p" 2>/dev/null; done
 sleep 0.5
+# Where the bridge path lost messages: A's LCM socket (sent - lcm_to_dds on A)
+# or the DDS hop (lcm_to_dds on A - dds_to_lcm on B; KEEP_LAST histories
+# replace samples silently), the rest on B's LCM socket.
+SENT=$(awk '$1 == "bridge" { for (i = 1; i <= NF; i++) if ($i ~ /^sent=/) { sub(/sent=/, "", $i); s += $i } } END { print s + 0 }' "$WORK/results")
+echo "bridge path: publishers sent $SENT"
 echo "bridge A: $(grep -o 'lcm_to_dds=.*' "$WORK/bridge-a.log" | tail -1)"
 echo "bridge B: $(grep -o 'lcm_to_dds=.*' "$WORK/bridge-b.log" | tail -1)"
