@@ -7,7 +7,8 @@
 # that the bridges' final counters are exact; and that an independent DDS
 # client (PyPI cyclonedds + idlc's Python backend, IDL only) reads two topics
 # (fused objects, and camera frames with their JPEG sequence).
-# Bounded: about 15 s.
+# Bounded: about 5 s (at most ~60 s when things fail). CPOBU_KEEP_WORK=1 keeps
+# the logs.
 set -u
 ROOT=${CPOBU_SOURCE_DIR:-$(cd "$(dirname "$0")/../.." && pwd)}
 BUILD=${CPOBU_BUILD_DIR:-$ROOT/build}
@@ -29,7 +30,7 @@ cleanup() {
     for p in $(ip netns pids "$ns" 2>/dev/null); do kill -9 "$p" 2>/dev/null; done
   done
   pair_down
-  rm -rf "$WORK"
+  if [ "${CPOBU_KEEP_WORK:-0}" = 1 ]; then echo "two_hosts: logs kept in $WORK"; else rm -rf "$WORK"; fi
 }
 trap cleanup EXIT
 trap 'exit 130' INT TERM
