@@ -36,28 +36,20 @@ static void object_to_lcm(const dds_object_t *in, cp_fused_object_t *out)
     out->in_ego_image = in->in_ego_image ? 1 : 0;
 }
 
-int cpb_fused_objects_to_dds(const cp_fused_objects_t *in, dds_fused_t *out)
-{
-    if (cpb_check_count(in->n, cpobu_msgs_msg_MAX_OBJECTS))
-        return CP_ERR_RANGE;
-    for (int i = 0; i < in->n; i++)
-        if (cpb_check_count(in->objects[i].n_sources, cpobu_msgs_msg_MAX_SOURCES))
-            return CP_ERR_RANGE;
-    FUSED_HEADER();
-    for (int i = 0; i < cpobu_msgs_msg_MAX_OBJECTS; i++)
-        object_to_dds(&in->objects[i], &out->objects[i]);
-    return CP_OK;
-}
+/* Both directions: the same checks and copies over different struct types. */
+#define FUSED_CONVERT(NAME, IN_T, OUT_T, OBJECT_FN)                                   \
+    int NAME(const IN_T *in, OUT_T *out)                                              \
+    {                                                                                 \
+        if (cpb_check_count(in->n, cpobu_msgs_msg_MAX_OBJECTS))                       \
+            return CP_ERR_RANGE;                                                      \
+        for (int i = 0; i < in->n; i++)                                               \
+            if (cpb_check_count(in->objects[i].n_sources, cpobu_msgs_msg_MAX_SOURCES)) \
+                return CP_ERR_RANGE;                                                  \
+        FUSED_HEADER();                                                               \
+        for (int i = 0; i < cpobu_msgs_msg_MAX_OBJECTS; i++)                          \
+            OBJECT_FN(&in->objects[i], &out->objects[i]);                             \
+        return CP_OK;                                                                 \
+    }
 
-int cpb_fused_objects_to_lcm(const dds_fused_t *in, cp_fused_objects_t *out)
-{
-    if (cpb_check_count(in->n, cpobu_msgs_msg_MAX_OBJECTS))
-        return CP_ERR_RANGE;
-    for (int i = 0; i < in->n; i++)
-        if (cpb_check_count(in->objects[i].n_sources, cpobu_msgs_msg_MAX_SOURCES))
-            return CP_ERR_RANGE;
-    FUSED_HEADER();
-    for (int i = 0; i < cpobu_msgs_msg_MAX_OBJECTS; i++)
-        object_to_lcm(&in->objects[i], &out->objects[i]);
-    return CP_OK;
-}
+FUSED_CONVERT(cpb_fused_objects_to_dds, cp_fused_objects_t, dds_fused_t, object_to_dds)
+FUSED_CONVERT(cpb_fused_objects_to_lcm, dds_fused_t, cp_fused_objects_t, object_to_lcm)
