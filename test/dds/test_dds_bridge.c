@@ -3,7 +3,8 @@
  * Cyclone config: LCM -> DDS forwarding, DDS -> LCM injection with loop
  * prevention on a "both" route (the injected message comes back to the
  * bridge's own LCM subscription and is not written to DDS again),
- * conversion errors, the deadline counter, and the status report published
+ * conversion errors (counted exactly, logged sparsely), the deadline counter,
+ * and the status report published
  * once per period (time given as an argument, no burst after a stall). */
 #define _POSIX_C_SOURCE 200809L
 #include <stdarg.h>
@@ -18,6 +19,7 @@
 #include "bridge.h"
 #include "cp_err.h"
 #include "cp_lcm.h"
+#include "cp_log.h"
 #include "probe_msgs.h"
 
 #define DDS_LO "<General><Interfaces><NetworkInterface name=\"lo\"/></Interfaces>" \
@@ -202,6 +204,7 @@ static void test_dds_to_lcm_does_not_loop(void **state)
 }
 
 static int conv_error(void) { return bridge.cnt.conversion_errors >= 1; }
+static int ten_conv_errors(void) { return bridge.cnt.conversion_errors >= 10; }
 static int status_seen(void) { return seen_status.n >= 1; }
 
 static void test_conversion_error_and_status(void **state)
@@ -212,6 +215,13 @@ static void test_conversion_error_and_status(void **state)
     run_until(conv_error);
     assert_int_equal(bridge.cnt.conversion_errors, 1);
     assert_int_equal(bridge.cnt.lcm_to_dds, 0);
+    /* A malformed stream is counted exactly but logged sparsely (1, 2, 4, 8). */
+    const uint64_t warns = cp_log_count[CP_LOG_WARN];
+    for (int i = 0; i < 9; i++)
+        assert_int_equal(lcm_publish(lc, "GRANT_1", junk, sizeof junk), 0);
+    run_until(ten_conv_errors);
+    assert_int_equal(bridge.cnt.conversion_errors, 10);
+    assert_int_equal(cp_log_count[CP_LOG_WARN] - warns, 3);
 
     /* Time is an argument: nothing before the period, one report at it. */
     assert_int_equal(cpb_bridge_tick(&bridge, CP_NS_PER_S - 1, 111), 0);
@@ -223,7 +233,7 @@ static void test_conversion_error_and_status(void **state)
     assert_int_equal(st.seq, 0);
     assert_int_equal(st.utime, 222);
     assert_int_equal(st.n_routes, 3);
-    assert_int_equal(st.conversion_errors, 1);
+    assert_int_equal(st.conversion_errors, 10);
     assert_int_equal(st.lcm_to_dds, 0);
     assert_int_equal(st.loops_suppressed, 0);
     /* A stall of ten periods gives one report, not ten. */

@@ -16,6 +16,14 @@
 #include "cp_log.h"
 #include "qos.h"
 
+/* Per-message warnings are logged for the 1st, 2nd, 4th, 8th ... occurrence
+ * of their counter, so a malformed stream cannot flood the log; the
+ * counters themselves are exact. */
+static int log_nth(int64_t n)
+{
+    return n > 0 && (n & (n - 1)) == 0;
+}
+
 static void on_lcm(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
 {
     cpb_route_state_t *r = user;
@@ -29,18 +37,19 @@ static void on_lcm(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     const cpb_type_t *t = r->cfg.type;
     int rc = t->lcm_to_dds(rbuf->data, len, &b->sample, &b->scratch);
     if (rc != CP_OK) {
-        b->cnt.conversion_errors++;
-        CP_WARN(CPB_EV_CONVERT, "%s: %d-byte message is not a valid %s (%s)", r->cfg.channel, len,
-                t->lcm_type, cp_strerror(rc));
+        if (log_nth(++b->cnt.conversion_errors))
+            CP_WARN(CPB_EV_CONVERT, "%s: %d-byte message is not a valid %s (%s; %lld so far)",
+                    r->cfg.channel, len, t->lcm_type, cp_strerror(rc),
+                    (long long)b->cnt.conversion_errors);
         return;
     }
     dds_return_t w = dds_write(r->writer, &b->sample);
     if (t->release)
         t->release(&b->sample, &b->scratch);
     if (w != DDS_RETCODE_OK) {
-        b->cnt.dropped++;
-        CP_WARN(CPB_EV_WRITE, "%s: dds_write to %s failed: %s", r->cfg.channel, r->cfg.topic,
-                dds_strretcode(w));
+        if (log_nth(++b->cnt.dropped))
+            CP_WARN(CPB_EV_WRITE, "%s: dds_write to %s failed: %s (%lld dropped so far)",
+                    r->cfg.channel, r->cfg.topic, dds_strretcode(w), (long long)b->cnt.dropped);
         return;
     }
     b->cnt.lcm_to_dds++;
@@ -52,16 +61,17 @@ static void forward_sample(cpb_bridge_t *b, cpb_route_state_t *r, const void *sa
     const cpb_type_t *t = r->cfg.type;
     int n = t->dds_to_lcm(sample, b->buf, (int)sizeof b->buf, &b->scratch);
     if (n < 0) {
-        b->cnt.conversion_errors++;
-        CP_WARN(CPB_EV_CONVERT, "%s: sample does not convert to %s (%s)", r->cfg.topic, t->lcm_type,
-                cp_strerror(n));
+        if (log_nth(++b->cnt.conversion_errors))
+            CP_WARN(CPB_EV_CONVERT, "%s: sample does not convert to %s (%s; %lld so far)",
+                    r->cfg.topic, t->lcm_type, cp_strerror(n), (long long)b->cnt.conversion_errors);
         return;
     }
     if (r->cfg.dir & CPB_LCM_TO_DDS)
         cpb_loop_note(&r->guard, b->buf, n, b->now);
     if (lcm_publish(b->lc, r->cfg.channel, b->buf, (unsigned int)n) != 0) {
-        b->cnt.dropped++;
-        CP_WARN(CPB_EV_PUBLISH, "%s: lcm_publish of %d bytes failed", r->cfg.channel, n);
+        if (log_nth(++b->cnt.dropped))
+            CP_WARN(CPB_EV_PUBLISH, "%s: lcm_publish of %d bytes failed (%lld dropped so far)",
+                    r->cfg.channel, n, (long long)b->cnt.dropped);
         return;
     }
     b->cnt.dds_to_lcm++;
