@@ -75,15 +75,16 @@ run() {
 NF=$((2000 / SCALE)) NC=$((300 / SCALE)) SWEEP_S=$((SCALE > 1 ? 1 : 2))
 echo "dds bench: $(date -u +%FT%TZ), $(nproc) cores (shared, loaded machine), jpeg=$JPEG bytes"
 echo "latency: fused_objects ${NF} at 200 Hz, camera_frame ${NC} at 30 Hz; throughput: paced rate steps of ${SWEEP_S} s"
-for path in bridge lcm; do
-  run "$path" latency fused_objects FUSED_1 "$NF" 200
-  run "$path" latency camera_frame  CAM_1   "$NC" 30
-  for rate in 1000 2000 4000 8000; do
-    run "$path" rate="$rate" fused_objects FUSED_1 $((rate * SWEEP_S)) "$rate"
-  done
-  for rate in 100 200 400 800 1600 3200; do
-    run "$path" rate="$rate" camera_frame CAM_1 $((rate * SWEEP_S)) "$rate"
-  done
+# Each measurement runs the bridge path and the plain-LCM path back to back,
+# so both see about the same load on a shared machine.
+both() { run bridge "$@"; run lcm "$@"; }
+both latency fused_objects FUSED_1 "$NF" 200
+both latency camera_frame  CAM_1   "$NC" 30
+for rate in 1000 2000 4000 8000; do
+  both rate="$rate" fused_objects FUSED_1 $((rate * SWEEP_S)) "$rate"
+done
+for rate in 100 200 400 800 1600 3200; do
+  both rate="$rate" camera_frame CAM_1 $((rate * SWEEP_S)) "$rate"
 done
 # Sustained throughput: the highest paced step at which every message arrived.
 echo "sustained (highest step with every message delivered, received rate):"
