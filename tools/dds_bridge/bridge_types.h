@@ -54,7 +54,9 @@ typedef union {
 } cpb_dds_any_t;
 
 typedef struct {
-    cpb_lcm_any_t lcm;
+    cpb_lcm_any_t lcm;            /* decode / encode of one message */
+    cp_camera_frame_t frame_in;   /* a decoded frame whose JPEG a DDS sample
+                                     borrows until ->release */
 } cpb_scratch_t;
 
 typedef struct cpb_type {
@@ -71,7 +73,7 @@ typedef struct cpb_type {
     int (*dds_to_lcm)(const void *sample, void *out, int cap, cpb_scratch_t *s);
 } cpb_type_t;
 
-/* The table, terminated by nothing: cpb_types[0 .. cpb_n_types-1]. */
+/* The table: cpb_types[0 .. cpb_n_types-1]. */
 extern const cpb_type_t cpb_types[];
 extern const size_t cpb_n_types;
 
