@@ -7,10 +7,11 @@ int64 request_id  # help request of this cycle (count)
 int32 deadline_us  # decision deadline (us)
 int32 collect_us  # Ack collection phase (us)
 int32 estimate_us  # link estimation phase (us)
-int32 select_us  # selection phase (us)
-int32 alloc_us  # allocation phase (us)
+int32 solve_us  # selection + allocation solve (us)
+int32 grant_us  # building and publishing the grant (us)
 int32 total_us  # decision total (us)
-bool deadline_hit  # the solver stopped at its deadline
+bool needed_help  # the ego asked for help this cycle
+bool deadline_hit  # the solver stopped at its budget (best so far)
 bool missed  # the cycle finished after its deadline
 int64 misses  # cycles that missed, cumulative (count)
 int64 slips  # late wake-ups, cumulative (count)
