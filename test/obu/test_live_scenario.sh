@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# The live scenario test: the whole system (cp-world, cp-chemu with background
+# traffic, ten helpers and the ego, cp-detect, lcm-logger) in a private
+# network namespace for a short run, then check_live_run.py on its folder.
+set -uo pipefail
+SRC=${CPOBU_SOURCE_DIR:?} BLD=${CPOBU_BUILD_DIR:?}
+OUT=$(mktemp -d /tmp/cpobu-live.XXXXXX)
+trap 'rm -rf "$OUT"' EXIT
+export CPOBU_BUILD_DIR=$BLD
+"$SRC/tools/netns.sh" "$SRC/tools/run_phase.sh" --out "$OUT/run" --duration "${CP_LIVE_SECONDS:-40}" \
+  --scenario "$SRC/tools/scenarios/demo_foggy_n10.json" --seed 1 --detect-set input_size=608 --quiet
+rc=$?
+[ $rc -eq 0 ] || echo "run_phase.sh exited $rc"
+PY=${CPOBU_HOME:-$HOME/.cache/cpobu}/venv/bin/python
+"$PY" "$SRC/test/obu/check_live_run.py" "$OUT/run" --cp-select "$BLD/bin/cp-select"
+chk=$?
+if [ $chk -ne 0 ] || [ $rc -ne 0 ]; then
+  for f in "$OUT"/run/logs/*.log; do echo "--- $(basename "$f") (tail)"; tail -3 "$f"; done
+  exit 1
+fi
