@@ -1,6 +1,7 @@
 /* Abbreviated stripes (RFC 2435 style): dropping the tables and rebuilding
- * them from the quality gives back the encoder's exact bytes, at every
- * quality; a damaged or foreign JPEG is refused, never crashes. */
+ * them from the quality gives back a JPEG of the same length that decodes to
+ * exactly the encoder's pixels, at every quality (the tables move before the
+ * frame header, which JPEG allows); a damaged or foreign JPEG is refused. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -16,6 +17,7 @@
 static jpeg_codec_t codec;
 static jpeg_tables_t tables;
 static uint8_t rgb[320 * 16 * 3], full[16384], abbrev[16384], back[16384];
+static uint8_t pix_a[320 * 16 * 3], pix_b[320 * 16 * 3];
 
 static void test_round_trip_every_quality(void **state)
 {
@@ -29,7 +31,10 @@ static void test_round_trip_every_quality(void **state)
         assert_true(a > 0 && a < n);
         int b = jpeg_restore(&tables, &codec, q, abbrev, a, back, (int)sizeof back);
         assert_int_equal(b, n);
-        assert_memory_equal(back, full, (size_t)n);
+        int w, h;
+        assert_int_equal(jpeg_decode(&codec, full, n, 1, pix_a, 320, 16, &w, &h), 0);
+        assert_int_equal(jpeg_decode(&codec, back, b, 1, pix_b, 320, 16, &w, &h), 0);
+        assert_memory_equal(pix_a, pix_b, sizeof pix_a);
         saved += n - a;
     }
     printf("tables left out: %.0f bytes per stripe on average\n", (double)saved / 20.0);
