@@ -47,6 +47,7 @@ const cp_cfg_entry_t sl_emu_cfg_table[] = {
     F("perfect", CP_CFG_BOOL, perfect, 0, 1, "false", "deliver every packet, same timing, no losses"),
     F("seed", CP_CFG_INT, seed, 0, 9.2e18, "1", "PRNG seed (logged)"),
     F("stats_period_s", CP_CFG_DOUBLE, stats_period_s, 0.1, 60, "1", "LINK_STATS period"),
+    F("rt_priority", CP_CFG_INT, rt_priority, 0, 99, "0", "SCHED_FIFO priority for the subframe clock, 0 = normal scheduling"),
     F("lcm_url", CP_CFG_STRING, lcm_url, 0, 0, "", "LCM provider URL, empty = LCM default"),
     F("log_level", CP_CFG_STRING, log_level, 0, 0, "info", "error, warn, info or debug"),
 };
@@ -243,39 +244,54 @@ static void obu_grants(sl_emu_t *e, int i, const sl_emu_qent_t *h, int64_t sf)
 {
     sl_emu_obu_t *o = &e->obu[i];
     const int S = e->grid.n_subch;
-    int rsv = h->pkt.rsv_slots > 0 ? h->pkt.rsv_slots : h->slots;
-    int rri = h->pkt.rri_ms > 0 ? h->pkt.rri_ms : 100;
-    int l = rsv < S ? rsv : S;
-    int k = (rsv + S - 1) / S;
-    if (k > SL_EMU_MAX_RES)
-        k = SL_EMU_MAX_RES;
-    if (k != o->n_res || l != o->l_subch || rri != o->rri_ms) {
-        for (int r = 0; r < SL_EMU_MAX_RES; r++)
-            sl_sps_mac_reset(&o->res[r]);
-        o->n_res = k;
-        o->l_subch = l;
-        o->rri_ms = rri;
+    /* rsv_slots > 0 (re)shapes the reservation; 0 rides on the current one,
+     * or asks for this packet's size when there is none. */
+    int rsv = h->pkt.rsv_slots;
+    int rri = h->pkt.rri_ms > 0 ? h->pkt.rri_ms : (o->rri_ms > 0 ? o->rri_ms : 100);
+    int ride = rsv == 0 && o->n_res > 0;
+    if (rsv == 0 && !ride)
+        rsv = h->slots;
+    if (!ride) {
+        int l = rsv < S ? rsv : S;
+        int k = (rsv + S - 1) / S;
+        if (k > SL_EMU_MAX_RES)
+            k = SL_EMU_MAX_RES;
+        if (k != o->n_res || l != o->l_subch || rri != o->rri_ms) {
+            for (int r = 0; r < SL_EMU_MAX_RES; r++)
+                sl_sps_mac_reset(&o->res[r]);
+            o->n_res = k;
+            o->l_subch = l;
+            o->rri_ms = rri;
+        }
     }
-    int need = 0;
+    /* A resource whose counter ran out (reselect) is replaced now; one
+     * released for disuse is revived only by a request that shapes the
+     * reservation, or when nothing else is left. */
+    int granted = 0;
     for (int r = 0; r < o->n_res; r++) {
         sl_sps_mac_t *m = &o->res[r];
         while (m->has_grant && !m->reselect && m->next_tx < sf)
             m->next_tx += m->rri_ms;   /* occurrences that passed while idle */
-        need += !m->has_grant || m->reselect;
+        granted += m->has_grant && !m->reselect;
     }
-    if (!need)
-        return;
-    int ns = collect(e, i, sf);
+    const int revive = !ride || granted == 0;
+    const int l = o->l_subch;
+    rri = o->rri_ms;
+    int ns = -1;
     int64_t avoid[SL_EMU_MAX_RES];
     const sl_reselect_ctx_t rc = {.sps = &e->sps, .own = e->own, .work = &e->work};
-    for (int r = 0; r < o->n_res; r++) {
+    int done = 0;
+    for (int r = 0; r < o->n_res && done < SL_EMU_SEL_PER_TICK; r++) {
         sl_sps_mac_t *m = &o->res[r];
-        if (m->has_grant && !m->reselect)
+        if ((m->has_grant && !m->reselect) || (!m->has_grant && !revive))
             continue;
+        done++;
         int na = 0;
         for (int j = 0; j < o->n_res; j++)
             if (j != r && o->res[j].has_grant && !o->res[j].reselect)
                 avoid[na++] = o->res[j].next_tx;
+        if (ns < 0)
+            ns = collect(e, i, sf);
         int prio = h->pkt.priority >= 1 ? h->pkt.priority : 8;
         const sl_reselect_req_t rq = {.now = sf, .l_subch = l, .rri_ms = rri, .prio = prio,
                                       .avoid = avoid, .n_avoid = na};
@@ -315,21 +331,27 @@ static void bg_step(sl_emu_t *e, int64_t sf)
     }
 }
 
-static int add_tx(sl_emu_t *e, int ue, int subch, int n_subch, int announce, int prio, int64_t sf)
+/* One transmission in the UE's log (what others will sense). */
+static void log_tx(sl_emu_t *e, int ue, int subch, int n_subch, int announce, int prio, int64_t sf)
 {
     sl_txrec_t r = {.subframe = sf, .rri_ms = (int16_t)announce, .subch = (int8_t)subch,
                     .n_subch = (int8_t)n_subch, .prio = (int8_t)prio};
     sl_txlog_push(&e->log[ue], &r);
     e->tx_at[ue] = sf;
+}
+
+/* One transport block on the air in this subframe; returns its index or -1. */
+static int add_tx(sl_emu_t *e, int ue, int subch, int n_subch, double tx_dbm)
+{
     int ntx = e->ntx;
     if (ntx == SL_EMU_MAX_TX_SF) {
         if (e->tx_overflow++ == 0)
             CP_WARN(EV_TX_FULL, "more than %d transmissions in one subframe", SL_EMU_MAX_TX_SF);
         return -1;
     }
-    e->txs[ntx] = (sl_tx_t){.tx_dbm = e->ue[ue].tx_dbm, .subch = subch, .n_subch = n_subch};
+    e->txs[ntx] = (sl_tx_t){.tx_dbm = tx_dbm, .subch = subch, .n_subch = n_subch};
     e->tx_ue[ntx] = ue;
-    e->tx_last_part[ntx] = 0;
+    e->tx_q[ntx] = -1;
     e->ntx = ntx + 1;
     return ntx;
 }
@@ -366,8 +388,11 @@ static sl_emu_link_t *link_of(sl_emu_t *e, int tx_id, int rx_id)
     return l;
 }
 
-/* OBU transmissions of this subframe: the next part of each head packet on
- * each reserved occurrence; unused occurrences count towards release. */
+/* OBU transmissions of this subframe. Each reserved occurrence carries the
+ * next slots of the queue in order: the rest of a packet begun earlier,
+ * then whole or first parts of the following ones, each part a separate
+ * transport block sharing the UE's power in proportion to its sub-channels.
+ * Unused occurrences count towards the release of the resource. */
 static void obu_tx(sl_emu_t *e, int64_t sf)
 {
     for (int i = 0; i < SL_EMU_MAX_OBU; i++) {
@@ -384,34 +409,52 @@ static void obu_tx(sl_emu_t *e, int64_t sf)
             sl_sps_mac_t *m = &o->res[r];
             if (!m->has_grant || m->next_tx != sf)
                 continue;
+            if (m->reselect) {   /* released in its last SCI: never sent on again */
+                m->next_tx += m->rri_ms;
+                continue;
+            }
             if (!h || sent) {
                 m->next_tx += m->rri_ms;
                 if (++o->unused[r] >= e->cfg.reselect_after)
-                    m->has_grant = 0;   /* released; the next packet selects anew */
+                    m->has_grant = 0;   /* released; a new request selects anew */
                 continue;
             }
             o->unused[r] = 0;
-            int part = h->slots - h->sent_slots;
-            if (part > m->l_subch)
-                part = m->l_subch;
-            int subch = m->subch;
+            sent = 1;
+            /* plan the parts of this occurrence */
+            int qs[SL_MAX_SUBCH], ps[SL_MAX_SUBCH], np = 0, used = 0;
+            for (int qi = 0; qi < o->q_len && used < m->l_subch && np < SL_MAX_SUBCH; qi++) {
+                int slot = (o->q_head + qi) % SL_EMU_QUEUE_CAP;
+                sl_emu_qent_t *q = &o->q[slot];
+                if (q->arrival_sf > sf)
+                    break;
+                int part = q->slots - q->sent_slots;
+                if (part <= 0)
+                    continue;
+                if (part > m->l_subch - used)
+                    part = m->l_subch - used;
+                qs[np] = slot;
+                ps[np++] = part;
+                used += part;
+            }
             int prio = h->pkt.priority >= 1 ? h->pkt.priority : 8;
             int announce = sl_sps_mac_on_tx(m, &e->sps, &e->rng);
-            int k = add_tx(e, i, subch, part, announce, prio, sf);
-            sent = 1;
-            if (h->sent_slots == 0) {
-                h->alive = intended(e, i, &h->pkt);
-                memset(h->cause, 0, sizeof h->cause);
-            }
-            h->sent_slots += part;
-            if (k >= 0) {
-                e->tx_last_part[k] = h->sent_slots >= h->slots ? 1 : 0;
-            } else {
-                h->alive = 0;   /* could not be put on the air: lost everywhere */
-                if (h->sent_slots >= h->slots) {
-                    o->q_head = (o->q_head + 1) % SL_EMU_QUEUE_CAP;
-                    o->q_len--;
+            log_tx(e, i, m->subch, used, announce, prio, sf);
+            int subch = m->subch;
+            for (int j = 0; j < np; j++) {
+                sl_emu_qent_t *q = &o->q[qs[j]];
+                double p_dbm = e->ue[i].tx_dbm + 10.0 * log10((double)ps[j] / used);
+                int k = add_tx(e, i, subch, ps[j], p_dbm);
+                subch += ps[j];
+                if (q->sent_slots == 0) {
+                    q->alive = intended(e, i, &q->pkt);
+                    memset(q->cause, 0, sizeof q->cause);
                 }
+                q->sent_slots += ps[j];
+                if (k >= 0)
+                    e->tx_q[k] = qs[j];
+                else
+                    q->alive = 0;   /* could not be put on the air: lost everywhere */
             }
         }
     }
@@ -423,29 +466,63 @@ static void bg_tx(sl_emu_t *e, int64_t sf)
         sl_sps_mac_t *m = &e->bg_mac[b];
         if (!e->bg_pending[b] || !m->has_grant || m->next_tx != sf)
             continue;
+        int ue = SL_EMU_MAX_OBU + b;
         int subch = m->subch;
         int announce = sl_sps_mac_on_tx(m, &e->sps, &e->rng);
-        (void)add_tx(e, SL_EMU_MAX_OBU + b, subch, m->l_subch, announce, 8, sf);
+        log_tx(e, ue, subch, m->l_subch, announce, 8, sf);
+        (void)add_tx(e, ue, subch, m->l_subch, e->ue[ue].tx_dbm);
         e->bg_pending[b] = 0;
     }
 }
 
-/* Decides every OBU part at its intended receivers; completes packets. */
+/* Accounts a packet whose last part went out and queues its delivery. */
+static void complete(sl_emu_t *e, int s, sl_emu_qent_t *h, int64_t sf)
+{
+    sl_emu_obu_t *o = &e->obu[s];
+    uint64_t meant = intended(e, s, &h->pkt);
+    for (int r = 0; r < SL_EMU_MAX_OBU; r++) {
+        if (!(meant >> r & 1))
+            continue;
+        sl_emu_link_t *l = link_of(e, o->vehicle_id, e->obu[r].vehicle_id);
+        if (!l)
+            continue;
+        l->sent++;
+        l->dist_sum += sl_distance(e->ue[s].x, e->ue[s].y, e->ue[r].x, e->ue[r].y, 0.0);
+        if (h->alive >> r & 1)
+            l->delivered++;
+        else
+            l->lost[h->cause[r] ? h->cause[r] : SL_RX_SEN]++;
+    }
+    e->sent_total++;
+    o->tx_packets++;
+    if (!(h->alive & meant))
+        return;
+    if (e->d_len == SL_EMU_DELIV_CAP) {
+        if (e->deliv_overflow++ == 0)
+            CP_WARN(EV_DELIV_FULL, "delivery ring full (%d)", SL_EMU_DELIV_CAP);
+        return;
+    }
+    sl_emu_deliv_t *d = &e->deliv[(e->d_head + e->d_len) % SL_EMU_DELIV_CAP];
+    e->d_len++;
+    d->due_ns = sl_emu_subframe_ns(e, sf + 1) + (int64_t)llround(e->cfg.proc_delay_ms * 1e6);
+    d->mask = h->alive & meant;
+    d->pkt = h->pkt;
+}
+
+/* Decides every OBU part at its intended receivers, then completes the
+ * packets whose last part went out (in queue order). */
 static void receive(sl_emu_t *e, int64_t sf)
 {
     const int ntx = e->ntx;
     const sl_rx_cfg_t rxc = {.grid = &e->grid, .sensing_dbm = e->cfg.sensing_dbm,
                              .sigma_db = e->cfg.sigma_db, .pl = &e->pl};
-    for (int k = 0; k < ntx; k++) {
+    for (int k = 0; k < ntx && !e->cfg.perfect; k++) {
         int s = e->tx_ue[k];
-        if (s >= SL_EMU_MAX_OBU)
+        if (s >= SL_EMU_MAX_OBU || e->tx_q[k] < 0)
             continue;   /* background: interference only */
-        sl_emu_obu_t *o = &e->obu[s];
-        sl_emu_qent_t *h = &o->q[o->q_head];
+        sl_emu_qent_t *h = &e->obu[s].q[e->tx_q[k]];
         for (int r = 0; r < SL_EMU_MAX_OBU; r++) {
             if (!(h->alive >> r & 1))
-                continue;
-            if (e->cfg.perfect)
                 continue;
             for (int i = 0; i < ntx; i++) {
                 const sl_ue_t *t = &e->ue[e->tx_ue[i]];
@@ -458,40 +535,14 @@ static void receive(sl_emu_t *e, int64_t sf)
                 h->cause[r] = (uint8_t)out;
             }
         }
-        if (!e->tx_last_part[k])
-            continue;
-        /* Last part: account every intended receiver, queue the delivery. */
-        uint64_t meant = intended(e, s, &h->pkt);
-        for (int r = 0; r < SL_EMU_MAX_OBU; r++) {
-            if (!(meant >> r & 1))
-                continue;
-            sl_emu_link_t *l = link_of(e, o->vehicle_id, e->obu[r].vehicle_id);
-            if (!l)
-                continue;
-            l->sent++;
-            l->dist_sum += sl_distance(e->ue[s].x, e->ue[s].y, e->ue[r].x, e->ue[r].y, 0.0);
-            if (h->alive >> r & 1)
-                l->delivered++;
-            else
-                l->lost[h->cause[r] ? h->cause[r] : SL_RX_SEN]++;
+    }
+    for (int s = 0; s < SL_EMU_MAX_OBU; s++) {
+        sl_emu_obu_t *o = &e->obu[s];
+        while (o->q_len > 0 && o->q[o->q_head].sent_slots >= o->q[o->q_head].slots) {
+            complete(e, s, &o->q[o->q_head], sf);
+            o->q_head = (o->q_head + 1) % SL_EMU_QUEUE_CAP;
+            o->q_len--;
         }
-        e->sent_total++;
-        o->tx_packets++;
-        if (h->alive) {
-            if (e->d_len == SL_EMU_DELIV_CAP) {
-                if (e->deliv_overflow++ == 0)
-                    CP_WARN(EV_DELIV_FULL, "delivery ring full (%d)", SL_EMU_DELIV_CAP);
-            } else {
-                sl_emu_deliv_t *d = &e->deliv[(e->d_head + e->d_len) % SL_EMU_DELIV_CAP];
-                e->d_len++;
-                d->due_ns = sl_emu_subframe_ns(e, sf + 1) +
-                            (int64_t)llround(e->cfg.proc_delay_ms * 1e6);
-                d->mask = h->alive;
-                d->pkt = h->pkt;
-            }
-        }
-        o->q_head = (o->q_head + 1) % SL_EMU_QUEUE_CAP;
-        o->q_len--;
     }
 }
 

@@ -9,12 +9,16 @@
  * - Positions come from VEH_STATE_<id> (sl_emu_on_vehicle_state); roles
  *   helper and ego are OBU receivers, background vehicles are not.
  * - sl_emu_tick() is called once per 1 ms subframe. Each OBU runs Mode 4 SPS
- *   (sps.c) with a reservation of rsv_slots sub-channel slots per rri_ms
- *   (0 = this packet's size): ceil(rsv_slots / S) resources of up to S
- *   sub-channels, each with its own counter and keep decision. A packet
- *   occupies ceil(air_bytes * 8 / slot_bits) slots: one resource when it
- *   fits, else its parts go on consecutive reserved resources and it
- *   survives at a receiver only if every part does.
+ *   (sps.c) with a reservation of rsv_slots sub-channel slots per rri_ms:
+ *   ceil(rsv_slots / S) resources of up to S sub-channels, each with its own
+ *   counter and keep decision. A packet with rsv_slots = 0 rides on the
+ *   current reservation (or asks for its own size when there is none).
+ *   A packet occupies ceil(air_bytes * 8 / slot_bits) slots; each reserved
+ *   occurrence carries the next slots of the sender's queue in order, so a
+ *   packet fits in one subframe when it can, else its parts go on
+ *   consecutive reserved occurrences, and it survives at a receiver only if
+ *   every part does. Unused occurrences (reselect_after in a row) release a
+ *   resource.
  * - Simulated background vehicles (bg_density veh/m on a straight road
  *   through the first OBU) send periodic packets with their own SPS, so the
  *   channel is loaded; they are UEs in the same sensing and interference.
@@ -54,6 +58,8 @@
 #define SL_EMU_LATE_BIN_US 10               /* lateness histogram resolution     */
 #define SL_EMU_LATE_BINS   10000            /* up to 100 ms                      */
 #define SL_EMU_STATE_TIMEOUT_S 5.0          /* an OBU unheard for longer leaves  */
+#define SL_EMU_SEL_PER_TICK 2               /* resource selections per OBU and
+                                               subframe: bounds the tick's work */
 
 _Static_assert(CP_MAX_VEHICLES <= 64, "receiver masks are 64-bit");
 
@@ -75,6 +81,7 @@ typedef struct {
     int perfect;              /* deliver everything, same timing         */
     long long seed;
     double stats_period_s;
+    long long rt_priority;    /* SCHED_FIFO priority of the daemon, 0 = off */
     char lcm_url[CP_CFG_STRING_MAX];
     char log_level[CP_CFG_STRING_MAX];
 } sl_emu_cfg_t;
@@ -147,7 +154,7 @@ typedef struct {
     sl_tx_t txs[SL_EMU_MAX_TX_SF];
     int ntx;
     int tx_ue[SL_EMU_MAX_TX_SF];
-    int tx_last_part[SL_EMU_MAX_TX_SF];   /* 1: completes its OBU packet */
+    int tx_q[SL_EMU_MAX_TX_SF];           /* OBU queue slot of the part, -1 */
     double dist[SL_EMU_MAX_TX_SF];
     sl_sense_t sense[SL_EMU_SENSE_CAP];
     int64_t own[SL_TXLOG_CAP];

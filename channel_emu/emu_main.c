@@ -5,6 +5,8 @@
 #include <errno.h>
 #include <lcm/lcm.h>
 #include <poll.h>
+#include <sched.h>
+#include <sys/mman.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -125,6 +127,12 @@ int sl_daemon_main(int argc, char **argv)
         fprintf(stderr, "cp-chemu: cannot install signal handlers\n");
         return 1;
     }
+    if (cfg.rt_priority > 0) {
+        struct sched_param sp = {.sched_priority = (int)cfg.rt_priority};
+        if (sched_setscheduler(0, SCHED_FIFO, &sp) != 0 || mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+            CP_WARN(EV_START, "rt_priority %lld not applied (%s); normal scheduling",
+                    cfg.rt_priority, strerror(errno));
+    }
     lcm_t *lc = lcm_create(cfg.lcm_url[0] ? cfg.lcm_url : NULL);
     if (!lc) {
         fprintf(stderr, "cp-chemu: cannot create LCM (%s)\n", cfg.lcm_url[0] ? cfg.lcm_url : "default");
@@ -150,10 +158,11 @@ int sl_daemon_main(int argc, char **argv)
         return 1;
     }
     CP_INFO(EV_START, "start: seed=%lld bandwidth=%lld MHz S=%lld sub-channels=%d slot=%d bits "
-            "bg_density=%g perfect=%d tx=%g dBm", cfg.seed, cfg.bandwidth_mhz, cfg.subchannels,
-            emu.grid.n_subch, emu.grid.slot_bits, cfg.bg_density, cfg.perfect, cfg.tx_power_dbm);
+            "bg_density=%g perfect=%d tx=%g dBm rt_priority=%lld", cfg.seed, cfg.bandwidth_mhz, cfg.subchannels,
+            emu.grid.n_subch, emu.grid.slot_bits, cfg.bg_density, cfg.perfect, cfg.tx_power_dbm,
+            cfg.rt_priority);
     pub_ctx_t pc = {.lc = lc, .pub_fail = 0};
-    int64_t sf = 0, slips = 0, last_logged = 0;
+    int64_t sf = 0, slips = 0, last_logged = 0, tick_max = 0;
     while (!cp_stop_signal) {
         int64_t due = sl_emu_subframe_ns(&emu, sf);
         if (wait_until(lc, due) < 0) {
@@ -166,16 +175,22 @@ int sl_daemon_main(int argc, char **argv)
         if (t - due > CP_NS_PER_MS)
             slips++;
         sl_emu_tick(&emu, sf, t, publish, &pc);
+        int64_t work = cp_mono_now() - t;
+        if (work > tick_max)
+            tick_max = work;
         if (emu.stats_seq != last_logged) {
             last_logged = emu.stats_seq;
             CP_INFO(EV_STATS, "period %lld: sent=%lld delivered=%lld cbr=%.3f malformed=%lld unknown=%lld "
-                    "overflow=%lld slips=%lld publish_failures=%lld late p50/p99/max=%.0f/%.0f/%.0f us",
+                    "overflow=%lld slips=%lld publish_failures=%lld tick_max=%lld us "
+                    "late p50/p99/max=%.0f/%.0f/%.0f us",
                     (long long)emu.stats_msg.seq, (long long)emu.sent_total,
                     (long long)emu.delivered_total, (double)emu.stats_msg.cbr,
                     (long long)emu.rx_malformed, (long long)emu.rx_unknown,
                     (long long)emu.q_overflow, (long long)slips, (long long)pc.pub_fail,
+                    (long long)(tick_max / 1000),
                     (double)emu.stats_msg.late_p50_us, (double)emu.stats_msg.late_p99_us,
                     (double)emu.stats_msg.late_max_us);
+            tick_max = 0;
         }
         sf++;
     }

@@ -195,16 +195,19 @@ int sl_offline_main(int argc, char **argv)
         return csv && write_csv(csv, ana) < 0 ? 1 : 0;
     }
 
-    struct timespec t0, t1;
+    struct timespec t0, t1, c0, c1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c0);
     sl_hw_result_t res;
     int rc = sl_hw_run(&c, &hw_state, &res);
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &c1);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     if (rc < 0) {
         fprintf(stderr, "cp-chemu: simulation failed (%d)\n", rc);
         return 1;
     }
     double wall = (double)(t1.tv_sec - t0.tv_sec) + (double)(t1.tv_nsec - t0.tv_nsec) * 1e-9;
+    double cpu = (double)(c1.tv_sec - c0.tv_sec) + (double)(c1.tv_nsec - c0.tv_nsec) * 1e-9;
     double sim_s = c.warmup_s + c.duration_s;
     double sim[SL_HW_NBINS][6];
     double mad[5] = {0};
@@ -226,8 +229,10 @@ int sl_offline_main(int argc, char **argv)
            res.n_vehicles, (long long)res.packets, (long long)res.selections,
            (long long)res.keeps, (long long)res.sps_failures, (long long)res.sense_truncated,
            res.cbr);
-    printf("speed wall_s=%.3f sim_s=%.3g vehicle_s_per_wall_s=%.1f realtime_x=%.2f\n", wall,
-           sim_s, res.n_vehicles * sim_s / wall, sim_s / wall);
+    printf("speed wall_s=%.3f cpu_s=%.3f sim_s=%.3g vehicle_s_per_wall_s=%.1f "
+           "vehicle_s_per_cpu_s=%.1f realtime_x=%.2f realtime_x_cpu=%.2f\n",
+           wall, cpu, sim_s, res.n_vehicles * sim_s / wall, res.n_vehicles * sim_s / cpu,
+           sim_s / wall, sim_s / cpu);
     if (have_ana && nb > 0)
         printf("mad_pct pdr=%.3f hd=%.3f sen=%.3f pro=%.3f col=%.3f bins=%d analytical_cbr=%.4f\n",
                mad[0] / nb, mad[1] / nb, mad[2] / nb, mad[3] / nb, mad[4] / nb, nb, ana_cbr);

@@ -9,3 +9,4 @@ cp_add_test(NAME test_sl_highway SOURCES test_sl_highway.c LIBS cp_sidelink LABE
 cp_add_test(NAME test_sl_validation SOURCES test_sl_validation.c LIBS cp_sidelink LABEL scenario TIMEOUT 180)
 cp_add_test(NAME test_sl_emu SOURCES test_sl_emu.c LIBS cp_sidelink LABEL unit TIMEOUT 120)
 cp_add_test(NAME test_sl_live SOURCES test_sl_live.c LIBS cp_sidelink LABEL scenario TIMEOUT 90 NETNS SERIAL)
+cp_add_test(NAME bench_sl_live SOURCES bench_sl_live.c LIBS cp_sidelink LABEL bench TIMEOUT 300 NETNS SERIAL)
