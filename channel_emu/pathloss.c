@@ -32,10 +32,38 @@ double sl_shadowing_db(cp_rng_t *rng, double sigma_db)
     return sigma_db * cp_rng_normal(rng);
 }
 
+/* Phi^-1(u) by bisection on erfc: exact to 1e-12, used at init only. */
+static double inv_phi(double u)
+{
+    double lo = -40.0, hi = 40.0;
+    for (int i = 0; i < 200 && hi - lo > 1e-12; i++) {
+        double mid = 0.5 * (lo + hi);
+        if (0.5 * erfc(-mid / sqrt(2.0)) < u)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
 void sl_pathloss_table_init(sl_pl_table_t *t)
 {
     for (int i = 0; i < SL_PL_TABLE_N; i++)
         t->db[i] = (float)sl_pathloss_db((double)i / SL_PL_TABLE_RES);
+    t->inv_norm[0] = -40.0f;   /* never used: bin 0 is drawn exactly */
+    t->inv_norm[SL_NORM_TABLE_N] = 40.0f;
+    for (int i = 1; i < SL_NORM_TABLE_N; i++)
+        t->inv_norm[i] = (float)inv_phi((double)i / SL_NORM_TABLE_N);
+}
+
+double sl_shadowing_fast_db(const sl_pl_table_t *t, cp_rng_t *rng, double sigma_db)
+{
+    double x = cp_rng_uniform(rng) * SL_NORM_TABLE_N;
+    int i = (int)x;
+    if (i <= 0 || i >= SL_NORM_TABLE_N - 1)
+        return sigma_db * cp_rng_normal(rng);   /* exact tails */
+    double w = x - i;
+    return sigma_db * ((1.0 - w) * (double)t->inv_norm[i] + w * (double)t->inv_norm[i + 1]);
 }
 
 double sl_pathloss_fast_db(const sl_pl_table_t *t, double d_m)

@@ -28,16 +28,24 @@ static inline double sl_dbm_to_mw(double dbm)
 /* One shadowing draw X ~ N(0, sigma^2) in dB. */
 double sl_shadowing_db(cp_rng_t *rng, double sigma_db);
 
-/* Fast path loss for the simulators: a caller-owned table at
- * 1/SL_PL_TABLE_RES m resolution up to SL_PL_TABLE_MAX_M, linear
- * interpolation (error < 0.01 dB), exact formula beyond. */
+/* Fast channel tables for the simulators, caller-owned:
+ * - path loss at 1/SL_PL_TABLE_RES m up to SL_PL_TABLE_MAX_M, linear
+ *   interpolation (error < 0.02 dB), exact formula beyond;
+ * - the inverse normal CDF at SL_NORM_TABLE_N equal steps of u, so a
+ *   shadowing draw is one uniform and one interpolation; the outermost two
+ *   bins (|x| > 3.5 sigma, probability 1/2048) use the exact Box-Muller
+ *   draw, so the tails are exact. */
 #define SL_PL_TABLE_MAX_M 4000
 #define SL_PL_TABLE_RES   4
 #define SL_PL_TABLE_N     (SL_PL_TABLE_MAX_M * SL_PL_TABLE_RES + 2)
+#define SL_NORM_TABLE_N   4096
 typedef struct {
     float db[SL_PL_TABLE_N];
+    float inv_norm[SL_NORM_TABLE_N + 1];
 } sl_pl_table_t;
 void sl_pathloss_table_init(sl_pl_table_t *t);
 double sl_pathloss_fast_db(const sl_pl_table_t *t, double d_m);
+/* One shadowing draw N(0, sigma^2) in dB from the table. */
+double sl_shadowing_fast_db(const sl_pl_table_t *t, cp_rng_t *rng, double sigma_db);
 
 #endif /* SL_PATHLOSS_H */

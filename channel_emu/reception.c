@@ -11,6 +11,11 @@ static double pl_db(const sl_rx_cfg_t *c, double d)
     return c->pl ? sl_pathloss_fast_db(c->pl, d) : sl_pathloss_db(d);
 }
 
+static double shadow_db(const sl_rx_cfg_t *c, cp_rng_t *rng)
+{
+    return c->pl ? sl_shadowing_fast_db(c->pl, rng, c->sigma_db) : sl_shadowing_db(rng, c->sigma_db);
+}
+
 sl_rx_outcome_t sl_rx_decide(const sl_rx_cfg_t *cfg, const sl_tx_t *txs, int n_tx, int k,
                              const double *dist_m, int rx_transmitting, cp_rng_t *rng,
                              sl_rx_info_t *info)
@@ -24,7 +29,7 @@ sl_rx_outcome_t sl_rx_decide(const sl_rx_cfg_t *cfg, const sl_tx_t *txs, int n_t
     if (rx_transmitting)
         return SL_RX_HD;
     const sl_tx_t *w = &txs[k];
-    double pr = w->tx_dbm - pl_db(cfg, dist_m[k]) - sl_shadowing_db(rng, cfg->sigma_db);
+    double pr = w->tx_dbm - pl_db(cfg, dist_m[k]) - shadow_db(cfg, rng);
     info->rx_dbm = pr;
     if (pr < cfg->sensing_dbm)
         return SL_RX_SEN;
@@ -44,7 +49,7 @@ sl_rx_outcome_t sl_rx_decide(const sl_rx_cfg_t *cfg, const sl_tx_t *txs, int n_t
         int b = e1 < e2 ? e1 : e2;
         if (b <= a)
             continue;
-        double p = txs[i].tx_dbm - pl_db(cfg, dist_m[i]) - sl_shadowing_db(rng, cfg->sigma_db);
+        double p = txs[i].tx_dbm - pl_db(cfg, dist_m[i]) - shadow_db(cfg, rng);
         i_mw += sl_dbm_to_mw(p) * (double)(b - a) / w->n_subch;
         info->n_interferers++;
     }

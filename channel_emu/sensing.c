@@ -64,7 +64,8 @@ int sl_sensing_collect(const sl_sensing_cfg_t *cfg, const sl_ue_t *ues, int n_ue
                 break;
             if (r->subframe >= now)
                 continue;
-            double p = mean - sl_shadowing_db(rng, cfg->sigma_db);
+            double p = mean - (cfg->pl ? sl_shadowing_fast_db(cfg->pl, rng, cfg->sigma_db)
+                                       : sl_shadowing_db(rng, cfg->sigma_db));
             if (p < cfg->floor_dbm)
                 continue;
             sl_sense_t *e = &out[n++];

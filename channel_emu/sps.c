@@ -130,16 +130,24 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
     for (int i = 0; i < n_own; i++)
         if (own_tx[i] >= w0 && own_tx[i] < n)
             w->unmonitored[own_tx[i] % SL_SENSE_WINDOW] = 1;
-    memset(w->rssi, 0, sizeof w->rssi);
+    /* Step 8 needs, per candidate, the linear average S-RSSI over the
+     * monitored window subframes t = y - step * j; those are exactly the
+     * window's subframes with t = y (mod step), so sums per phase suffice. */
+    const int step = req->rri_ms >= SL_P_STEP ? SL_P_STEP : req->rri_ms;
+    memset(w->phase_mw, 0, sizeof w->phase_mw);
+    memset(w->phase_cnt, 0, sizeof w->phase_cnt);
+    for (int64_t t = w0; t < n; t++)
+        if (!w->unmonitored[t % SL_SENSE_WINDOW])
+            w->phase_cnt[t % step]++;
     for (int i = 0; i < n_sense; i++) {
         const sl_sense_t *e = &sense[i];
         if (e->subframe < w0 || e->subframe >= n || w->unmonitored[e->subframe % SL_SENSE_WINDOW])
             continue;
         if (e->subch < 0 || e->n_subch < 1 || e->subch + e->n_subch > S)
             continue;
-        float p = (float)(sl_dbm_to_mw((double)e->rx_dbm) / e->n_subch);
+        double p = sl_dbm_to_mw((double)e->rx_dbm) / e->n_subch;
         for (int k = e->subch; k < e->subch + e->n_subch; k++)
-            w->rssi[e->subframe % SL_SENSE_WINDOW][k] += p;
+            w->phase_mw[e->subframe % step][k] += p;
     }
 
     /* Step 5: half-duplex exclusion, per candidate subframe. */
@@ -208,25 +216,18 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
     if (n_sa == 0)
         return CP_ERR_FULL;
 
-    /* Step 8: RSSI metric over the sensed occurrences of each candidate. */
-    const int step = req->rri_ms >= SL_P_STEP ? SL_P_STEP : req->rri_ms;
+    /* Step 8: RSSI metric of each remaining candidate. */
     const double noise_mw = sl_dbm_to_mw(cfg->noise_dbm);
     int ns = 0;
     for (int c = 0; c < m_total; c++) {
         if (w->excl[c])
             continue;
-        int64_t y = lo + c / nx;
-        int x = c % nx;
+        int ph = (int)((lo + c / nx) % step), x = c % nx;
         double sum = 0.0;
-        int cnt = 0;
-        for (int64_t t = y - step; t >= w0; t -= step) {
-            if (t >= n || w->unmonitored[t % SL_SENSE_WINDOW])
-                continue;
-            for (int k = x; k < x + L; k++)
-                sum += (double)w->rssi[t % SL_SENSE_WINDOW][k] + noise_mw;
-            cnt += L;
-        }
-        w->metric[c] = (float)(cnt ? sum / cnt : noise_mw);
+        for (int k = x; k < x + L; k++)
+            sum += w->phase_mw[ph][k];
+        int cnt = w->phase_cnt[ph];
+        w->metric[c] = (float)(cnt ? sum / (cnt * L) + noise_mw : noise_mw);
         w->key[c] = (uint32_t)cp_rng_u64(rng);   /* random tie-break */
         w->idx[ns++] = (int16_t)c;
     }

@@ -79,7 +79,9 @@ typedef struct {
 } sl_sps_pick_t;
 
 typedef struct {
-    float rssi[SL_SENSE_WINDOW][SL_MAX_SUBCH]; /* mW, at subframe % 1000    */
+    double phase_mw[SL_SPS_MAX_T2][SL_MAX_SUBCH]; /* S-RSSI summed over the
+                                   monitored subframes of each phase (mod step) */
+    int phase_cnt[SL_SPS_MAX_T2];
     uint8_t unmonitored[SL_SENSE_WINDOW];
     uint8_t hd[SL_SPS_MAX_T2];                 /* per candidate subframe    */
     uint8_t excl[SL_SPS_MAX_CAND];

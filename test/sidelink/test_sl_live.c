@@ -1,10 +1,12 @@
 /* The live daemon inside tools/netns.sh: two OBU-like publishers (vehicle
  * states on VEH_STATE_<id>, 10 Hz broadcast beacons on OTA_TX) exchange
  * packets through a real cp-chemu process. Perfect mode must deliver every
- * packet; the emulated channel at 300 m with 0.1 veh/m background must
- * deliver the fraction the analytical model predicts (within binomial and
- * model-versus-emulation margins), agree with its own LINK_STATS, and stop
- * cleanly on SIGTERM. */
+ * packet; the emulated channel at 450 m must deliver the fraction the
+ * model's HD, SEN and PRO terms predict (within binomial noise); with
+ * background traffic the channel must be loaded; every run must agree with
+ * its own LINK_STATS and stop cleanly on SIGTERM. (Collision losses are
+ * correlated over a reservation's life, so a 12 s two-OBU run cannot test
+ * the full PDR tightly; test_sl_validation does that offline.) */
 #define _POSIX_C_SOURCE 200809L
 #include "sl_test.h"
 
@@ -23,7 +25,7 @@ typedef struct {
     int rx[3];                 /* deliveries to OBU 1 and 2 */
     int stats;
     int link_sent, link_delivered;   /* summed over LINK_STATS, 1 <-> 2 */
-    float late_p99_max, late_max;
+    float late_p99_max, late_max, cbr;
     int64_t deliver_before_tx; /* deliver_utime earlier than utime: wrong */
 } live_t;
 
@@ -59,6 +61,7 @@ static void on_stats(const lcm_recv_buf_t *rb, const char *ch, void *u)
         l->link_sent += s.links[i].sent;
         l->link_delivered += s.links[i].delivered;
     }
+    l->cbr = s.cbr;
     if (s.late_p99_us > l->late_p99_max)
         l->late_p99_max = s.late_p99_us;
     if (s.late_max_us > l->late_max)
@@ -188,10 +191,12 @@ static void test_perfect_and_channel(void **state)
     assert_true(l.stats >= 3);
     assert_int_equal(l.deliver_before_tx, 0);
 
-    /* 2. the emulated channel at 300 m with background traffic */
-    const double d = 300.0;
-    const char *chan[] = {"--set", "bg_density=0.1", NULL};
-    pid = start_chemu(chan);
+    /* 2. the emulated channel at 450 m without background: losses are
+     * independent per packet (shadowing draws), so the delivered fraction
+     * must match 1 - HD - SEN - PRO of the model within binomial noise. */
+    const double d = 450.0;
+    const char *quiet[] = {"--set", "bg_density=0", NULL};
+    pid = start_chemu(quiet);
     assert_true(pid > 0);
     sleep_ms(300);
     memset(&l, 0, sizeof l);
@@ -201,16 +206,31 @@ static void test_perfect_and_channel(void **state)
     sl_analytical_cfg_default(&ac);
     sl_analytical_point_t p;
     assert_int_equal(sl_analytical_eval(&ac, d, &p), 0);
+    double expect = 1.0 - p.p_hd - p.p_sen - p.p_pro;   /* no interferers */
     double frac = (l.rx[1] + l.rx[2]) / (2.0 * sent);
-    double sigma = sqrt(p.pdr * (1 - p.pdr) / (2.0 * sent));
-    print_message("channel at %.0f m: sent %d per OBU, delivered %d + %d = %.3f, analytical PDR "
-                  "%.3f (binomial sigma %.3f); LINK_STATS sent %d delivered %d\n", d, sent,
-                  l.rx[1], l.rx[2], frac, p.pdr, sigma, l.link_sent, l.link_delivered);
-    /* 3 sigma plus the emulator's own MAD budget (3 points) */
-    assert_near(frac, p.pdr, 3.0 * sigma + 0.03);
-    assert_true(frac < 0.99);   /* a real channel loses packets here */
+    double sigma = sqrt(expect * (1 - expect) / (2.0 * sent));
+    print_message("channel at %.0f m, no background: sent %d per OBU, delivered %d + %d = %.3f, "
+                  "expected %.3f (binomial sigma %.3f); LINK_STATS sent %d delivered %d\n", d,
+                  sent, l.rx[1], l.rx[2], frac, expect, sigma, l.link_sent, l.link_delivered);
+    assert_near(frac, expect, 3.0 * sigma + 0.02);
     assert_int_equal(l.link_delivered, l.rx[1] + l.rx[2]);
     assert_true(l.link_sent >= 2 * sent - 4 && l.link_sent <= 2 * sent);
+
+    /* 3. with 0.1 veh/m background at 300 m: the channel is loaded (CBR),
+     * and what arrives is what LINK_STATS says was delivered. */
+    const char *busy[] = {"--set", "bg_density=0.1", NULL};
+    pid = start_chemu(busy);
+    assert_true(pid > 0);
+    sleep_ms(300);
+    memset(&l, 0, sizeof l);
+    sent = exchange(lc, 300.0, 5.0);
+    assert_int_equal(stop_chemu(pid), 0);
+    frac = (l.rx[1] + l.rx[2]) / (2.0 * sent);
+    print_message("channel at 300 m, 0.1 veh/m background: delivered %.3f, CBR %.3f; LINK_STATS "
+                  "sent %d delivered %d\n", frac, (double)l.cbr, l.link_sent, l.link_delivered);
+    assert_true(l.cbr > 0.1f && l.cbr < 0.5f);
+    assert_true(frac > 0.6);
+    assert_int_equal(l.link_delivered, l.rx[1] + l.rx[2]);
     lcm_destroy(lc);
 }
 

@@ -51,6 +51,22 @@ static void test_shadowing_moments(void **state)
     }
     assert_near(s / n, 0.0, 0.03);
     assert_near(sqrt(s2 / n), 3.0, 0.03);
+    /* the table draw: same moments and the same tail mass beyond 2 sigma */
+    static sl_pl_table_t t;
+    sl_pathloss_table_init(&t);
+    s = s2 = 0;
+    int tail = 0, far = 0;
+    for (int i = 0; i < n; i++) {
+        double x = sl_shadowing_fast_db(&t, &r, 3.0);
+        s += x;
+        s2 += x * x;
+        tail += x > 6.0;
+        far += fabs(x) > 10.5;   /* beyond 3.5 sigma: drawn exactly */
+    }
+    assert_near(s / n, 0.0, 0.03);
+    assert_near(sqrt(s2 / n), 3.0, 0.03);
+    assert_near((double)tail / n, 0.02275, 0.0015);   /* 1 - Phi(2) */
+    assert_true(far > 20 && far < 150);               /* 2 (1 - Phi(3.5)) n = 93 */
 }
 
 static void test_bler_points(void **state)
