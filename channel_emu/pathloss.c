@@ -58,10 +58,11 @@ void sl_pathloss_table_init(sl_pl_table_t *t)
 
 double sl_shadowing_fast_db(const sl_pl_table_t *t, cp_rng_t *rng, double sigma_db)
 {
-    double x = cp_rng_uniform(rng) * SL_NORM_TABLE_N;
+    double u = cp_rng_uniform(rng);
+    double x = u * SL_NORM_TABLE_N;
     int i = (int)x;
     if (i <= 0 || i >= SL_NORM_TABLE_N - 1)
-        return sigma_db * cp_rng_normal(rng);   /* exact tails */
+        return sigma_db * inv_phi(u);   /* the outer bins exactly (1 draw in 2048) */
     double w = x - i;
     return sigma_db * ((1.0 - w) * (double)t->inv_norm[i] + w * (double)t->inv_norm[i + 1]);
 }

@@ -32,9 +32,9 @@ double sl_shadowing_db(cp_rng_t *rng, double sigma_db);
  * - path loss at 1/SL_PL_TABLE_RES m up to SL_PL_TABLE_MAX_M, linear
  *   interpolation (error < 0.02 dB), exact formula beyond;
  * - the inverse normal CDF at SL_NORM_TABLE_N equal steps of u, so a
- *   shadowing draw is one uniform and one interpolation; the outermost two
- *   bins (|x| > 3.5 sigma, probability 1/2048) use the exact Box-Muller
- *   draw, so the tails are exact. */
+ *   shadowing draw is one uniform and one interpolation; in the outermost
+ *   two bins (|x| > 3.5 sigma, probability 1/2048) the inverse CDF is
+ *   solved exactly, so the tails are exact. */
 #define SL_PL_TABLE_MAX_M 4000
 #define SL_PL_TABLE_RES   4
 #define SL_PL_TABLE_N     (SL_PL_TABLE_MAX_M * SL_PL_TABLE_RES + 2)
