@@ -75,8 +75,28 @@ static int rri_allowed(int rri)
     return rri == 20 || rri == 50 || (rri >= 100 && rri <= 1000 && rri % 100 == 0);
 }
 
+int sl_emu_cfg_check(const sl_emu_cfg_t *c, const char **why)
+{
+    const char *w = NULL;
+    int rri = rri_of_rate(c->bg_rate_hz);
+    if (c->bandwidth_mhz != 10 && c->bandwidth_mhz != 20)
+        w = "bandwidth_mhz must be 10 or 20";
+    else if (c->subchannels != 2 && c->subchannels != 4)
+        w = "subchannels must be 2 or 4";
+    else if (rri != 20 && rri != 50 && rri != 100)
+        w = "bg_rate_hz must be 10, 20 or 50";
+    else if (c->bg_density * c->bg_road_m > SL_EMU_MAX_BG)
+        w = "bg_density * bg_road_m exceeds the background capacity (2048 vehicles)";
+    if (why)
+        *why = w;
+    return w ? CP_ERR_RANGE : CP_OK;
+}
+
 int sl_emu_init(sl_emu_t *e, const sl_emu_cfg_t *cfg, int64_t t0_ns, int64_t t0_wall_us)
 {
+    int rc0 = sl_emu_cfg_check(cfg, NULL);
+    if (rc0 < 0)
+        return rc0;
     memset(e, 0, sizeof *e);
     e->cfg = *cfg;
     int rc = sl_grid_init(&e->grid, (int)cfg->bandwidth_mhz, (int)cfg->subchannels);

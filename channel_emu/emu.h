@@ -184,6 +184,9 @@ typedef struct {
 /* Fills cfg with the table defaults. */
 void sl_emu_cfg_default(sl_emu_cfg_t *cfg);
 
+/* 0, or CP_ERR_RANGE with a one-line reason in why (may be NULL). */
+int sl_emu_cfg_check(const sl_emu_cfg_t *cfg, const char **why);
+
 /* Initialises the emulator with subframe 0 at monotonic t0_ns (wall
  * t0_wall_us). Returns 0 or a negative cp_err_t. */
 int sl_emu_init(sl_emu_t *e, const sl_emu_cfg_t *cfg, int64_t t0_ns, int64_t t0_wall_us);

@@ -13,6 +13,7 @@
 #include <time.h>
 
 #include "cp_channels.h"
+#include "cp_err.h"
 #include "cp_lcm.h"
 #include "cp_log.h"
 #include "cp_signal.h"
@@ -117,6 +118,11 @@ int sl_daemon_main(int argc, char **argv)
             return 2;
         }
     }
+    const char *why = NULL;
+    if (sl_emu_cfg_check(&cfg, &why) < 0) {
+        fprintf(stderr, "cp-chemu: %s\n", why);
+        return 2;
+    }
     int level = cp_log_parse_level(cfg.log_level);
     if (level < 0) {
         fprintf(stderr, "cp-chemu: log_level: '%s' is not error, warn, info or debug\n", cfg.log_level);
@@ -143,8 +149,7 @@ int sl_daemon_main(int argc, char **argv)
     int64_t t0 = (now / CP_NS_PER_MS + 2) * CP_NS_PER_MS;
     int rc = sl_emu_init(&emu, &cfg, t0, cp_wall_now() + (t0 - now) / 1000);
     if (rc < 0) {
-        fprintf(stderr, "cp-chemu: bad configuration (%d): background exceeds %d vehicles or an "
-                        "unsupported rate\n", rc, SL_EMU_MAX_BG);
+        fprintf(stderr, "cp-chemu: cannot initialise the emulator: %s\n", cp_strerror(rc));
         lcm_destroy(lc);
         return 2;
     }

@@ -120,6 +120,37 @@ static void build_cells(sl_hw_state_t *st, int nv)
     }
 }
 
+/* Decides transmission k of this subframe at every vehicle within
+ * SL_HW_MAX_BIN_M (found through the 50 m cells) and counts the outcome. */
+static void receive_around(const sl_hw_cfg_t *c, sl_hw_state_t *st, const sl_rx_cfg_t *rxc,
+                           int reach, int k, int ntx, int64_t t, sl_hw_result_t *res)
+{
+    const sl_ue_t *tx = &st->ue[st->tx_ue[k]];
+    const int c0 = (int)(tx->x / SL_HW_CELL_M);
+    const int span = 2 * reach + 1 < st->n_cells ? 2 * reach + 1 : st->n_cells;
+    for (int ci = 0; ci < span; ci++) {
+        int cell = ((c0 - reach + ci) % st->n_cells + st->n_cells) % st->n_cells;
+        for (int ri = st->cell_start[cell]; ri < st->cell_start[cell + 1]; ri++) {
+            int r = st->cell_veh[ri];
+            if (r == st->tx_ue[k])
+                continue;
+            const sl_ue_t *rx = &st->ue[r];
+            double d = sl_distance(tx->x, tx->y, rx->x, rx->y, c->road_m);
+            if (d > SL_HW_MAX_BIN_M)
+                continue;
+            for (int i = 0; i < ntx; i++) {
+                const sl_ue_t *u = &st->ue[st->tx_ue[i]];
+                st->dist[i] = i == k ? d : sl_distance(u->x, u->y, rx->x, rx->y, c->road_m);
+            }
+            sl_rx_outcome_t o = sl_rx_decide(rxc, st->txs, ntx, k, st->dist, st->tx_at[r] == t,
+                                             &st->rng, NULL);
+            int bin = (int)lround(d / SL_HW_BIN_M);
+            res->n[bin]++;
+            res->out[bin][o]++;
+        }
+    }
+}
+
 int sl_hw_run(const sl_hw_cfg_t *c, sl_hw_state_t *st, sl_hw_result_t *res)
 {
     if (!c || !st || !res)
@@ -207,32 +238,8 @@ int sl_hw_run(const sl_hw_cfg_t *c, sl_hw_state_t *st, sl_hw_result_t *res)
             continue;
         res->packets += ntx;
         /* Receptions at every vehicle within the measured range. */
-        for (int k = 0; k < ntx; k++) {
-            const sl_ue_t *tx = &st->ue[st->tx_ue[k]];
-            int c0 = (int)(tx->x / SL_HW_CELL_M);
-            int span = 2 * reach + 1 < st->n_cells ? 2 * reach + 1 : st->n_cells;
-            for (int ci = 0; ci < span; ci++) {
-              int cell = ((c0 - reach + ci) % st->n_cells + st->n_cells) % st->n_cells;
-              for (int ri = st->cell_start[cell]; ri < st->cell_start[cell + 1]; ri++) {
-                int r = st->cell_veh[ri];
-                if (r == st->tx_ue[k])
-                    continue;
-                const sl_ue_t *rx = &st->ue[r];
-                double d = sl_distance(tx->x, tx->y, rx->x, rx->y, c->road_m);
-                if (d > SL_HW_MAX_BIN_M)
-                    continue;
-                for (int i = 0; i < ntx; i++)
-                    st->dist[i] = i == k ? d
-                                         : sl_distance(st->ue[st->tx_ue[i]].x, st->ue[st->tx_ue[i]].y,
-                                                       rx->x, rx->y, c->road_m);
-                sl_rx_outcome_t o = sl_rx_decide(&rxc, st->txs, ntx, k, st->dist,
-                                                 st->tx_at[r] == t, &st->rng, NULL);
-                int bin = (int)lround(d / SL_HW_BIN_M);
-                res->n[bin]++;
-                res->out[bin][o]++;
-              }
-            }
-        }
+        for (int k = 0; k < ntx; k++)
+            receive_around(c, st, &rxc, reach, k, ntx, t, res);
     }
     for (int v = 0; v < nv; v++)
         res->keeps += st->mac[v].keeps;

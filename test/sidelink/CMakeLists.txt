@@ -10,3 +10,4 @@ cp_add_test(NAME test_sl_validation SOURCES test_sl_validation.c LIBS cp_sidelin
 cp_add_test(NAME test_sl_emu SOURCES test_sl_emu.c LIBS cp_sidelink LABEL unit TIMEOUT 120)
 cp_add_test(NAME test_sl_live SOURCES test_sl_live.c LIBS cp_sidelink LABEL scenario TIMEOUT 90 NETNS SERIAL)
 cp_add_test(NAME bench_sl_live SOURCES bench_sl_live.c LIBS cp_sidelink LABEL bench TIMEOUT 300 NETNS SERIAL)
+cp_add_script_test(NAME test_sl_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_sl_cli.sh LABEL unit TIMEOUT 60)
