@@ -45,6 +45,13 @@ int sl_sps_counter_draw(cp_rng_t *rng, int rri_ms)
     return (int)cp_rng_range(rng, 25, 75);
 }
 
+/* t mod m in [0, m): subframe numbers may be negative at start-up. */
+static int pmod(int64_t t, int m)
+{
+    int64_t r = t % m;
+    return (int)(r < 0 ? r + m : r);
+}
+
 /* Q of steps 5 and 6: 1/k for a period below 100 ms seen recently, else 1. */
 static int q_count(int period_ms, int64_t age)
 {
@@ -129,7 +136,7 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
     memset(w->unmonitored, 0, sizeof w->unmonitored);
     for (int i = 0; i < n_own; i++)
         if (own_tx[i] >= w0 && own_tx[i] < n)
-            w->unmonitored[own_tx[i] % SL_SENSE_WINDOW] = 1;
+            w->unmonitored[pmod(own_tx[i], SL_SENSE_WINDOW)] = 1;
     /* Step 8 needs, per candidate, the linear average S-RSSI over the
      * monitored window subframes t = y - step * j; those are exactly the
      * window's subframes with t = y (mod step), so sums per phase suffice. */
@@ -137,17 +144,17 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
     memset(w->phase_mw, 0, sizeof w->phase_mw);
     memset(w->phase_cnt, 0, sizeof w->phase_cnt);
     for (int64_t t = w0; t < n; t++)
-        if (!w->unmonitored[t % SL_SENSE_WINDOW])
-            w->phase_cnt[t % step]++;
+        if (!w->unmonitored[pmod(t, SL_SENSE_WINDOW)])
+            w->phase_cnt[pmod(t, step)]++;
     for (int i = 0; i < n_sense; i++) {
         const sl_sense_t *e = &sense[i];
-        if (e->subframe < w0 || e->subframe >= n || w->unmonitored[e->subframe % SL_SENSE_WINDOW])
+        if (e->subframe < w0 || e->subframe >= n || w->unmonitored[pmod(e->subframe, SL_SENSE_WINDOW)])
             continue;
         if (e->subch < 0 || e->n_subch < 1 || e->subch + e->n_subch > S)
             continue;
         double p = sl_dbm_to_mw((double)e->rx_dbm) / e->n_subch;
         for (int k = e->subch; k < e->subch + e->n_subch; k++)
-            w->phase_mw[e->subframe % step][k] += p;
+            w->phase_mw[pmod(e->subframe, step)][k] += p;
     }
 
     /* Step 5: half-duplex exclusion, per candidate subframe. */
@@ -179,7 +186,7 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
         for (int i = 0; i < n_sense; i++) {
             const sl_sense_t *e = &sense[i];
             if (!e->decoded || e->rri_ms <= 0 || e->subframe < w0 || e->subframe >= n ||
-                w->unmonitored[e->subframe % SL_SENSE_WINDOW])
+                w->unmonitored[pmod(e->subframe, SL_SENSE_WINDOW)])
                 continue;
             int prx = e->prio >= 1 && e->prio <= 8 ? e->prio : 8;
             if (!((double)e->rx_dbm > cfg->thresh_dbm[req->prio - 1][prx - 1] + raise))
@@ -222,7 +229,7 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
     for (int c = 0; c < m_total; c++) {
         if (w->excl[c])
             continue;
-        int ph = (int)((lo + c / nx) % step), x = c % nx;
+        int ph = pmod(lo + c / nx, step), x = c % nx;
         double sum = 0.0;
         for (int k = x; k < x + L; k++)
             sum += w->phase_mw[ph][k];
