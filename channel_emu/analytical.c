@@ -275,28 +275,12 @@ static void eval_point(const model_t *m, double d, sl_analytical_point_t *out, g
     out->cbr = m->cbr;
 }
 
-int sl_analytical_eval(const sl_analytical_cfg_t *cfg, double distance_m,
-                       sl_analytical_point_t *out)
+/* One model set-up, then n points at distance_m[i] (or i * step when
+ * distance_m is NULL). */
+static int eval_points(const sl_analytical_cfg_t *cfg, const double *distance_m, double step,
+                       int n, sl_analytical_point_t *out)
 {
-    if (!cfg || !out)
-        return CP_ERR_ARG;
-    if (!(distance_m >= 0.0 && distance_m <= MAX_D_M))
-        return CP_ERR_RANGE;
-    model_t m;
-    gtab_t gt;
-    int rc = model_prep(&m, cfg);
-    if (rc < 0)
-        return rc;
-    eval_point(&m, distance_m, out, &gt);
-    return CP_OK;
-}
-
-int sl_analytical_eval_many(const sl_analytical_cfg_t *cfg, const double *distance_m, int n,
-                            sl_analytical_point_t *out)
-{
-    if (!cfg || !distance_m || !out || n < 0)
-        return CP_ERR_ARG;
-    for (int i = 0; i < n; i++)
+    for (int i = 0; distance_m && i < n; i++)
         if (!(distance_m[i] >= 0.0 && distance_m[i] <= MAX_D_M))
             return CP_ERR_RANGE;
     model_t m;
@@ -305,8 +289,24 @@ int sl_analytical_eval_many(const sl_analytical_cfg_t *cfg, const double *distan
     if (rc < 0)
         return rc;
     for (int i = 0; i < n; i++)
-        eval_point(&m, distance_m[i], &out[i], &gt);
+        eval_point(&m, distance_m ? distance_m[i] : i * step, &out[i], &gt);
     return CP_OK;
+}
+
+int sl_analytical_eval(const sl_analytical_cfg_t *cfg, double distance_m,
+                       sl_analytical_point_t *out)
+{
+    if (!cfg || !out)
+        return CP_ERR_ARG;
+    return eval_points(cfg, &distance_m, 0.0, 1, out);
+}
+
+int sl_analytical_eval_many(const sl_analytical_cfg_t *cfg, const double *distance_m, int n,
+                            sl_analytical_point_t *out)
+{
+    if (!cfg || !distance_m || !out || n < 0)
+        return CP_ERR_ARG;
+    return eval_points(cfg, distance_m, 0.0, n, out);
 }
 
 int sl_analytical_table_init(sl_analytical_table_t *t, const sl_analytical_cfg_t *cfg)
@@ -316,14 +316,10 @@ int sl_analytical_table_init(sl_analytical_table_t *t, const sl_analytical_cfg_t
     t->valid = 0;
     if (!cfg)
         return CP_ERR_ARG;
-    model_t m;
-    gtab_t gt;
-    int rc = model_prep(&m, cfg);
+    int rc = eval_points(cfg, NULL, SL_TABLE_STEP_M, SL_TABLE_N, t->pt);
     if (rc < 0)
         return rc;
     t->cfg = *cfg;
-    for (int i = 0; i < SL_TABLE_N; i++)
-        eval_point(&m, (double)i * SL_TABLE_STEP_M, &t->pt[i], &gt);
     t->valid = 1;
     return CP_OK;
 }

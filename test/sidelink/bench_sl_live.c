@@ -9,15 +9,8 @@
 #define _POSIX_C_SOURCE 200809L
 #include "sl_test.h"
 
-#include <lcm/lcm.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
-
 #include "cp_link_stats_t.h"
-#include "cp_ota_packet_t.h"
-#include "cp_vehicle_state_t.h"
+#include "sl_live_util.h"
 
 #define N_OBU 10
 #define MAX_SAMPLES 400000
@@ -30,18 +23,11 @@ static int n_per;
 static int64_t n_rx_beacon, n_rx_frag;
 static int64_t lost[4], l_sent, l_deliv;
 
-static int64_t now_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_REALTIME, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
-
 static void on_rx(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
     (void)ch;
     (void)u;
-    int64_t t = now_us();
+    int64_t t = live_now_us();
     static cp_ota_packet_t p;
     if (cp_ota_packet_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0)
         return;
@@ -87,89 +73,41 @@ static int cmp_f(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
-static void pub(lcm_t *lc, const char *ch, cp_ota_packet_t *p)
-{
-    static uint8_t buf[2048];
-    int n = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, p);
-    lcm_publish(lc, ch, buf, (unsigned)n);
-}
-
 static void test_bench(void **state)
 {
     (void)state;
     const char *bs = getenv("BENCH_S");
     double seconds = bs ? atof(bs) : 20.0;
-    const char *bd = getenv("CPOBU_BUILD_DIR");
-    char path[1024];
-    snprintf(path, sizeof path, "%s/bin/cp-chemu", bd ? bd : "build");
-    pid_t pid = fork();
-    if (pid == 0) {
-        char a0[1024], a1[] = "--set", a2[] = "log_level=warn", a3[] = "--set", a4[] = "bg_density=0.1",
-             a5[] = "--set", a6[64];
-        snprintf(a0, sizeof a0, "%s", path);
-        const char *rt = getenv("BENCH_RT");   /* SCHED_FIFO priority for cp-chemu, 0 = off */
-        snprintf(a6, sizeof a6, "rt_priority=%s", rt ? rt : "0");
-        char *argv[] = {a0, a1, a2, a3, a4, a5, a6, NULL};
-        execv(path, argv);
-        _exit(127);
-    }
+    const char *rt = getenv("BENCH_RT");   /* SCHED_FIFO priority for cp-chemu, 0 = off */
+    char rt_set[64];
+    snprintf(rt_set, sizeof rt_set, "rt_priority=%s", rt ? rt : "0");
+    const char *sets[] = {"log_level=warn", "bg_density=0.1", rt_set, NULL};
+    pid_t pid = live_start_chemu(sets);
     assert_true(pid > 0);
     lcm_t *lc = lcm_create(NULL);
     assert_non_null(lc);
     lcm_subscribe(lc, "OTA_RX_.*", on_rx, NULL);
     lcm_subscribe(lc, "LINK_STATS", on_stats, NULL);
-    struct timespec ts = {0, 300000000};
-    nanosleep(&ts, NULL);
+    live_sleep_ms(300);
 
-    static uint8_t sbuf[1024];
-    static cp_ota_packet_t p;
-    int64_t start = now_us(), tick = start;
+    int64_t start = live_now_us(), tick = start;
     int64_t k = 0, n_beacon = 0, n_frag = 0;
-    while (now_us() - start < (int64_t)(seconds * 1e6)) {
-        if (now_us() >= tick) {   /* every 10 ms: one tenth of the OBUs */
-            int phase = (int)(k % 10);
+    while (live_now_us() - start < (int64_t)(seconds * 1e6)) {
+        if (live_now_us() >= tick) {   /* every 10 ms: one tenth of the OBUs */
             for (int id = 1; id <= N_OBU; id++) {
-                if (id % 10 != phase)
+                if (id % 10 != (int)(k % 10))
                     continue;
-                cp_vehicle_state_t s;
-                memset(&s, 0, sizeof s);
-                s.utime = now_us();
-                s.vehicle_id = id;
-                s.role = id == 1 ? CP_VEHICLE_STATE_T_ROLE_EGO : CP_VEHICLE_STATE_T_ROLE_HELPER;
-                s.x = 30.0 * (id - 1);
-                s.y = (id % 3) * 4.0;
-                char ch[32];
-                snprintf(ch, sizeof ch, "VEH_STATE_%d", id);
-                int n = cp_vehicle_state_t_encode(sbuf, 0, (int)sizeof sbuf, &s);
-                lcm_publish(lc, ch, sbuf, (unsigned)n);
-                if (now_us() - start < 500000)
+                live_state(lc, id, id == 1 ? CP_VEHICLE_STATE_T_ROLE_EGO : CP_VEHICLE_STATE_T_ROLE_HELPER,
+                           30.0 * (id - 1), (id % 3) * 4.0, k);
+                if (live_now_us() - start < 500000)
                     continue;
-                memset(&p, 0, sizeof p);
-                p.utime = now_us();
-                p.src_id = id;
-                p.dst_id = -1;
-                p.seq = k;
-                p.priority = 4;
-                p.air_bytes = 190;
-                p.rri_ms = 100;
-                p.len = 100;
-                pub(lc, "OTA_TX", &p);
+                live_ota(lc, id, -1, k, 4, 190, 0, 100);
                 n_beacon++;
-                if (id >= 2 && id <= 4) {
-                    for (int f = 0; f < 8; f++) {
-                        memset(&p, 0, sizeof p);
-                        p.utime = now_us();
-                        p.src_id = id;
-                        p.dst_id = 1;
-                        p.seq = k * 8 + f;
-                        p.priority = 5;
-                        p.air_bytes = 1200;
-                        p.rsv_slots = 60;   /* 8 x 7 slots of fragments + the beacon */
-                        p.rri_ms = 100;
-                        p.len = 1200;
-                        pub(lc, "OTA_TX", &p);
-                        n_frag++;
-                    }
+                /* helpers 2-4: a frame of 8 x 1200 B fragments to the ego;
+                 * 60 slots = 8 x 7 fragment slots + the beacon */
+                for (int f = 0; id >= 2 && id <= 4 && f < 8; f++) {
+                    live_ota(lc, id, 1, k * 8 + f, 5, 1200, 60, 1200);
+                    n_frag++;
                 }
             }
             k++;
@@ -177,12 +115,10 @@ static void test_bench(void **state)
         }
         lcm_handle_timeout(lc, 2);
     }
-    int64_t end = now_us();
-    while (now_us() - end < 1500000)
+    int64_t end = live_now_us();
+    while (live_now_us() - end < 1500000)
         lcm_handle_timeout(lc, 10);
-    kill(pid, SIGTERM);
-    int st = 0;
-    waitpid(pid, &st, 0);
+    int status = live_stop_chemu(pid);
     lcm_destroy(lc);
 
     assert_true(n_lat > 100);
@@ -211,7 +147,7 @@ static void test_bench(void **state)
            "col %lld\n", (long long)l_sent, (long long)l_deliv, (long long)lost[0],
            (long long)lost[1], (long long)lost[2], (long long)lost[3]);
     printf("bench_sl_live: target p99 <= 2000 us: %s\n", p99 <= 2000 ? "met" : "MISSED");
-    assert_true(WIFEXITED(st) && WEXITSTATUS(st) == 0);
+    assert_int_equal(status, 0);
 }
 
 int main(void)

@@ -10,16 +10,9 @@
 #define _POSIX_C_SOURCE 200809L
 #include "sl_test.h"
 
-#include <lcm/lcm.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <time.h>
-#include <unistd.h>
-
 #include "cp_link_stats_t.h"
-#include "cp_ota_packet_t.h"
-#include "cp_vehicle_state_t.h"
 #include "sl_analytical.h"
+#include "sl_live_util.h"
 
 typedef struct {
     int rx[3];                 /* deliveries to OBU 1 and 2 */
@@ -28,13 +21,6 @@ typedef struct {
     float late_p99_max, late_max, cbr;
     int64_t deliver_before_tx; /* deliver_utime earlier than utime: wrong */
 } live_t;
-
-static int64_t now_us(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_REALTIME, &ts);
-    return (int64_t)ts.tv_sec * 1000000 + ts.tv_nsec / 1000;
-}
 
 static void on_rx(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
@@ -68,89 +54,21 @@ static void on_stats(const lcm_recv_buf_t *rb, const char *ch, void *u)
         l->late_max = s.late_max_us;
 }
 
-static pid_t start_chemu(const char *const *extra)
-{
-    const char *bd = getenv("CPOBU_BUILD_DIR");
-    static char path[1024];
-    snprintf(path, sizeof path, "%s/bin/cp-chemu", bd ? bd : "build");
-    static char args[32][128];
-    static char *argv[32];
-    const char *fixed[] = {path, "--set", "log_level=warn", "--set", "seed=11"};
-    int n = 0;
-    for (int i = 0; i < 5; i++)
-        snprintf(args[n++], sizeof args[0], "%s", fixed[i]);
-    for (int i = 0; extra[i] && n < 30; i++)
-        snprintf(args[n++], sizeof args[0], "%s", extra[i]);
-    for (int i = 0; i < n; i++)
-        argv[i] = args[i];
-    argv[n] = NULL;
-    pid_t pid = fork();
-    if (pid == 0) {
-        execv(path, argv);
-        _exit(127);
-    }
-    return pid;
-}
-
-static void sleep_ms(int ms)
-{
-    struct timespec ts = {.tv_sec = ms / 1000, .tv_nsec = (long)(ms % 1000) * 1000000L};
-    nanosleep(&ts, NULL);
-}
-
-static int stop_chemu(pid_t pid)
-{
-    kill(pid, SIGTERM);
-    int st = 0;
-    for (int i = 0; i < 50; i++) {
-        if (waitpid(pid, &st, WNOHANG) == pid)
-            return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-        sleep_ms(100);
-    }
-    kill(pid, SIGKILL);
-    waitpid(pid, &st, 0);
-    return -1;
-}
-
 /* Publishes states and beacons of OBUs 1 (ego, x = 0) and 2 (helper, x = d)
  * for seconds s; returns the beacons sent per OBU. */
 static int exchange(lcm_t *lc, double d, double seconds)
 {
-    static uint8_t buf[4096];
     int sent = 0;
-    int64_t start = now_us();
-    int64_t next = start;
-    int64_t seq = 0;
-    while (now_us() - start < (int64_t)(seconds * 1e6)) {
-        if (now_us() >= next) {
+    int64_t start = live_now_us(), next = start, seq = 0;
+    while (live_now_us() - start < (int64_t)(seconds * 1e6)) {
+        if (live_now_us() >= next) {
             for (int id = 1; id <= 2; id++) {
-                cp_vehicle_state_t s;
-                memset(&s, 0, sizeof s);
-                s.utime = now_us();
-                s.seq = seq;
-                s.vehicle_id = id;
-                s.role = id == 1 ? CP_VEHICLE_STATE_T_ROLE_EGO : CP_VEHICLE_STATE_T_ROLE_HELPER;
-                s.x = id == 1 ? 0.0 : d;
-                char ch[32];
-                snprintf(ch, sizeof ch, "VEH_STATE_%d", id);
-                int n = cp_vehicle_state_t_encode(buf, 0, (int)sizeof buf, &s);
-                lcm_publish(lc, ch, buf, (unsigned)n);
+                live_state(lc, id, id == 1 ? CP_VEHICLE_STATE_T_ROLE_EGO : CP_VEHICLE_STATE_T_ROLE_HELPER,
+                           id == 1 ? 0.0 : d, 0.0, seq);
                 /* skip the first 0.5 s so the daemon knows both positions */
-                if (now_us() - start > 500000) {
-                    static cp_ota_packet_t p;
-                    memset(&p, 0, sizeof p);
-                    p.utime = now_us();
-                    p.src_id = id;
-                    p.dst_id = -1;
-                    p.seq = seq;
-                    p.priority = 4;
-                    p.air_bytes = 190;
-                    p.rri_ms = 100;
-                    p.len = 50;
-                    n = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
-                    lcm_publish(lc, "OTA_TX", buf, (unsigned)n);
-                    if (id == 1)
-                        sent++;
+                if (live_now_us() - start > 500000) {
+                    live_ota(lc, id, -1, seq, 4, 190, 0, 50);
+                    sent += id == 1;
                 }
             }
             seq++;
@@ -159,8 +77,8 @@ static int exchange(lcm_t *lc, double d, double seconds)
         lcm_handle_timeout(lc, 10);
     }
     /* drain: deliveries in flight (one RRI) and the last LINK_STATS */
-    int64_t end = now_us();
-    while (now_us() - end < 1300000)
+    int64_t end = live_now_us();
+    while (live_now_us() - end < 1300000)
         lcm_handle_timeout(lc, 10);
     return sent;
 }
@@ -175,13 +93,13 @@ static void test_perfect_and_channel(void **state)
     lcm_subscribe(lc, "LINK_STATS", on_stats, &l);
 
     /* 1. perfect mode, far apart: everything arrives */
-    const char *perfect[] = {"--perfect", NULL};
-    pid_t pid = start_chemu(perfect);
+    const char *perfect[] = {"log_level=warn", "seed=11", "perfect=true", NULL};
+    pid_t pid = live_start_chemu(perfect);
     assert_true(pid > 0);
-    sleep_ms(300);
+    live_sleep_ms(300);
     memset(&l, 0, sizeof l);
     int sent = exchange(lc, 2000.0, 4.0);
-    assert_int_equal(stop_chemu(pid), 0);
+    assert_int_equal(live_stop_chemu(pid), 0);
     print_message("perfect: sent %d per OBU, delivered %d and %d, stats %d, late p99 %.0f us "
                   "max %.0f us\n", sent, l.rx[1], l.rx[2], l.stats, (double)l.late_p99_max,
                   (double)l.late_max);
@@ -195,13 +113,13 @@ static void test_perfect_and_channel(void **state)
      * independent per packet (shadowing draws), so the delivered fraction
      * must match 1 - HD - SEN - PRO of the model within binomial noise. */
     const double d = 450.0;
-    const char *quiet[] = {"--set", "bg_density=0", NULL};
-    pid = start_chemu(quiet);
+    const char *quiet[] = {"log_level=warn", "seed=11", "bg_density=0", NULL};
+    pid = live_start_chemu(quiet);
     assert_true(pid > 0);
-    sleep_ms(300);
+    live_sleep_ms(300);
     memset(&l, 0, sizeof l);
     sent = exchange(lc, d, 12.0);
-    assert_int_equal(stop_chemu(pid), 0);
+    assert_int_equal(live_stop_chemu(pid), 0);
     sl_analytical_cfg_t ac;
     sl_analytical_cfg_default(&ac);
     sl_analytical_point_t p;
@@ -218,13 +136,13 @@ static void test_perfect_and_channel(void **state)
 
     /* 3. with 0.1 veh/m background at 300 m: the channel is loaded (CBR),
      * and what arrives is what LINK_STATS says was delivered. */
-    const char *busy[] = {"--set", "bg_density=0.1", NULL};
-    pid = start_chemu(busy);
+    const char *busy[] = {"log_level=warn", "seed=11", "bg_density=0.1", NULL};
+    pid = live_start_chemu(busy);
     assert_true(pid > 0);
-    sleep_ms(300);
+    live_sleep_ms(300);
     memset(&l, 0, sizeof l);
     sent = exchange(lc, 300.0, 5.0);
-    assert_int_equal(stop_chemu(pid), 0);
+    assert_int_equal(live_stop_chemu(pid), 0);
     frac = (l.rx[1] + l.rx[2]) / (2.0 * sent);
     print_message("channel at 300 m, 0.1 veh/m background: delivered %.3f, CBR %.3f; LINK_STATS "
                   "sent %d delivered %d\n", frac, (double)l.cbr, l.link_sent, l.link_delivered);
