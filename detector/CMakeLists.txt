@@ -32,3 +32,8 @@ cp_warnings(cp-eval)
 add_executable(cp-detect cp_detect_main.cpp)
 target_link_libraries(cp-detect PRIVATE cp_detect)
 cp_warnings(cp-detect)
+
+# Benchmark (tools/bench/detector.sh runs it; not part of CI).
+add_executable(cp-bench-detect bench_detect.cpp)
+target_link_libraries(cp-bench-detect PRIVATE cp_detect)
+cp_warnings(cp-bench-detect)

@@ -422,7 +422,8 @@ void DetectNode::fuse_and_evaluate(Source &ego)
                 if (!g)
                     continue;
                 const std::size_t ng = gt_boxes(g->gt, cfg_.eval_min_visible, boxes[static_cast<std::size_t>(no)].data());
-                os[static_cast<std::size_t>(no++)] = OracleSource{&s.dets, boxes[static_cast<std::size_t>(no - 1)].data(), ng};
+                os[static_cast<std::size_t>(no)] = OracleSource{&s.dets, boxes[static_cast<std::size_t>(no)].data(), ng};
+                ++no;
                 const int gn = std::clamp<int>(g->gt.n, 0, CP_MAX_PEDESTRIANS);
                 for (int i = 0; i < gn; ++i) {
                     const cp_gt_pedestrian_t &p = g->gt.pedestrians[i];

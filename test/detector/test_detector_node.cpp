@@ -87,6 +87,9 @@ struct Fixture {
     Sink sink;
     std::vector<std::uint8_t> jpeg;   /* bus.jpg scaled to 640x480 */
     Camera cam;
+    cp_detections_t_subscription_t *sd = nullptr;
+    cp_fused_objects_t_subscription_t *sf = nullptr;
+    cp_eval_metrics_t_subscription_t *se = nullptr;
 };
 
 static int setup(void **state)
@@ -106,9 +109,9 @@ static int setup(void **state)
         std::fprintf(stderr, "init: %s (run tools/setup.sh)\n", e.c_str());
         return -1;
     }
-    cp_detections_t_subscribe(f->lc, "DETECTIONS_1", on_det, &f->sink);
-    cp_fused_objects_t_subscribe(f->lc, "FUSED_1", on_fused, &f->sink);
-    cp_eval_metrics_t_subscribe(f->lc, "EVAL_1", on_eval, &f->sink);
+    f->sd = cp_detections_t_subscribe(f->lc, "DETECTIONS_1", on_det, &f->sink);
+    f->sf = cp_fused_objects_t_subscribe(f->lc, "FUSED_1", on_fused, &f->sink);
+    f->se = cp_eval_metrics_t_subscribe(f->lc, "EVAL_1", on_eval, &f->sink);
     cv::Mat img = cv::imread(cp_testdata("bus.jpg")), small;
     if (img.empty())
         return -1;
@@ -123,6 +126,9 @@ static int teardown(void **state)
 {
     Fixture *f = static_cast<Fixture *>(*state);
     delete f->node;
+    cp_detections_t_unsubscribe(f->lc, f->sd);
+    cp_fused_objects_t_unsubscribe(f->lc, f->sf);
+    cp_eval_metrics_t_unsubscribe(f->lc, f->se);
     lcm_destroy(f->lc);
     delete f;
     return 0;
