@@ -7,3 +7,4 @@ cp_add_test(NAME test_detector_model SOURCES test_detector_model.cpp LIBS cp_det
 cp_add_test(NAME test_detector_node SOURCES test_detector_node.cpp LIBS cp_detect LABEL unit TIMEOUT 120)
 cp_add_test(NAME test_detector_eval SOURCES test_detector_eval.cpp LIBS PkgConfig::CJSON LABEL unit TIMEOUT 120)
 add_dependencies(test_detector_eval cp-eval)
+cp_add_script_test(NAME test_detector_live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_detect.sh LABEL scenario TIMEOUT 90 NETNS)
