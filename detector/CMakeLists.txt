@@ -4,6 +4,7 @@
 add_library(cp_detect STATIC
   box.cpp
   camera.cpp
+  camera_lcm.cpp
   classes.cpp
   coco.cpp
   detect_config.cpp

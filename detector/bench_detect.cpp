@@ -26,6 +26,7 @@
 
 #include "c_runtime.h"
 #include "camera.h"
+#include "camera_lcm.h"
 #include "coco.h"
 #include "cp_camera_frame_t.h"
 #include "cp_helper_frame_t.h"
@@ -155,22 +156,6 @@ int bench_stages(const char *model, const cv::Mat &frame, int runs, std::string 
     return 0;
 }
 
-void fill_model(cp_camera_model_t &m, const Camera &c)
-{
-    std::memset(&m, 0, sizeof m);
-    m.width = c.width;
-    m.height = c.height;
-    m.fx = c.fx;
-    m.fy = c.fy;
-    m.cx = c.cx;
-    m.cy = c.cy;
-    for (int i = 0; i < 3; ++i)
-        m.position[i] = c.position[i];
-    for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k)
-            m.rotation[3 * r + k] = c.R(r, k);
-}
-
 /* 2. ego + 3 helpers through the engine, offered at rate Hz each, for secs. */
 int bench_streams(const char *model, const cv::Mat &frame, double rate, double secs, int batch, std::string &json)
 {
@@ -201,7 +186,7 @@ int bench_streams(const char *model, const cv::Mat &frame, double rate, double s
             cp_camera_frame_t m;
             std::memset(&m, 0, sizeof m);
             m.vehicle_id = 1;
-            fill_model(m.camera, cam);
+            camera_to_msg(cam, m.camera);
             m.jpeg_size = static_cast<int32_t>(jpeg.size());
             m.jpeg = jpeg.data();
             msgs[0].resize(static_cast<std::size_t>(cp_camera_frame_t_encoded_size(&m)));
@@ -211,7 +196,7 @@ int bench_streams(const char *model, const cv::Mat &frame, double rate, double s
             std::memset(&m, 0, sizeof m);
             m.ego_id = 1;
             m.helper_id = 10 + s;
-            fill_model(m.camera, cam);
+            camera_to_msg(cam, m.camera);
             m.jpeg_size = static_cast<int32_t>(jpeg.size());
             m.jpeg = jpeg.data();
             msgs[static_cast<std::size_t>(s)].resize(static_cast<std::size_t>(cp_helper_frame_t_encoded_size(&m)));

@@ -43,17 +43,17 @@ void log_stats(const cpd::DetectStats &s, const char *when)
 
 int main(int argc, char **argv)
 {
-    /* OpenCV's own warnings would break the one-line error rule. */
-    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+    /* OpenCV's own log lines would break the one-line error rule; its
+     * failures reach us as exceptions and are reported there. */
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     std::size_t ntab;
     const cp_cfg_entry_t *tab = cpd::detect_config_table(&ntab);
     cpd::DetectConfig cfg;
     if (cp_config_defaults(tab, ntab, &cfg) < 0)
         return 1;
     long ego = -1;
-    const char *model = nullptr;
-    char err[256];
-    std::vector<const char *> sets;
+    cpd::ConfigArgs cargs;
+    std::string e;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         if (!std::strcmp(a, "-h") || !std::strcmp(a, "--help")) {
@@ -70,28 +70,19 @@ int main(int argc, char **argv)
             ego = std::strtol(v, &end, 10);
             if (end == v || *end || errno || ego < 0 || ego > 1000000)
                 return usage(std::string("--ego-id needs a vehicle id (0..1000000), got '") + v + "'");
-        } else if (!std::strcmp(a, "--model")) {
-            model = v;
-        } else if (!std::strcmp(a, "--config")) {
-            if (cp_config_load(tab, ntab, &cfg, v, err, sizeof err) < 0) {
-                std::fprintf(stderr, "cp-detect: %s\n", err);
+        } else {
+            const int taken = cpd::config_option(cfg, cargs, a, v, e);
+            if (taken < 0) {
+                std::fprintf(stderr, "cp-detect: %s\n", e.c_str());
                 return 2;
             }
-        } else if (!std::strcmp(a, "--set")) {
-            sets.push_back(v);
-        } else {
-            return usage(std::string("unknown option '") + a + "'");
+            if (taken == 0)
+                return usage(std::string("unknown option '") + a + "'");
         }
     }
-    for (const char *s : sets)
-        if (cp_config_set_pair(tab, ntab, &cfg, s, err, sizeof err) < 0) {
-            std::fprintf(stderr, "cp-detect: --set %s: %s\n", s, err);
-            return 2;
-        }
-    if (model) {
-        if (std::strlen(model) >= sizeof cfg.model)
-            return usage("--model path too long");
-        std::snprintf(cfg.model, sizeof cfg.model, "%s", model);
+    if (cpd::config_finish(cfg, cargs, e) < 0) {
+        std::fprintf(stderr, "cp-detect: %s\n", e.c_str());
+        return 2;
     }
     if (ego < 0)
         return usage("--ego-id is required");
@@ -106,7 +97,6 @@ int main(int argc, char **argv)
         return 1;
     }
     cpd::DetectNode node;
-    std::string e;
     if (node.init(cfg, static_cast<int>(ego), lc, e) < 0 || node.subscribe(e) < 0) {
         std::fprintf(stderr, "cp-detect: %s\n", e.c_str());
         lcm_destroy(lc);

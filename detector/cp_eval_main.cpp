@@ -68,8 +68,9 @@ void json_string(const char *key, const std::string &v, bool comma)
 
 int main(int argc, char **argv)
 {
-    /* OpenCV's own warnings would break the one-line error rule. */
-    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+    /* OpenCV's own log lines would break the one-line error rule; its
+     * failures reach us as exceptions and are reported there. */
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
     std::size_t ntab;
     const cp_cfg_entry_t *tab = cpd::detect_config_table(&ntab);
     cpd::DetectConfig cfg;
@@ -77,9 +78,8 @@ int main(int argc, char **argv)
         return 1;
     std::string images, gt_path, dets_path, plot, draw, save, category = "person";
     double score = 0.25, min_score = 0.05;
-    bool model_given = false;
-    char err[256];
-    std::vector<const char *> sets;
+    cpd::ConfigArgs cargs;
+    std::string e;
     for (int i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const bool has = i + 1 < argc;
@@ -98,43 +98,35 @@ int main(int argc, char **argv)
         else if (!std::strcmp(a, "--draw")) draw = v;
         else if (!std::strcmp(a, "--save-dets")) save = v;
         else if (!std::strcmp(a, "--category")) category = v;
-        else if (!std::strcmp(a, "--model")) {
-            if (std::strlen(v) >= sizeof cfg.model)
-                return usage_error(std::string("--model path too long: ") + v);
-            std::snprintf(cfg.model, sizeof cfg.model, "%s", v);
-            model_given = true;
-        } else if (!std::strcmp(a, "--score")) {
+        else if (!std::strcmp(a, "--score")) {
             if (!parse_unit(v, score))
                 return usage_error(std::string("--score needs a number in [0,1], got '") + v + "'");
         } else if (!std::strcmp(a, "--min-score")) {
             if (!parse_unit(v, min_score))
                 return usage_error(std::string("--min-score needs a number in [0,1], got '") + v + "'");
-        } else if (!std::strcmp(a, "--config")) {
-            if (cp_config_load(tab, ntab, &cfg, v, err, sizeof err) < 0) {
-                std::fprintf(stderr, "cp-eval: %s\n", err);
+        } else {
+            const int taken = cpd::config_option(cfg, cargs, a, v, e);
+            if (taken < 0) {
+                std::fprintf(stderr, "cp-eval: %s\n", e.c_str());
                 return 2;
             }
-        } else if (!std::strcmp(a, "--set")) {
-            sets.push_back(v);
-        } else {
-            return usage_error(std::string("unknown option '") + a + "'");
+            if (taken == 0)
+                return usage_error(std::string("unknown option '") + a + "'");
         }
     }
-    for (const char *s : sets)
-        if (cp_config_set_pair(tab, ntab, &cfg, s, err, sizeof err) < 0) {
-            std::fprintf(stderr, "cp-eval: --set %s: %s\n", s, err);
-            return 2;
-        }
+    if (cpd::config_finish(cfg, cargs, e) < 0) {
+        std::fprintf(stderr, "cp-eval: %s\n", e.c_str());
+        return 2;
+    }
     if (images.empty() || gt_path.empty())
         return usage_error("--images and --gt are required");
-    if (!dets_path.empty() && model_given)
+    if (!dets_path.empty() && cargs.model)
         return usage_error("--dets and --model exclude each other");
     if (!is_dir(images))
         return usage_error(std::string("--images: not a folder: ") + images.c_str());
     if (!draw.empty() && !is_dir(draw))
         return usage_error(std::string("--draw: not a folder: ") + draw.c_str());
 
-    std::string e;
     cpd::CocoGt gt;
     if (cpd::coco_load_gt(gt_path, category, gt, e) < 0) {
         std::fprintf(stderr, "cp-eval: %s\n", e.c_str());
@@ -183,15 +175,9 @@ int main(int argc, char **argv)
             post += t.post_ms;
             inputs += det.last_inputs();
             dets[k].assign(d.v.begin(), d.v.begin() + static_cast<std::ptrdiff_t>(d.n));
-            if (!draw.empty() &&
-                cpd::write_drawn(draw + "/" + std::to_string(gt.images[k].id) + ".jpg", img, gt.images[k].gt, dets[k],
-                                 static_cast<float>(score), e) < 0) {
-                std::fprintf(stderr, "cp-eval: %s\n", e.c_str());
-                return 2;
-            }
         }
     }
-    if (!dets_path.empty() && !draw.empty())
+    if (!draw.empty())
         for (std::size_t k = 0; k < gt.images.size(); ++k) {
             const std::string path = images + "/" + gt.images[k].file_name;
             cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);

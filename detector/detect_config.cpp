@@ -2,6 +2,8 @@
 #include "detect_config.h"
 
 #include <cstddef>
+#include <cstdio>
+#include <cstring>
 
 namespace cpd {
 
@@ -10,7 +12,7 @@ namespace {
 #define F(field) offsetof(DetectConfig, field)
 const cp_cfg_entry_t kTable[] = {
     {"model", CP_CFG_STRING, F(model), 0, 0, "yolov3-tiny",
-     "model name (yolov3-tiny, yolov8-fall, ssdlite-person) or path (.cfg/.weights, .onnx, .pb)"},
+     "model name (yolov3-tiny, yolov8-fall) or path (.cfg/.weights, .onnx, .pb + .pbtxt)"},
     {"models_dir", CP_CFG_STRING, F(models_dir), 0, 0, "", "models cache (empty: $CPOBU_HOME/models)"},
     {"input_size", CP_CFG_INT, F(input_size), 0, 2048, "0", "network input side in px (0: the model's default)"},
     {"score", CP_CFG_DOUBLE, F(score), 0.0, 1.0, "0.25", "score threshold of published detections"},
@@ -49,6 +51,49 @@ const cp_cfg_entry_t *detect_config_table(std::size_t *n)
 {
     *n = sizeof kTable / sizeof kTable[0];
     return kTable;
+}
+
+int config_option(DetectConfig &cfg, ConfigArgs &a, const char *opt, const char *val, std::string &err)
+{
+    std::size_t n;
+    const cp_cfg_entry_t *tab = detect_config_table(&n);
+    char e[256];
+    if (!std::strcmp(opt, "--config")) {
+        if (cp_config_load(tab, n, &cfg, val, e, sizeof e) < 0) {
+            err = e;
+            return -1;
+        }
+        return 1;
+    }
+    if (!std::strcmp(opt, "--set")) {
+        a.sets.push_back(val);
+        return 1;
+    }
+    if (!std::strcmp(opt, "--model")) {
+        a.model = val;
+        return 1;
+    }
+    return 0;
+}
+
+int config_finish(DetectConfig &cfg, const ConfigArgs &a, std::string &err)
+{
+    std::size_t n;
+    const cp_cfg_entry_t *tab = detect_config_table(&n);
+    char e[256];
+    for (const char *s : a.sets)
+        if (cp_config_set_pair(tab, n, &cfg, s, e, sizeof e) < 0) {
+            err = std::string("--set ") + s + ": " + e;
+            return -1;
+        }
+    if (a.model) {
+        if (std::strlen(a.model) >= sizeof cfg.model) {
+            err = "--model path too long";
+            return -1;
+        }
+        std::snprintf(cfg.model, sizeof cfg.model, "%s", a.model);
+    }
+    return 0;
 }
 
 DetectorParams detector_params(const DetectConfig &c)

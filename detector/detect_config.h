@@ -6,6 +6,8 @@
 #define CP_DETECT_CONFIG_H
 
 #include <cstddef>
+#include <string>
+#include <vector>
 
 #include "c_runtime.h"
 #include "model.h"
@@ -41,6 +43,21 @@ struct DetectConfig {
 };
 
 const cp_cfg_entry_t *detect_config_table(std::size_t *n);
+
+/* The command-line options both tools share: --config FILE (applied at
+ * once, in order), --set k=v (applied by config_finish, after every file),
+ * --model NAME|PATH (applied last). */
+struct ConfigArgs {
+    std::vector<const char *> sets;
+    const char *model = nullptr;
+};
+
+/* Takes opt/val if it is one of the shared options: returns 1 (taken), 0 (not
+ * a shared option), or -1 with a one-line reason in err. */
+int config_option(DetectConfig &cfg, ConfigArgs &a, const char *opt, const char *val, std::string &err);
+
+/* Applies the --set pairs and --model. Returns 0 or -1 with err set. */
+int config_finish(DetectConfig &cfg, const ConfigArgs &a, std::string &err);
 
 /* Fills DetectorParams / FusionParams from the config. */
 DetectorParams detector_params(const DetectConfig &c);

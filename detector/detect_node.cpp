@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "c_runtime.h"
+#include "camera_lcm.h"
 #include "cp_channels.h"
 #include "cp_decode_safe.h"
 #include "cp_detections_t.h"
@@ -54,22 +55,6 @@ namespace {
 constexpr std::size_t kEncBytes = 64 * 1024;
 constexpr int kMaxGtVehicles = CP_MAX_VEHICLES;
 constexpr int kNoVehicle = -2147483647 - 1;
-
-bool to_camera(const cp_camera_model_t &m, int img_w, int img_h, Camera &c)
-{
-    c.width = m.width;
-    c.height = m.height;
-    c.fx = m.fx;
-    c.fy = m.fy;
-    c.cx = m.cx;
-    c.cy = m.cy;
-    c.position = Eigen::Vector3d(m.position[0], m.position[1], m.position[2]);
-    for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k)
-            c.R(r, k) = m.rotation[3 * r + k];
-    /* Intrinsics must describe the image actually received. */
-    return camera_valid(c) && c.width == img_w && c.height == img_h;
-}
 
 void cam_cb(const lcm_recv_buf_t *rb, const char *, void *user)
 {
@@ -561,7 +546,7 @@ int DetectNode::step(cp_mono_ns_t now)
         s.have_dets = true;
         s.frame_id = slot.frame_id;
         s.capture_utime = slot.capture_utime;
-        const bool ok = to_camera(slot.cam, img.cols, img.rows, s.cam);
+        const bool ok = camera_from_msg(slot.cam, img.cols, img.rows, s.cam);
         if (!ok && s.cam_ok != ok)
             CP_WARN(EV_BAD_CAMERA, "vehicle %d: camera model invalid or not matching its %dx%d image; not fused",
                     s.vehicle_id, img.cols, img.rows);

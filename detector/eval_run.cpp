@@ -11,6 +11,22 @@
 
 namespace cpd {
 
+namespace {
+
+int save_image(const std::string &path, const cv::Mat &img, std::string &err)
+{
+    try {
+        if (cv::imwrite(path, img))
+            return 0;
+        err = "cannot write " + path;
+    } catch (const cv::Exception &e) {
+        err = "cannot write " + path + ": " + e.msg;
+    }
+    return CP_ERR_IO;
+}
+
+} // namespace
+
 int evaluate(const CocoGt &gt, const std::vector<std::vector<Box>> &dets, float score_thr, EvalReport &r,
              std::string &err)
 {
@@ -88,16 +104,7 @@ int write_pr_plot(const std::string &path, const EvalReport &r, const std::strin
     cv::putText(img, head, cv::Point(L, 25), cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1, cv::LINE_AA);
     cv::putText(img, "recall", cv::Point(W / 2 - 20, H - 12), cv::FONT_HERSHEY_SIMPLEX, 0.5, ink, 1, cv::LINE_AA);
     cv::putText(img, "precision", cv::Point(2, T - 8), cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
-    try {
-        if (!cv::imwrite(path, img)) {
-            err = "cannot write " + path;
-            return CP_ERR_IO;
-        }
-    } catch (const cv::Exception &e) {
-        err = "cannot write " + path + ": " + e.msg;
-        return CP_ERR_IO;
-    }
-    return 0;
+    return save_image(path, img, err);
 }
 
 int write_drawn(const std::string &path, const cv::Mat &img, const std::vector<GtBox> &gt,
@@ -118,16 +125,7 @@ int write_drawn(const std::string &path, const cv::Mat &img, const std::vector<G
         cv::putText(out, s, cv::Point(static_cast<int>(b.x), std::max(10, static_cast<int>(b.y) - 2)),
                     cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 230), 1);
     }
-    try {
-        if (!cv::imwrite(path, out)) {
-            err = "cannot write " + path;
-            return CP_ERR_IO;
-        }
-    } catch (const cv::Exception &e) {
-        err = "cannot write " + path + ": " + e.msg;
-        return CP_ERR_IO;
-    }
-    return 0;
+    return save_image(path, out, err);
 }
 
 } // namespace cpd

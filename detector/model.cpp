@@ -136,7 +136,7 @@ int Detector::load(const ModelSpec &spec, const DetectorParams &params, std::str
     params_ = saved;
     if (rc < 0) {
         loaded_ = false;
-        err = "model " + spec.name + " failed its check: " + err;
+        err = "model " + spec.name + " failed its check at input " + std::to_string(spec.input) + ": " + err;
         return rc;
     }
     return 0;

@@ -71,12 +71,6 @@ int resolve_model(const char *name_or_path, const char *models_dir_cfg, int inpu
         s.persons.ids[0] = 0;
         s.persons.ids[1] = 1;
         s.persons.n = 2;
-    } else if (arg == "ssdlite-person") {
-        s.family = Family::SsdTf;
-        s.file_a = dir + "/ssdlite-person.pb";
-        s.file_b = dir + "/ssdlite-person.pbtxt";
-        s.input = 300;
-        s.persons.ids[0] = 1;
     } else if (ends_with(arg, ".cfg") || ends_with(arg, ".weights")) {
         s.family = Family::DarknetYolo;
         s.file_a = stem(arg) + ".cfg";
@@ -93,7 +87,7 @@ int resolve_model(const char *name_or_path, const char *models_dir_cfg, int inpu
         s.persons.ids[0] = 1;
     } else {
         err = "unknown model '" + arg +
-              "': a name (yolov3-tiny, yolov8-fall, ssdlite-person) or a path ending .cfg, .weights, .onnx or .pb";
+              "': a name (yolov3-tiny, yolov8-fall) or a path ending .cfg, .weights, .onnx or .pb";
         return CP_ERR_ARG;
     }
     int rc = need(s.file_a, "model file", err);

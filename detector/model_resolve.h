@@ -1,6 +1,7 @@
 /* From --model NAME|PATH to a ModelSpec. Names are the models tools/setup.sh
  * installs into the models cache ($CPOBU_HOME/models, default
- * ~/.cache/cpobu/models); a path picks the family by its extension (.cfg or
+ * ~/.cache/cpobu/models): yolov3-tiny (the default) and yolov8-fall (the
+ * converted YOLOv8s person model); a path picks the family by its extension (.cfg or
  * .weights: Darknet YOLO with the sibling file; .onnx: YOLOv8 layout; .pb:
  * TensorFlow SSD with the sibling .pbtxt). Nothing is downloaded. */
 #ifndef CP_DETECT_MODEL_RESOLVE_H

@@ -19,15 +19,9 @@ extern "C" {
 #include <cmocka.h>
 }
 
-using namespace cpd;
+#include "test_util.h"
 
-static void assert_near(double a, double b, double tol)
-{
-    if (std::fabs(a - b) > tol) {
-        print_error("expected %.4f, got %.4f (tol %.4f)\n", b, a, tol);
-        fail();
-    }
-}
+using namespace cpd;
 
 static InputMap identity_map(float w, float h)
 {
@@ -157,24 +151,13 @@ static void test_ssd_decode(void **)
     assert_int_equal(decode_ssd(wrong, 0, 300, m, 0.3f, persons, cand), CP_ERR_RANGE);
 }
 
-static Box mk(float x, float y, float w, float h, float s)
-{
-    Box b;
-    b.x = x;
-    b.y = y;
-    b.w = w;
-    b.h = h;
-    b.score = s;
-    return b;
-}
-
 static void test_nms(void **)
 {
     Candidates c;
-    c.push(mk(0, 0, 10, 10, 0.5f));
-    c.push(mk(1, 0, 10, 10, 0.9f));    /* IoU with the first: 90/110 = 0.818 */
-    c.push(mk(20, 20, 10, 10, 0.7f));  /* apart */
-    c.push(mk(5, 0, 10, 10, 0.6f));    /* IoU with box 2 (x 1..11): 6*10/(200-60) = 0.4286 */
+    c.push(bx(0, 0, 10, 10, 0.5f));
+    c.push(bx(1, 0, 10, 10, 0.9f));    /* IoU with the first: 90/110 = 0.818 */
+    c.push(bx(20, 20, 10, 10, 0.7f));  /* apart */
+    c.push(bx(5, 0, 10, 10, 0.6f));    /* IoU with box 2 (x 1..11): 6*10/(200-60) = 0.4286 */
     Detections d;
     nms(c, 0.45f, d);
     assert_int_equal(d.n, 3);
@@ -183,17 +166,17 @@ static void test_nms(void **)
     assert_near(d[2].score, 0.6, 1e-6);
     /* A stricter threshold drops the 0.4286 overlap too. */
     Candidates c2;
-    c2.push(mk(0, 0, 10, 10, 0.5f));
-    c2.push(mk(1, 0, 10, 10, 0.9f));
-    c2.push(mk(5, 0, 10, 10, 0.6f));
+    c2.push(bx(0, 0, 10, 10, 0.5f));
+    c2.push(bx(1, 0, 10, 10, 0.9f));
+    c2.push(bx(5, 0, 10, 10, 0.6f));
     nms(c2, 0.4f, d);
     assert_int_equal(d.n, 1);
-    assert_near(iou(mk(0, 0, 10, 10, 0), mk(1, 0, 10, 10, 0)), 90.0 / 110.0, 1e-6);
-    assert_near(iou(mk(0, 0, 10, 10, 0), mk(10, 0, 10, 10, 0)), 0.0, 1e-9);
+    assert_near(iou(bx(0, 0, 10, 10, 0), bx(1, 0, 10, 10, 0)), 90.0 / 110.0, 1e-6);
+    assert_near(iou(bx(0, 0, 10, 10, 0), bx(10, 0, 10, 10, 0)), 0.0, 1e-9);
     /* Overflow is counted, not written past the capacity. */
     Candidates many;
     for (int i = 0; i < 100; ++i)
-        many.push(mk(static_cast<float>(i) * 20, 0, 10, 10, 0.5f));
+        many.push(bx(static_cast<float>(i) * 20, 0, 10, 10, 0.5f));
     nms(many, 0.45f, d);
     assert_int_equal(d.n, kMaxDetections);
     assert_int_equal(d.overflow, 100 - kMaxDetections);
@@ -209,7 +192,7 @@ static void test_letterbox_roundtrip(void **)
     assert_near(m.pad_y, 52, 1e-6);   /* 480 * 0.65 = 312, (416-312)/2 */
     assert_int_equal(in.at<cv::Vec3b>(10, 200)[0], 114);
     assert_int_equal(in.at<cv::Vec3b>(200, 200)[0], 10);
-    Box net = mk(65, 52 + 65, 130, 65, 1);   /* frame 100,100,200,100 */
+    Box net = bx(65, 52 + 65, 130, 65, 1);   /* frame 100,100,200,100 */
     Box f = to_frame(net, m);
     assert_near(f.x, 100, 1e-3);
     assert_near(f.y, 100, 1e-3);

@@ -17,15 +17,9 @@ extern "C" {
 #include <cmocka.h>
 }
 
-using namespace cpd;
+#include "test_util.h"
 
-static void assert_near(double a, double b, double tol)
-{
-    if (std::fabs(a - b) > tol) {
-        print_error("expected %.6f, got %.6f (tol %.6f)\n", b, a, tol);
-        fail();
-    }
-}
+using namespace cpd;
 
 static const double kPi = 3.14159265358979323846;
 
@@ -160,17 +154,6 @@ static void test_fusion_weights(void **)
     assert_int_equal(out.n, 1);
     const double w1 = 0.5 / (0.5 * 0.5), w2 = 0.5 / (0.302 * 0.302);
     assert_near(out.v[0].world.x(), (10.0 * w1 + 10.6 * w2) / (w1 + w2), 1e-3);
-}
-
-static Box bx(float x, float y, float w, float h, float s = 0.9f)
-{
-    Box b;
-    b.x = x;
-    b.y = y;
-    b.w = w;
-    b.h = h;
-    b.score = s;
-    return b;
 }
 
 static GtBox gb(int id, Box b, bool ignore = false)

@@ -13,26 +13,9 @@ extern "C" {
 #include <cmocka.h>
 }
 
+#include "test_util.h"
+
 using namespace cpd;
-
-static void assert_near(double a, double b, double tol)
-{
-    if (std::fabs(a - b) > tol) {
-        print_error("expected %.6f, got %.6f (tol %.6f)\n", b, a, tol);
-        fail();
-    }
-}
-
-static Box bx(float x, float y, float w, float h, float s)
-{
-    Box b;
-    b.x = x;
-    b.y = y;
-    b.w = w;
-    b.h = h;
-    b.score = s;
-    return b;
-}
 
 /* GT: three boxes and one crowd box. Dets (score): 0.9 on gt0 (TP), 0.8 a
  * duplicate of gt0 (FP), 0.7 on gt1 (TP), 0.6 on the crowd box (ignored),

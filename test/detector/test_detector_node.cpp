@@ -12,6 +12,7 @@
 
 #include "c_runtime.h"
 #include "camera.h"
+#include "camera_lcm.h"
 #include "cp_channels.h"
 #include "cp_detections_t.h"
 #include "cp_eval_metrics_t.h"
@@ -63,22 +64,6 @@ static void drain(lcm_t *lc)
 {
     while (lcm_handle_timeout(lc, 0) > 0) {
     }
-}
-
-static void set_model(cp_camera_model_t &m, const Camera &c)
-{
-    std::memset(&m, 0, sizeof m);
-    m.width = c.width;
-    m.height = c.height;
-    m.fx = c.fx;
-    m.fy = c.fy;
-    m.cx = c.cx;
-    m.cy = c.cy;
-    for (int i = 0; i < 3; ++i)
-        m.position[i] = c.position[i];
-    for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k)
-            m.rotation[3 * r + k] = c.R(r, k);
 }
 
 struct Fixture {
@@ -141,7 +126,7 @@ static std::vector<std::uint8_t> cam_msg(Fixture &f, std::int64_t frame_id, cons
     m.vehicle_id = 1;
     m.frame_id = frame_id;
     m.capture_utime = 1000000 + frame_id * 100000;
-    set_model(m.camera, f.cam);
+    camera_to_msg(f.cam, m.camera);
     m.jpeg_size = static_cast<int32_t>(jpeg.size());
     m.jpeg = const_cast<uint8_t *>(jpeg.data());
     std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_camera_frame_t_encoded_size(&m)));
@@ -158,7 +143,7 @@ static std::vector<std::uint8_t> helper_msg(Fixture &f, int ego, int helper, std
     m.helper_id = helper;
     m.frame_id = frame_id;
     m.capture_utime = 1000000 + frame_id * 100000;
-    set_model(m.camera, c);
+    camera_to_msg(c, m.camera);
     m.frag_count = 4;
     m.n_missing = 1;
     m.missing[2] = 1;
