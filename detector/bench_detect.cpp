@@ -243,18 +243,18 @@ int bench_streams(const char *model, const cv::Mat &frame, double rate, double s
     const Dist d = dist(step_ms);
     std::printf("streams ego+3 helpers at %.1f Hz each, batch_max %d, %.1f s: offered %lld (%.1f fps), detected %lld "
                 "(%.2f fps), dropped %lld, fused %lld, per-frame engine time %.1f/%.1f ms (median/p95), max "
-                "arrival->published latency %.1f ms\n",
+                "wait %.1f ms, max arrival->published latency %.1f ms\n",
                 rate, batch, el, offered, static_cast<double>(offered) / el, st.frames_detected,
                 static_cast<double>(st.frames_detected) / el, st.dropped, st.fused_cycles, d.median, d.p95,
-                st.max_latency_ms);
+                st.max_wait_ms, st.max_latency_ms);
     char buf[512];
     std::snprintf(buf, sizeof buf,
                   "%s\"streams_batch%d\": {\"rate_hz_per_stream\": %.2f, \"seconds\": %.2f, \"offered\": %lld, "
                   "\"detected\": %lld, \"detected_fps\": %.3f, \"dropped\": %lld, \"fused_cycles\": %lld, "
-                  "\"per_frame_ms_median\": %.3f, \"per_frame_ms_p95\": %.3f, \"max_latency_ms\": %.1f}",
+                  "\"per_frame_ms_median\": %.3f, \"per_frame_ms_p95\": %.3f, \"max_wait_ms\": %.1f, \"max_latency_ms\": %.1f}",
                   json.empty() ? "" : ", ", batch, rate, el, offered, st.frames_detected,
                   static_cast<double>(st.frames_detected) / el, st.dropped, st.fused_cycles, d.median, d.p95,
-                  st.max_latency_ms);
+                  st.max_wait_ms, st.max_latency_ms);
     json += buf;
     lcm_destroy(lc);
     return 0;

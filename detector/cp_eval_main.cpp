@@ -158,16 +158,15 @@ int main(int argc, char **argv)
         }
         model_label = spec.name;
         for (std::size_t k = 0; k < gt.images.size(); ++k) {
-            const std::string path = images + "/" + gt.images[k].file_name;
-            cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
-            if (img.empty()) {
-                std::fprintf(stderr, "cp-eval: cannot read image %s\n", path.c_str());
+            cv::Mat img;
+            if (cpd::read_image(images, gt.images[k], img, e) < 0) {
+                std::fprintf(stderr, "cp-eval: %s\n", e.c_str());
                 return 2;
             }
             cpd::Detections d;
             cpd::StageTimes t;
             if (det.detect(&img, 1, &d, &t, e) < 0) {
-                std::fprintf(stderr, "cp-eval: %s: %s\n", path.c_str(), e.c_str());
+                std::fprintf(stderr, "cp-eval: %s: %s\n", gt.images[k].file_name.c_str(), e.c_str());
                 return 2;
             }
             pre += t.pre_ms;
@@ -179,10 +178,9 @@ int main(int argc, char **argv)
     }
     if (!draw.empty())
         for (std::size_t k = 0; k < gt.images.size(); ++k) {
-            const std::string path = images + "/" + gt.images[k].file_name;
-            cv::Mat img = cv::imread(path, cv::IMREAD_COLOR);
-            if (img.empty()) {
-                std::fprintf(stderr, "cp-eval: cannot read image %s\n", path.c_str());
+            cv::Mat img;
+            if (cpd::read_image(images, gt.images[k], img, e) < 0) {
+                std::fprintf(stderr, "cp-eval: %s\n", e.c_str());
                 return 2;
             }
             if (cpd::write_drawn(draw + "/" + std::to_string(gt.images[k].id) + ".jpg", img, gt.images[k].gt, dets[k],

@@ -42,6 +42,7 @@ struct DetectNode::Source {
     Camera cam;
     Detections dets;
     std::int64_t frame_id = 0, capture_utime = 0;
+    long long served = 0;   /* serve_count_ when last detected (round robin) */
     Counts counts;
 };
 
@@ -111,6 +112,11 @@ int DetectNode::init(const DetectConfig &cfg, int ego_id, lcm_t *lc, std::string
     if (rc < 0)
         return rc;
     fusion_ = fusion_params(cfg);
+    /* Frames per step: as many as one forward batch holds at the bus's
+     * 640x480 frame size (at least one). */
+    cv::Rect tiles[kMaxTiles];
+    const int nt = std::max(1, make_tiles(640, 480, det_.params().tiles, tiles));
+    frames_per_step_ = std::clamp(det_.params().batch_max / nt, 1, kMaxBatchFrames);
     slots_.assign(kMaxSources, Slot());
     for (Slot &s : slots_)
         s.jpeg.resize(CP_MAX_JPEG_BYTES);
@@ -486,8 +492,11 @@ void DetectNode::publish_eval()
 
 int DetectNode::step(cp_mono_ns_t now)
 {
-    (void)now;
-    /* The ego frame first (the fusion is anchored on it), then helpers by arrival. */
+        /* Round robin over sources: the pending frame of the source served
+     * longest ago goes first (the ego on ties, since the fusion is anchored
+     * on it). One step takes only the frames of one forward batch, so the
+     * bus is drained between forwards and each source's newest frame waits
+     * at most one round. */
     std::array<int, kMaxSources> order;
     int np = 0;
     for (int i = 0; i < kMaxSources; ++i)
@@ -496,14 +505,16 @@ int DetectNode::step(cp_mono_ns_t now)
     if (np == 0)
         return 0;
     std::sort(order.begin(), order.begin() + np, [this](int a, int b) {
-        const Slot &x = slots_[static_cast<std::size_t>(a)], &y = slots_[static_cast<std::size_t>(b)];
+        const Source &x = sources_[static_cast<std::size_t>(a)], &y = sources_[static_cast<std::size_t>(b)];
+        if (x.served != y.served)
+            return x.served < y.served;
         if (x.helper != y.helper)
             return !x.helper;
-        return x.arrived < y.arrived;
+        return slots_[static_cast<std::size_t>(a)].arrived < slots_[static_cast<std::size_t>(b)].arrived;
     });
     std::array<int, kMaxBatchFrames> batch;
     int nb = 0;
-    for (int k = 0; k < np && nb < kMaxBatchFrames; ++k) {
+    for (int k = 0; k < np && nb < frames_per_step_; ++k) {
         const int i = order[static_cast<std::size_t>(k)];
         Slot &slot = slots_[static_cast<std::size_t>(i)];
         cv::Mat &img = frames_[static_cast<std::size_t>(nb)];
@@ -522,6 +533,7 @@ int DetectNode::step(cp_mono_ns_t now)
             slot.full = false;
             continue;
         }
+        stats_.max_wait_ms = std::max(stats_.max_wait_ms, static_cast<double>(now - slot.arrived) / 1e6);
         batch[static_cast<std::size_t>(nb++)] = i;
     }
     if (nb == 0)
@@ -544,6 +556,7 @@ int DetectNode::step(cp_mono_ns_t now)
         const cv::Mat &img = frames_[static_cast<std::size_t>(k)];
         s.dets = dets[static_cast<std::size_t>(k)];
         s.have_dets = true;
+        s.served = ++serve_count_;
         s.frame_id = slot.frame_id;
         s.capture_utime = slot.capture_utime;
         const bool ok = camera_from_msg(slot.cam, img.cols, img.rows, s.cam);

@@ -60,6 +60,7 @@ struct DetectStats {
     long long fused_cycles = 0;
     long long eval_no_gt = 0;      /* detections with no matching ground truth */
     long long published = 0, publish_fail = 0;
+    double max_wait_ms = 0;        /* arrival -> detection start, high-water mark */
     double max_latency_ms = 0;     /* arrival -> published, high-water mark */
 };
 
@@ -79,9 +80,9 @@ public:
     void on_helper(const void *buf, int len, cp_mono_ns_t now);
     void on_gt(const void *buf, int len);
 
-    /* Detects pending frames (up to kMaxBatchFrames per call, oldest arrival
-     * first) and publishes the results. Returns frames processed (0: none
-     * pending). */
+    /* Detects pending frames (one forward batch: batch_max / tiles per frame,
+     * 1..kMaxBatchFrames frames; sources in round-robin order) and publishes
+     * the results. Returns frames processed (0: none pending). */
     int step(cp_mono_ns_t now);
 
     bool pending() const;
@@ -122,6 +123,8 @@ private:
     Counts fused_counts_, oracle_counts_;
     long long fused_n_iou_ = 0;
     long long ego_frames_ = 0;
+    long long serve_count_ = 0;
+    int frames_per_step_ = 1;
     long long seq_det_ = 0, seq_fused_ = 0, seq_eval_ = 0;
     DetectStats stats_;
 };

@@ -75,6 +75,21 @@ int evaluate(const CocoGt &gt, const std::vector<std::vector<Box>> &dets, float 
     return 0;
 }
 
+int read_image(const std::string &images_dir, const CocoImage &im, cv::Mat &img, std::string &err)
+{
+    const std::string path = images_dir + "/" + im.file_name;
+    try {
+        img = cv::imread(path, cv::IMREAD_COLOR);
+    } catch (const cv::Exception &) {
+        img.release();
+    }
+    if (img.empty()) {
+        err = "cannot read image " + path;
+        return CP_ERR_IO;
+    }
+    return 0;
+}
+
 int write_pr_plot(const std::string &path, const EvalReport &r, const std::string &title, std::string &err)
 {
     const int W = 640, H = 480, L = 60, R = 20, T = 40, B = 50;

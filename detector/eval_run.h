@@ -30,6 +30,10 @@ struct EvalReport {
 int evaluate(const CocoGt &gt, const std::vector<std::vector<Box>> &dets, float score_thr, EvalReport &r,
              std::string &err);
 
+/* Reads images_dir/im.file_name as 8-bit BGR. Returns 0, or CP_ERR_IO with
+ * err naming the file. */
+int read_image(const std::string &images_dir, const CocoImage &im, cv::Mat &img, std::string &err);
+
 /* Writes a PR curve PNG (drawn with OpenCV). */
 int write_pr_plot(const std::string &path, const EvalReport &r, const std::string &title, std::string &err);
 

@@ -256,8 +256,15 @@ static void test_fusion_and_eval(void **state)
     f.node->on_helper(h.data(), static_cast<int>(h.size()), cp_mono_now());
     auto e = cam_msg(f, 10, f.jpeg);
     f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
-    assert_int_equal(f.node->step(cp_mono_now()), 2);
+    /* One frame per step (batch_max 1), round robin: the helper, never
+     * served yet, goes first; then the ego, whose fusion takes it in. */
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
     drain(f.lc);
+    assert_int_equal(f.sink.last_det.source_id, 5);
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    assert_int_equal(f.node->step(cp_mono_now()), 0);
+    drain(f.lc);
+    assert_int_equal(f.sink.last_det.source_id, 1);
     assert_int_equal(f.sink.last_fused.ego_frame_id, 10);
     assert_int_equal(f.sink.last_fused.n_frames, 2);
     /* The same image from a camera 0.2 m to the left: most objects were seen by both. */
@@ -285,12 +292,34 @@ static void test_fusion_and_eval(void **state)
     assert_true(ego && helper && fused && oracle);
 }
 
+/* Round robin: a source that keeps sending cannot starve another. */
+static void test_round_robin(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 0, 0.2, 1.5, 0, 0.02);
+    auto h = helper_msg(f, 1, 8, 20, f.jpeg, hel);
+    f.node->on_helper(h.data(), static_cast<int>(h.size()), cp_mono_now());
+    int helper_seen = 0;
+    for (int k = 0; k < 3; ++k) {
+        auto e = cam_msg(f, 30 + k, f.jpeg);
+        f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
+        assert_int_equal(f.node->step(cp_mono_now()), 1);
+        drain(f.lc);
+        helper_seen += f.sink.last_det.source_id == 8;
+    }
+    assert_int_equal(helper_seen, 1);
+    assert_true(f.node->stats().max_wait_ms >= 0.0);
+    while (f.node->step(cp_mono_now()) > 0) {
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_frames_and_drops),
         cmocka_unit_test(test_bad_inputs),
         cmocka_unit_test(test_fusion_and_eval),
+        cmocka_unit_test(test_round_robin),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
