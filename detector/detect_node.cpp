@@ -43,6 +43,7 @@ struct DetectNode::Source {
     Detections dets;
     std::int64_t frame_id = 0, capture_utime = 0;
     long long served = 0;   /* serve_count_ when last detected (round robin) */
+    bool eval_pending = false;   /* detected, its ground truth not yet seen */
     Counts counts;
 };
 
@@ -254,6 +255,10 @@ void DetectNode::on_gt(const void *buf, int len)
                      static_cast<std::size_t>(((g.frame_id % kGtRing) + kGtRing) % kGtRing)];
     e.used = true;
     e.gt = g;
+    /* Truth that arrives after its frame was detected. */
+    Source *s = source(g.vehicle_id, false);
+    if (s && s->eval_pending && s->frame_id == g.frame_id)
+        evaluate_source(*s);
 }
 
 const DetectNode::GtEntry *DetectNode::find_gt(int vehicle_id, std::int64_t frame_id) const
@@ -327,9 +332,10 @@ void DetectNode::evaluate_source(Source &s)
         return;
     const GtEntry *g = find_gt(s.vehicle_id, s.frame_id);
     if (!g) {
-        ++stats_.eval_no_gt;
+        s.eval_pending = true;   /* on_gt evaluates it if its truth comes later */
         return;
     }
+    s.eval_pending = false;
     std::array<GtBox, CP_MAX_PEDESTRIANS> boxes;
     const std::size_t ng = gt_boxes(g->gt, cfg_.eval_min_visible, boxes.data());
     (void)count_image(s.dets.v.data(), s.dets.n, boxes.data(), ng, static_cast<float>(cfg_.eval_iou), 0.0f, s.counts);
@@ -554,6 +560,9 @@ int DetectNode::step(cp_mono_ns_t now)
         Slot &slot = slots_[i];
         Source &s = sources_[i];
         const cv::Mat &img = frames_[static_cast<std::size_t>(k)];
+        if (s.eval_pending)
+            ++stats_.eval_no_gt;   /* the previous frame's truth never came */
+        s.eval_pending = false;
         s.dets = dets[static_cast<std::size_t>(k)];
         s.have_dets = true;
         s.served = ++serve_count_;

@@ -46,7 +46,7 @@ enum DetectEvent {
 };
 
 constexpr int kMaxSources = 1 + CP_MAX_HELPERS;   /* ego + helpers */
-constexpr int kGtRing = 8;   /* ground-truth frames kept per vehicle (CP_MAX_VEHICLES vehicles) */
+constexpr int kGtRing = 16;  /* ground-truth frames kept per vehicle (CP_MAX_VEHICLES vehicles) */
 
 struct DetectStats {
     long long cam_msgs = 0, helper_msgs = 0, gt_msgs = 0;
@@ -58,7 +58,7 @@ struct DetectStats {
     long long detect_fail = 0;
     long long frames_detected = 0;
     long long fused_cycles = 0;
-    long long eval_no_gt = 0;      /* detections with no matching ground truth */
+    long long eval_no_gt = 0;      /* frames whose ground truth never came (source and fusion) */
     long long published = 0, publish_fail = 0;
     double max_wait_ms = 0;        /* arrival -> detection start, high-water mark */
     double max_latency_ms = 0;     /* arrival -> published, high-water mark */

@@ -313,6 +313,43 @@ static void test_round_robin(void **state)
     }
 }
 
+/* Ground truth that arrives after its frame was detected still counts. */
+static void test_late_truth(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    const Counts before = *f.node->eval_counts(1);
+    auto e = cam_msg(f, 50, f.jpeg);
+    f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    assert_int_equal(f.node->eval_counts(1)->n_frames, before.n_frames);
+    cp_ground_truth_t g;
+    std::memset(&g, 0, sizeof g);
+    g.vehicle_id = 1;
+    g.frame_id = 50;
+    g.n = 1;
+    g.pedestrians[0].ped_id = 3;
+    g.pedestrians[0].in_view = 1;
+    g.pedestrians[0].visible_fraction = 1.0f;
+    g.pedestrians[0].box[0] = 35.6f;
+    g.pedestrians[0].box[1] = 177.8f;
+    g.pedestrians[0].box[2] = 129.6f;
+    g.pedestrians[0].box[3] = 216.9f;
+    std::uint8_t buf[8192];
+    const int len = cp_ground_truth_t_encode(buf, 0, sizeof buf, &g);
+    f.node->on_gt(buf, len);
+    assert_int_equal(f.node->eval_counts(1)->n_frames, before.n_frames + 1);
+    assert_int_equal(f.node->eval_counts(1)->tp, before.tp + 1);
+    /* A frame whose truth never comes is counted when the next replaces it. */
+    const long long no_gt = f.node->stats().eval_no_gt;
+    auto e2 = cam_msg(f, 51, f.jpeg), e3 = cam_msg(f, 52, f.jpeg);
+    f.node->on_camera(e2.data(), static_cast<int>(e2.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    f.node->on_camera(e3.data(), static_cast<int>(e3.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    assert_true(f.node->stats().eval_no_gt >= no_gt + 1);
+    drain(f.lc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -320,6 +357,7 @@ int main(void)
         cmocka_unit_test(test_bad_inputs),
         cmocka_unit_test(test_fusion_and_eval),
         cmocka_unit_test(test_round_robin),
+        cmocka_unit_test(test_late_truth),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
