@@ -156,6 +156,26 @@ static std::vector<std::uint8_t> helper_msg(Fixture &f, int ego, int helper, std
     return buf;
 }
 
+/* Truth of one pedestrian: the 640x480 bus frame's left man, scaled from the
+ * regression box (45,400,164,488) in 810x1080 by (0.790, 0.444). */
+static cp_ground_truth_t left_man_truth(int vehicle, std::int64_t frame_id, int ped_id)
+{
+    cp_ground_truth_t g;
+    std::memset(&g, 0, sizeof g);
+    g.vehicle_id = vehicle;
+    g.frame_id = frame_id;
+    g.n = 1;
+    cp_gt_pedestrian_t &p = g.pedestrians[0];
+    p.ped_id = ped_id;
+    p.in_view = 1;
+    p.visible_fraction = 1.0f;
+    p.box[0] = 35.6f;
+    p.box[1] = 177.8f;
+    p.box[2] = 129.6f;
+    p.box[3] = 216.9f;
+    return g;
+}
+
 static void test_frames_and_drops(void **state)
 {
     Fixture &f = *static_cast<Fixture *>(*state);
@@ -226,18 +246,9 @@ static void test_fusion_and_eval(void **state)
     Fixture &f = *static_cast<Fixture *>(*state);
     f.sink.evals.clear();
     const Camera hel = make_camera(640, 480, 60 * kPi / 180, 0, 0.2, 1.5, 0, 0.02);
-    /* Truth: the 640x480 bus frame's left man, scaled from the regression
-     * box (45,400,164,488) in 810x1080 by (0.790, 0.444). */
-    cp_ground_truth_t g;
-    std::memset(&g, 0, sizeof g);
+    /* Truth: the left man (a hit) and a box where nobody stands (a miss). */
+    cp_ground_truth_t g = left_man_truth(0, 0, 11);
     g.n = 2;
-    g.pedestrians[0].ped_id = 11;
-    g.pedestrians[0].in_view = 1;
-    g.pedestrians[0].box[0] = 35.6f;
-    g.pedestrians[0].box[1] = 177.8f;
-    g.pedestrians[0].box[2] = 129.6f;
-    g.pedestrians[0].box[3] = 216.9f;
-    g.pedestrians[0].visible_fraction = 1.0f;
     g.pedestrians[1] = g.pedestrians[0];
     g.pedestrians[1].ped_id = 12;
     g.pedestrians[1].box[0] = 500;   /* nobody there: a miss */
@@ -322,18 +333,7 @@ static void test_late_truth(void **state)
     f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
     assert_int_equal(f.node->step(cp_mono_now()), 1);
     assert_int_equal(f.node->eval_counts(1)->n_frames, before.n_frames);
-    cp_ground_truth_t g;
-    std::memset(&g, 0, sizeof g);
-    g.vehicle_id = 1;
-    g.frame_id = 50;
-    g.n = 1;
-    g.pedestrians[0].ped_id = 3;
-    g.pedestrians[0].in_view = 1;
-    g.pedestrians[0].visible_fraction = 1.0f;
-    g.pedestrians[0].box[0] = 35.6f;
-    g.pedestrians[0].box[1] = 177.8f;
-    g.pedestrians[0].box[2] = 129.6f;
-    g.pedestrians[0].box[3] = 216.9f;
+    cp_ground_truth_t g = left_man_truth(1, 50, 3);
     std::uint8_t buf[8192];
     const int len = cp_ground_truth_t_encode(buf, 0, sizeof buf, &g);
     f.node->on_gt(buf, len);
