@@ -10,6 +10,19 @@ set -u
 CACHE=${CPOBU_HOME:-$HOME/.cache/cpobu}
 PY=$CACHE/venv/bin/python
 LOG=$(mktemp /tmp/cp-detect-live.XXXXXX)
+fail=0
+# Bad start-up input: one line on stderr, exit 2, no crash.
+for args in "--ego-id 1 --model /nonexistent/x.cfg" "--ego-id 1 --model nosuchmodel" "--ego-id x" \
+            "--ego-id 1 --set tile_rows=99" "--ego-id 1 --set log_level=loud" "--model yolov3-tiny"; do
+  # shellcheck disable=SC2086
+  "$CPOBU_BUILD_DIR/bin/cp-detect" $args 2>"$LOG.err"
+  rc=$?
+  lines=$(wc -l <"$LOG.err")
+  if [ $rc -ne 2 ] || [ "$lines" -ne 1 ]; then
+    echo "live_detect: cp-detect $args: exit $rc, $lines stderr lines (want 2, 1)"; cat "$LOG.err"; fail=1
+  fi
+done
+rm -f "$LOG.err"
 "$CPOBU_BUILD_DIR/bin/cp-detect" --ego-id 1 --set eval_every=1 --set stats_every_s=0 2>"$LOG" &
 PID=$!
 # Publish only once the daemon has subscribed (model loaded).
@@ -25,7 +38,6 @@ kill -TERM $PID
 wait $PID
 drc=$?
 cat "$LOG"
-fail=0
 [ $rc -eq 0 ] || { echo "live_detect: outputs missing"; fail=1; }
 [ $drc -eq 0 ] || { echo "live_detect: cp-detect exit $drc"; fail=1; }
 grep -q 'final: .*bad_msg 2 bad_jpeg 1' "$LOG" || { echo "live_detect: malformed input not counted as expected"; fail=1; }
