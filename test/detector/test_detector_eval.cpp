@@ -29,11 +29,11 @@ extern "C" {
 #include <cmocka.h>
 }
 
-static std::string g_bin, g_data;
+static std::string g_bin, g_data, g_err, g_tmp;
 
 static int run(const std::string &args, std::string &out)
 {
-    const std::string cmd = g_bin + " " + args + " 2>/tmp/cp_eval_test.err";
+    const std::string cmd = g_bin + " " + args + " 2>" + g_err;
     FILE *p = popen(cmd.c_str(), "r");
     if (!p)
         return -1;
@@ -146,13 +146,13 @@ static void test_bad_inputs(void **)
 {
     std::string out;
     const std::string t = g_data + "/tiny";
-    FILE *f = fopen("/tmp/cp_eval_bad.json", "w");
+    FILE *f = fopen((g_tmp + "/bad.json").c_str(), "w");
     fputs("{\"images\": [", f);
     fclose(f);
-    f = fopen("/tmp/cp_eval_badres.json", "w");
+    f = fopen((g_tmp + "/badres.json").c_str(), "w");
     fputs("[{\"image_id\": 99, \"bbox\": [0,0,1,1], \"score\": 0.5}]", f);
     fclose(f);
-    f = fopen("/tmp/cp_eval_badbox.json", "w");
+    f = fopen((g_tmp + "/badbox.json").c_str(), "w");
     fputs("[{\"image_id\": 1, \"bbox\": [0,0,-1,1], \"score\": 0.5}]", f);
     fclose(f);
     const char *cases[] = {
@@ -166,9 +166,9 @@ static void test_bad_inputs(void **)
     const std::string gt = " --gt " + t + "/gt.json";
     const std::string more[] = {
         "--images " + t + " --gt /nonexistent.json",
-        "--images " + t + " --gt /tmp/cp_eval_bad.json",
-        "--images " + t + gt + " --dets /tmp/cp_eval_badres.json",
-        "--images " + t + gt + " --dets /tmp/cp_eval_badbox.json",
+        "--images " + t + " --gt " + g_tmp + "/bad.json",
+        "--images " + t + gt + " --dets " + g_tmp + "/badres.json",
+        "--images " + t + gt + " --dets " + g_tmp + "/badbox.json",
         "--images " + t + gt + " --dets " + t + "/gt.json",         /* not a results array */
         "--images " + t + gt + " --score 2",
         "--images " + t + gt + " --category bicycle",
@@ -186,7 +186,7 @@ static void test_bad_inputs(void **)
             fail();
         }
         /* One line on stderr naming the problem. */
-        FILE *e = fopen("/tmp/cp_eval_test.err", "r");
+        FILE *e = fopen(g_err.c_str(), "r");
         assert_non_null(e);
         char line[1024] = "";
         int lines = 0;
@@ -198,9 +198,9 @@ static void test_bad_inputs(void **)
             fail();
         }
     }
-    std::remove("/tmp/cp_eval_bad.json");
-    std::remove("/tmp/cp_eval_badres.json");
-    std::remove("/tmp/cp_eval_badbox.json");
+    std::remove((g_tmp + "/bad.json").c_str());
+    std::remove((g_tmp + "/badres.json").c_str());
+    std::remove((g_tmp + "/badbox.json").c_str());
 }
 
 int main(void)
@@ -212,10 +212,18 @@ int main(void)
     }
     g_bin = std::string(b) + "/bin/cp-eval";
     g_data = std::string(s) + "/test/detector/data";
+    char tmp[] = "/tmp/cp_eval_test_XXXXXX";
+    if (!mkdtemp(tmp))
+        return 1;
+    g_tmp = tmp;
+    g_err = g_tmp + "/stderr";
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_tiny_hand_values),
         cmocka_unit_test(test_real_images),
         cmocka_unit_test(test_bad_inputs),
     };
-    return cmocka_run_group_tests(tests, nullptr, nullptr);
+    const int rc = cmocka_run_group_tests(tests, nullptr, nullptr);
+    std::remove(g_err.c_str());
+    rmdir(g_tmp.c_str());
+    return rc;
 }
