@@ -38,8 +38,8 @@ ok "export writes 3 frames per camera and COCO"
 "$BIN" --scenario "$T/s.json" --export "$T/ds" --frames 1 2>"$T/e"; [ $? -ne 0 ] && grep -q "not empty" "$T/e" || fail "export into non-empty dir"
 ok "export refuses a non-empty folder"
 "$BIN" --replay "$T/ds" --lcm memq:// --realtime-factor 0 2>"$T/e" || { cat "$T/e"; fail "replay"; }
-grep -q "frames 6 truths 6 states 10" "$T/e" || { cat "$T/e"; fail "replay counters"; }
-ok "replay publishes 6 frames, 6 truths, 10 states (5 ticks)"
+grep -q "frames 6 truths 6 states 12" "$T/e" || { cat "$T/e"; fail "replay counters"; }
+ok "replay publishes 6 frames, 6 truths, 12 states (6 ticks: the two cameras are staggered by one tick)"
 
 "$BIN" --scenario "$T/s.json" --live --lcm memq:// --duration 600 2>"$T/live" &
 pid=$!

@@ -237,17 +237,28 @@ long run_export(Simulation &sim, const Scenario &sc, const std::string &dir, lon
     const long duration_ticks = (long)std::llround(sc.duration_s * sc.rate_hz);
     std::vector<StateRecord> states;
     std::vector<FrameRecord> frames;
-    long frames_done = 0, k = 0;
-    for (;; ++k) {
-        if (max_frames > 0 ? frames_done >= max_frames : k >= duration_ticks)
-            break;
+    std::map<int, long> per_camera; /* frames written per vehicle id */
+    long k = 0;
+    auto done = [&]() {
+        if (max_frames <= 0)
+            return k >= duration_ticks;
+        if (per_camera.size() < sim.cameras().size())
+            return sim.cameras().empty();
+        for (const auto &kv : per_camera)
+            if (kv.second < max_frames)
+                return false;
+        return true;
+    };
+    for (; !done(); ++k) {
         sim.states(states);
         w.add_states(states);
         if (sim.camera_due()) {
             sim.render_cameras(frames);
             for (const auto &f : frames)
-                w.add_frame(f);
-            ++frames_done;
+                if (max_frames <= 0 || per_camera[f.vehicle_id] < max_frames) {
+                    w.add_frame(f);
+                    ++per_camera[f.vehicle_id];
+                }
         }
         sim.step();
     }

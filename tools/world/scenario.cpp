@@ -336,7 +336,7 @@ Scenario parse_scenario(const std::string &text)
         throw ScenarioError("(json): syntax error near byte " + std::to_string(off));
     }
     const cJSON *o = root.get();
-    check_keys(o, "", {"format", "version", "name", "seed", "duration_s", "rate_hz", "camera_hz", "road",
+    check_keys(o, "", {"format", "version", "name", "seed", "duration_s", "rate_hz", "camera_hz", "camera_phase", "road",
                        "weather", "camera_defaults", "vehicles", "pedestrians", "obstacles", "comment"});
     Scenario sc;
     sc.text = text;
@@ -355,6 +355,10 @@ Scenario parse_scenario(const std::string &text)
     sc.camera_hz = get_num(o, "", "camera_hz", sc.camera_hz, 0.1, 100);
     if (sc.camera_hz > sc.rate_hz)
         fail("camera_hz", "must be <= rate_hz (" + num(sc.rate_hz) + "), got " + num(sc.camera_hz));
+    std::string phase = get_str(o, "", "camera_phase", "staggered");
+    if (phase != "staggered" && phase != "synchronized")
+        fail("camera_phase", "must be \"staggered\" or \"synchronized\", got \"" + phase + "\"");
+    sc.camera_staggered = phase == "staggered";
     if (const cJSON *r = get(o, "road"))
         sc.road = parse_road(r);
     if (const cJSON *w = get(o, "weather"))

@@ -92,6 +92,7 @@ struct Scenario {
     double duration_s = 10;
     double rate_hz = 10;         /* kinematics (and VEH_STATE) rate */
     double camera_hz = 10;       /* camera frame rate, <= rate_hz */
+    bool camera_staggered = true; /* camera_phase "staggered" | "synchronized" */
     RoadSpec road;
     WeatherSpec weather;
     std::vector<VehicleSpec> vehicles;

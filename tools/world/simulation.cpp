@@ -30,15 +30,30 @@ Simulation::Simulation(const Scenario &sc, const SpriteSet &sprites, uint64_t se
         }
     outs_.resize(cams_.size());
     next_frame_.assign(cams_.size(), 0);
+    const double ticks_per_frame = sc_.rate_hz / sc_.camera_hz;
+    for (size_t i = 0; i < cams_.size(); ++i)
+        phase_.push_back(sc_.camera_staggered
+                             ? (long)std::floor((double)i * ticks_per_frame / (double)cams_.size() + 1e-9)
+                             : 0);
 }
 
-bool Simulation::camera_due() const
+bool Simulation::camera_due(size_t ci) const
 {
-    long k = world_.tick();
+    long k = world_.tick() - phase_[ci];
+    if (k < 0)
+        return false;
     if (k == 0)
         return true;
     double r = sc_.camera_hz / sc_.rate_hz;
     return std::floor((double)k * r + 1e-9) > std::floor((double)(k - 1) * r + 1e-9);
+}
+
+bool Simulation::camera_due() const
+{
+    for (size_t i = 0; i < cams_.size(); ++i)
+        if (camera_due(i))
+            return true;
+    return false;
 }
 
 void Simulation::states(std::vector<StateRecord> &out) const
@@ -63,12 +78,16 @@ void Simulation::states(std::vector<StateRecord> &out) const
 
 void Simulation::render_cameras(std::vector<FrameRecord> &frames)
 {
-    frames.resize(cams_.size());
-    cv::parallel_for_(cv::Range(0, (int)cams_.size()), [&](const cv::Range &r) {
+    due_.clear();
+    for (size_t i = 0; i < cams_.size(); ++i)
+        if (camera_due(i))
+            due_.push_back(i);
+    frames.resize(due_.size());
+    cv::parallel_for_(cv::Range(0, (int)due_.size()), [&](const cv::Range &r) {
         for (int c = r.start; c < r.end; ++c) {
-            size_t ci = (size_t)c;
+            const size_t ci = due_[(size_t)c];
             const VehicleState &v = world_.vehicles()[cams_[ci]];
-            FrameRecord &f = frames[ci];
+            FrameRecord &f = frames[(size_t)c];
             f.vehicle_id = v.spec->id;
             f.frame_id = next_frame_[ci];
             f.tick = world_.tick();
@@ -82,8 +101,8 @@ void Simulation::render_cameras(std::vector<FrameRecord> &frames)
             cv::imencode(".jpg", outs_[ci].bgr, f.jpeg, params);
         }
     });
-    for (auto &n : next_frame_)
-        ++n;
+    for (size_t ci : due_)
+        ++next_frame_[ci];
 }
 
 void Simulation::step()

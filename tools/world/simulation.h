@@ -1,6 +1,10 @@
 /* One scenario run: the World stepped at rate_hz, and every camera-enabled
  * vehicle's frame rendered (in parallel over cameras) and JPEG-encoded at
- * camera_hz. Live, export and the benchmark all drive this. */
+ * camera_hz. With camera_phase "staggered" (the default) camera i of n starts
+ * i * (rate_hz / camera_hz) / n ticks late, so a 2 Hz camera set on a 10 Hz
+ * world renders a few cameras per tick instead of all in one burst; with
+ * "synchronized" every camera fires on the same ticks. Live, export and the
+ * benchmark all drive this. */
 #ifndef CPW_SIMULATION_H
 #define CPW_SIMULATION_H
 
@@ -41,12 +45,14 @@ struct FrameRecord {
 class Simulation {
 public:
     Simulation(const Scenario &sc, const SpriteSet &sprites, uint64_t seed);
-    /* True when the current tick carries camera frames (camera_hz <= rate_hz). */
+    /* True when camera ci (index into cameras()) fires at the current tick. */
+    bool camera_due(size_t ci) const;
+    /* True when any camera fires at the current tick. */
     bool camera_due() const;
     /* States of every vehicle at the current tick. */
     void states(std::vector<StateRecord> &out) const;
-    /* Renders every enabled camera at the current tick into frames (one per
-     * camera, reused between calls) and advances each camera's frame_id. */
+    /* Renders every camera due at the current tick into frames (one entry
+     * per due camera, reused between calls); advances those frame_ids. */
     void render_cameras(std::vector<FrameRecord> &frames);
     /* Advances one tick (1 / rate_hz). */
     void step();
@@ -63,6 +69,8 @@ private:
     std::vector<std::unique_ptr<Renderer>> renderers_;
     std::vector<RenderOutput> outs_;
     std::vector<int64_t> next_frame_;
+    std::vector<long> phase_;                     /* tick offset per camera */
+    std::vector<size_t> due_;
 };
 
 /* Deterministic per-frame noise seed from the run seed, camera and frame. */
