@@ -143,7 +143,11 @@ def plot(res, path, title):
             groups.setdefault(r["group"], []).append(r)
         for g, rows in groups.items():
             rows.sort(key=lambda r: r[key])
-            a.plot([r[key] for r in rows], [r["recall"] for r in rows], "o-", label=g)
+            line, = a.plot([r[key] for r in rows], [r["recall"] for r in rows], "o-", label=g)
+            if key == "visibility_m":  # the same distance without fog, from the distance sweep
+                clear = [r["recall"] for r in res["distance"] if abs(r["distance_m"] - rows[0]["distance_m"]) < 1e-6]
+                if clear:
+                    a.axhline(clear[0], color=line.get_color(), ls="--", lw=1, label=g.split(" (")[0] + ", no fog")
         a.set_xlabel(xl)
         a.set_ylabel("recall (IoU 0.5)")
         a.set_ylim(-0.02, 1.02)
@@ -170,9 +174,21 @@ def main():
                          "mask = 1,2,3 (the anchors the weights were trained with) instead of 0,1,2")
     ap.add_argument("--skip-presets", action="store_true")
     ap.add_argument("--keep", action="store_true", help="keep the exported sweep datasets")
+    ap.add_argument("--replot", metavar="RESULTS_JSON", help="only redraw recall_curves.png from a results.json")
     ap.add_argument("--fog-distances", default="4.71,7.25")
     ap.add_argument("--speed-distances", default="4.71,7.25")
     args = ap.parse_args()
+    if args.replot:
+        with open(args.replot) as f:
+            res = json.load(f)
+        st = res.get("settings", {})
+        model = "cp-eval default (yolov3-tiny 416)" if st.get("model", "default") == "default" \
+            else "cp-eval, yolov3-tiny.cfg with mask = 1,2,3"
+        if st.get("cp_eval_set"):
+            model += " " + " ".join(st["cp_eval_set"])
+        plot(res, os.path.join(args.out, "recall_curves.png"), "cp-world frames, %s; %d frames x %d replicas x 5 "
+             "pedestrians per point" % (model, st.get("frames", 0), st.get("replicas", 0)))
+        return
     for b in ["cp-world", "cp-eval"]:
         if not os.access(os.path.join(args.build, "bin", b), os.X_OK):
             sys.exit("world_sweep: %s/bin/%s missing: build first (cmake --build %s)" % (args.build, b, args.build))
