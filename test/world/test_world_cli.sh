@@ -24,6 +24,12 @@ ok "negative speed exits 2 naming vehicles[0].speed_mps"
 "$BIN" --scenario "$T/bad.json" --realtime-factor fast 2>"$T/e"; [ $? -eq 2 ] || fail "bad number"
 ok "bad --realtime-factor exits 2"
 
+cat > "$T/nocam.json" <<'J'
+{"format": "cpobu-scenario", "version": 1, "vehicles": [{"id": 0, "speed_mps": 2}]}
+J
+"$BIN" --scenario "$T/nocam.json" --export "$T/nc" 2>"$T/e"; [ $? -eq 2 ] && grep -q "no vehicle has a camera" "$T/e" || fail "export without cameras"
+ok "export without cameras exits 2"
+
 cat > "$T/s.json" <<'J'
 {"format": "cpobu-scenario", "version": 1, "name": "cli", "duration_s": 1, "rate_hz": 10, "camera_hz": 5,
  "camera_defaults": {"width": 160, "height": 120},

@@ -160,6 +160,11 @@ int main(int argc, char **argv)
                 sc.vehicles.size(), sc.pedestrians.size(), seed, spr.sprites.size());
         cpw::Simulation sim(sc, spr, seed);
         if (!export_dir.empty()) {
+            if (sim.cameras().empty()) {
+                std::fprintf(stderr, "cp-world: %s: vehicles: no vehicle has a camera, nothing to export\n",
+                             scenario.c_str());
+                return 2;
+            }
             long ticks = cpw::run_export(sim, sc, export_dir, frames);
             CP_INFO(604, "exported %s: %ld ticks, %zu cameras", export_dir.c_str(), ticks, sim.cameras().size());
             return 0;
