@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "c_runtime.h"
+#include "camera_lcm.h"
 #include "cp_channels.h"
 #include "cp_decode_safe.h"
 #include "cp_detections_t.h"
@@ -41,6 +42,8 @@ struct DetectNode::Source {
     Camera cam;
     Detections dets;
     std::int64_t frame_id = 0, capture_utime = 0;
+    long long served = 0;   /* serve_count_ when last detected (round robin) */
+    bool eval_pending = false;   /* detected, its ground truth not yet seen */
     Counts counts;
 };
 
@@ -54,22 +57,6 @@ namespace {
 constexpr std::size_t kEncBytes = 64 * 1024;
 constexpr int kMaxGtVehicles = CP_MAX_VEHICLES;
 constexpr int kNoVehicle = -2147483647 - 1;
-
-bool to_camera(const cp_camera_model_t &m, int img_w, int img_h, Camera &c)
-{
-    c.width = m.width;
-    c.height = m.height;
-    c.fx = m.fx;
-    c.fy = m.fy;
-    c.cx = m.cx;
-    c.cy = m.cy;
-    c.position = Eigen::Vector3d(m.position[0], m.position[1], m.position[2]);
-    for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k)
-            c.R(r, k) = m.rotation[3 * r + k];
-    /* Intrinsics must describe the image actually received. */
-    return camera_valid(c) && c.width == img_w && c.height == img_h;
-}
 
 void cam_cb(const lcm_recv_buf_t *rb, const char *, void *user)
 {
@@ -126,6 +113,11 @@ int DetectNode::init(const DetectConfig &cfg, int ego_id, lcm_t *lc, std::string
     if (rc < 0)
         return rc;
     fusion_ = fusion_params(cfg);
+    /* Frames per step: as many as one forward batch holds at the bus's
+     * 640x480 frame size (at least one). */
+    cv::Rect tiles[kMaxTiles];
+    const int nt = std::max(1, make_tiles(640, 480, det_.params().tiles, tiles));
+    frames_per_step_ = std::clamp(det_.params().batch_max / nt, 1, kMaxBatchFrames);
     slots_.assign(kMaxSources, Slot());
     for (Slot &s : slots_)
         s.jpeg.resize(CP_MAX_JPEG_BYTES);
@@ -263,6 +255,10 @@ void DetectNode::on_gt(const void *buf, int len)
                      static_cast<std::size_t>(((g.frame_id % kGtRing) + kGtRing) % kGtRing)];
     e.used = true;
     e.gt = g;
+    /* Truth that arrives after its frame was detected. */
+    Source *s = source(g.vehicle_id, false);
+    if (s && s->eval_pending && s->frame_id == g.frame_id)
+        evaluate_source(*s);
 }
 
 const DetectNode::GtEntry *DetectNode::find_gt(int vehicle_id, std::int64_t frame_id) const
@@ -336,9 +332,10 @@ void DetectNode::evaluate_source(Source &s)
         return;
     const GtEntry *g = find_gt(s.vehicle_id, s.frame_id);
     if (!g) {
-        ++stats_.eval_no_gt;
+        s.eval_pending = true;   /* on_gt evaluates it if its truth comes later */
         return;
     }
+    s.eval_pending = false;
     std::array<GtBox, CP_MAX_PEDESTRIANS> boxes;
     const std::size_t ng = gt_boxes(g->gt, cfg_.eval_min_visible, boxes.data());
     (void)count_image(s.dets.v.data(), s.dets.n, boxes.data(), ng, static_cast<float>(cfg_.eval_iou), 0.0f, s.counts);
@@ -422,7 +419,8 @@ void DetectNode::fuse_and_evaluate(Source &ego)
                 if (!g)
                     continue;
                 const std::size_t ng = gt_boxes(g->gt, cfg_.eval_min_visible, boxes[static_cast<std::size_t>(no)].data());
-                os[static_cast<std::size_t>(no++)] = OracleSource{&s.dets, boxes[static_cast<std::size_t>(no - 1)].data(), ng};
+                os[static_cast<std::size_t>(no)] = OracleSource{&s.dets, boxes[static_cast<std::size_t>(no)].data(), ng};
+                ++no;
                 const int gn = std::clamp<int>(g->gt.n, 0, CP_MAX_PEDESTRIANS);
                 for (int i = 0; i < gn; ++i) {
                     const cp_gt_pedestrian_t &p = g->gt.pedestrians[i];
@@ -500,8 +498,11 @@ void DetectNode::publish_eval()
 
 int DetectNode::step(cp_mono_ns_t now)
 {
-    (void)now;
-    /* The ego frame first (the fusion is anchored on it), then helpers by arrival. */
+        /* Round robin over sources: the pending frame of the source served
+     * longest ago goes first (the ego on ties, since the fusion is anchored
+     * on it). One step takes only the frames of one forward batch, so the
+     * bus is drained between forwards and each source's newest frame waits
+     * at most one round. */
     std::array<int, kMaxSources> order;
     int np = 0;
     for (int i = 0; i < kMaxSources; ++i)
@@ -510,14 +511,16 @@ int DetectNode::step(cp_mono_ns_t now)
     if (np == 0)
         return 0;
     std::sort(order.begin(), order.begin() + np, [this](int a, int b) {
-        const Slot &x = slots_[static_cast<std::size_t>(a)], &y = slots_[static_cast<std::size_t>(b)];
+        const Source &x = sources_[static_cast<std::size_t>(a)], &y = sources_[static_cast<std::size_t>(b)];
+        if (x.served != y.served)
+            return x.served < y.served;
         if (x.helper != y.helper)
             return !x.helper;
-        return x.arrived < y.arrived;
+        return slots_[static_cast<std::size_t>(a)].arrived < slots_[static_cast<std::size_t>(b)].arrived;
     });
     std::array<int, kMaxBatchFrames> batch;
     int nb = 0;
-    for (int k = 0; k < np && nb < kMaxBatchFrames; ++k) {
+    for (int k = 0; k < np && nb < frames_per_step_; ++k) {
         const int i = order[static_cast<std::size_t>(k)];
         Slot &slot = slots_[static_cast<std::size_t>(i)];
         cv::Mat &img = frames_[static_cast<std::size_t>(nb)];
@@ -536,6 +539,7 @@ int DetectNode::step(cp_mono_ns_t now)
             slot.full = false;
             continue;
         }
+        stats_.max_wait_ms = std::max(stats_.max_wait_ms, static_cast<double>(now - slot.arrived) / 1e6);
         batch[static_cast<std::size_t>(nb++)] = i;
     }
     if (nb == 0)
@@ -556,11 +560,15 @@ int DetectNode::step(cp_mono_ns_t now)
         Slot &slot = slots_[i];
         Source &s = sources_[i];
         const cv::Mat &img = frames_[static_cast<std::size_t>(k)];
+        if (s.eval_pending)
+            ++stats_.eval_no_gt;   /* the previous frame's truth never came */
+        s.eval_pending = false;
         s.dets = dets[static_cast<std::size_t>(k)];
         s.have_dets = true;
+        s.served = ++serve_count_;
         s.frame_id = slot.frame_id;
         s.capture_utime = slot.capture_utime;
-        const bool ok = to_camera(slot.cam, img.cols, img.rows, s.cam);
+        const bool ok = camera_from_msg(slot.cam, img.cols, img.rows, s.cam);
         if (!ok && s.cam_ok != ok)
             CP_WARN(EV_BAD_CAMERA, "vehicle %d: camera model invalid or not matching its %dx%d image; not fused",
                     s.vehicle_id, img.cols, img.rows);

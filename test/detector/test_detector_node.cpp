@@ -12,6 +12,7 @@
 
 #include "c_runtime.h"
 #include "camera.h"
+#include "camera_lcm.h"
 #include "cp_channels.h"
 #include "cp_detections_t.h"
 #include "cp_eval_metrics_t.h"
@@ -65,28 +66,15 @@ static void drain(lcm_t *lc)
     }
 }
 
-static void set_model(cp_camera_model_t &m, const Camera &c)
-{
-    std::memset(&m, 0, sizeof m);
-    m.width = c.width;
-    m.height = c.height;
-    m.fx = c.fx;
-    m.fy = c.fy;
-    m.cx = c.cx;
-    m.cy = c.cy;
-    for (int i = 0; i < 3; ++i)
-        m.position[i] = c.position[i];
-    for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k)
-            m.rotation[3 * r + k] = c.R(r, k);
-}
-
 struct Fixture {
     lcm_t *lc = nullptr;
     DetectNode *node = nullptr;
     Sink sink;
     std::vector<std::uint8_t> jpeg;   /* bus.jpg scaled to 640x480 */
     Camera cam;
+    cp_detections_t_subscription_t *sd = nullptr;
+    cp_fused_objects_t_subscription_t *sf = nullptr;
+    cp_eval_metrics_t_subscription_t *se = nullptr;
 };
 
 static int setup(void **state)
@@ -106,9 +94,9 @@ static int setup(void **state)
         std::fprintf(stderr, "init: %s (run tools/setup.sh)\n", e.c_str());
         return -1;
     }
-    cp_detections_t_subscribe(f->lc, "DETECTIONS_1", on_det, &f->sink);
-    cp_fused_objects_t_subscribe(f->lc, "FUSED_1", on_fused, &f->sink);
-    cp_eval_metrics_t_subscribe(f->lc, "EVAL_1", on_eval, &f->sink);
+    f->sd = cp_detections_t_subscribe(f->lc, "DETECTIONS_1", on_det, &f->sink);
+    f->sf = cp_fused_objects_t_subscribe(f->lc, "FUSED_1", on_fused, &f->sink);
+    f->se = cp_eval_metrics_t_subscribe(f->lc, "EVAL_1", on_eval, &f->sink);
     cv::Mat img = cv::imread(cp_testdata("bus.jpg")), small;
     if (img.empty())
         return -1;
@@ -123,6 +111,9 @@ static int teardown(void **state)
 {
     Fixture *f = static_cast<Fixture *>(*state);
     delete f->node;
+    cp_detections_t_unsubscribe(f->lc, f->sd);
+    cp_fused_objects_t_unsubscribe(f->lc, f->sf);
+    cp_eval_metrics_t_unsubscribe(f->lc, f->se);
     lcm_destroy(f->lc);
     delete f;
     return 0;
@@ -135,7 +126,7 @@ static std::vector<std::uint8_t> cam_msg(Fixture &f, std::int64_t frame_id, cons
     m.vehicle_id = 1;
     m.frame_id = frame_id;
     m.capture_utime = 1000000 + frame_id * 100000;
-    set_model(m.camera, f.cam);
+    camera_to_msg(f.cam, m.camera);
     m.jpeg_size = static_cast<int32_t>(jpeg.size());
     m.jpeg = const_cast<uint8_t *>(jpeg.data());
     std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_camera_frame_t_encoded_size(&m)));
@@ -152,7 +143,7 @@ static std::vector<std::uint8_t> helper_msg(Fixture &f, int ego, int helper, std
     m.helper_id = helper;
     m.frame_id = frame_id;
     m.capture_utime = 1000000 + frame_id * 100000;
-    set_model(m.camera, c);
+    camera_to_msg(c, m.camera);
     m.frag_count = 4;
     m.n_missing = 1;
     m.missing[2] = 1;
@@ -163,6 +154,26 @@ static std::vector<std::uint8_t> helper_msg(Fixture &f, int ego, int helper, std
     std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_helper_frame_t_encoded_size(&m)));
     assert_true(cp_helper_frame_t_encode(buf.data(), 0, static_cast<int>(buf.size()), &m) > 0);
     return buf;
+}
+
+/* Truth of one pedestrian: the 640x480 bus frame's left man, scaled from the
+ * regression box (45,400,164,488) in 810x1080 by (0.790, 0.444). */
+static cp_ground_truth_t left_man_truth(int vehicle, std::int64_t frame_id, int ped_id)
+{
+    cp_ground_truth_t g;
+    std::memset(&g, 0, sizeof g);
+    g.vehicle_id = vehicle;
+    g.frame_id = frame_id;
+    g.n = 1;
+    cp_gt_pedestrian_t &p = g.pedestrians[0];
+    p.ped_id = ped_id;
+    p.in_view = 1;
+    p.visible_fraction = 1.0f;
+    p.box[0] = 35.6f;
+    p.box[1] = 177.8f;
+    p.box[2] = 129.6f;
+    p.box[3] = 216.9f;
+    return g;
 }
 
 static void test_frames_and_drops(void **state)
@@ -235,18 +246,9 @@ static void test_fusion_and_eval(void **state)
     Fixture &f = *static_cast<Fixture *>(*state);
     f.sink.evals.clear();
     const Camera hel = make_camera(640, 480, 60 * kPi / 180, 0, 0.2, 1.5, 0, 0.02);
-    /* Truth: the 640x480 bus frame's left man, scaled from the regression
-     * box (45,400,164,488) in 810x1080 by (0.790, 0.444). */
-    cp_ground_truth_t g;
-    std::memset(&g, 0, sizeof g);
+    /* Truth: the left man (a hit) and a box where nobody stands (a miss). */
+    cp_ground_truth_t g = left_man_truth(0, 0, 11);
     g.n = 2;
-    g.pedestrians[0].ped_id = 11;
-    g.pedestrians[0].in_view = 1;
-    g.pedestrians[0].box[0] = 35.6f;
-    g.pedestrians[0].box[1] = 177.8f;
-    g.pedestrians[0].box[2] = 129.6f;
-    g.pedestrians[0].box[3] = 216.9f;
-    g.pedestrians[0].visible_fraction = 1.0f;
     g.pedestrians[1] = g.pedestrians[0];
     g.pedestrians[1].ped_id = 12;
     g.pedestrians[1].box[0] = 500;   /* nobody there: a miss */
@@ -265,8 +267,15 @@ static void test_fusion_and_eval(void **state)
     f.node->on_helper(h.data(), static_cast<int>(h.size()), cp_mono_now());
     auto e = cam_msg(f, 10, f.jpeg);
     f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
-    assert_int_equal(f.node->step(cp_mono_now()), 2);
+    /* One frame per step (batch_max 1), round robin: the helper, never
+     * served yet, goes first; then the ego, whose fusion takes it in. */
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
     drain(f.lc);
+    assert_int_equal(f.sink.last_det.source_id, 5);
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    assert_int_equal(f.node->step(cp_mono_now()), 0);
+    drain(f.lc);
+    assert_int_equal(f.sink.last_det.source_id, 1);
     assert_int_equal(f.sink.last_fused.ego_frame_id, 10);
     assert_int_equal(f.sink.last_fused.n_frames, 2);
     /* The same image from a camera 0.2 m to the left: most objects were seen by both. */
@@ -294,12 +303,61 @@ static void test_fusion_and_eval(void **state)
     assert_true(ego && helper && fused && oracle);
 }
 
+/* Round robin: a source that keeps sending cannot starve another. */
+static void test_round_robin(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 0, 0.2, 1.5, 0, 0.02);
+    auto h = helper_msg(f, 1, 8, 20, f.jpeg, hel);
+    f.node->on_helper(h.data(), static_cast<int>(h.size()), cp_mono_now());
+    int helper_seen = 0;
+    for (int k = 0; k < 3; ++k) {
+        auto e = cam_msg(f, 30 + k, f.jpeg);
+        f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
+        assert_int_equal(f.node->step(cp_mono_now()), 1);
+        drain(f.lc);
+        helper_seen += f.sink.last_det.source_id == 8;
+    }
+    assert_int_equal(helper_seen, 1);
+    assert_true(f.node->stats().max_wait_ms >= 0.0);
+    while (f.node->step(cp_mono_now()) > 0) {
+    }
+}
+
+/* Ground truth that arrives after its frame was detected still counts. */
+static void test_late_truth(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    const Counts before = *f.node->eval_counts(1);
+    auto e = cam_msg(f, 50, f.jpeg);
+    f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    assert_int_equal(f.node->eval_counts(1)->n_frames, before.n_frames);
+    cp_ground_truth_t g = left_man_truth(1, 50, 3);
+    std::uint8_t buf[8192];
+    const int len = cp_ground_truth_t_encode(buf, 0, sizeof buf, &g);
+    f.node->on_gt(buf, len);
+    assert_int_equal(f.node->eval_counts(1)->n_frames, before.n_frames + 1);
+    assert_int_equal(f.node->eval_counts(1)->tp, before.tp + 1);
+    /* A frame whose truth never comes is counted when the next replaces it. */
+    const long long no_gt = f.node->stats().eval_no_gt;
+    auto e2 = cam_msg(f, 51, f.jpeg), e3 = cam_msg(f, 52, f.jpeg);
+    f.node->on_camera(e2.data(), static_cast<int>(e2.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    f.node->on_camera(e3.data(), static_cast<int>(e3.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    assert_true(f.node->stats().eval_no_gt >= no_gt + 1);
+    drain(f.lc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_frames_and_drops),
         cmocka_unit_test(test_bad_inputs),
         cmocka_unit_test(test_fusion_and_eval),
+        cmocka_unit_test(test_round_robin),
+        cmocka_unit_test(test_late_truth),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -24,6 +24,12 @@ ok "negative speed exits 2 naming vehicles[0].speed_mps"
 "$BIN" --scenario "$T/bad.json" --realtime-factor fast 2>"$T/e"; [ $? -eq 2 ] || fail "bad number"
 ok "bad --realtime-factor exits 2"
 
+cat > "$T/nocam.json" <<'J'
+{"format": "cpobu-scenario", "version": 1, "vehicles": [{"id": 0, "speed_mps": 2}]}
+J
+"$BIN" --scenario "$T/nocam.json" --export "$T/nc" 2>"$T/e"; [ $? -eq 2 ] && grep -q "no vehicle has a camera" "$T/e" || fail "export without cameras"
+ok "export without cameras exits 2"
+
 cat > "$T/s.json" <<'J'
 {"format": "cpobu-scenario", "version": 1, "name": "cli", "duration_s": 1, "rate_hz": 10, "camera_hz": 5,
  "camera_defaults": {"width": 160, "height": 120},
@@ -38,8 +44,8 @@ ok "export writes 3 frames per camera and COCO"
 "$BIN" --scenario "$T/s.json" --export "$T/ds" --frames 1 2>"$T/e"; [ $? -ne 0 ] && grep -q "not empty" "$T/e" || fail "export into non-empty dir"
 ok "export refuses a non-empty folder"
 "$BIN" --replay "$T/ds" --lcm memq:// --realtime-factor 0 2>"$T/e" || { cat "$T/e"; fail "replay"; }
-grep -q "frames 6 truths 6 states 10" "$T/e" || { cat "$T/e"; fail "replay counters"; }
-ok "replay publishes 6 frames, 6 truths, 10 states (5 ticks)"
+grep -q "frames 6 truths 6 states 12" "$T/e" || { cat "$T/e"; fail "replay counters"; }
+ok "replay publishes 6 frames, 6 truths, 12 states (6 ticks: the two cameras are staggered by one tick)"
 
 "$BIN" --scenario "$T/s.json" --live --lcm memq:// --duration 600 2>"$T/live" &
 pid=$!
