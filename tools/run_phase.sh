@@ -9,12 +9,14 @@
 # usage: tools/run_phase.sh --out DIR [--duration S] [--scenario FILE] [--seed N]
 #          [--channel emulated|perfect] [--algo ga|exact|random|nearest|farthest|slowest]
 #          [--no-detect] [--obu-set KEY=VALUE]... [--chemu-set KEY=VALUE]...
-#          [--detect-set KEY=VALUE]... [--quiet]
+#          [--detect-set KEY=VALUE]... [--rss-every S] [--quiet]
+#   --rss-every  sample every daemon's resident memory each S seconds into
+#                DIR/rss.csv (seconds, daemon, VmRSS kB)
 set -uo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${CPOBU_BUILD_DIR:-$ROOT/build}/bin
 OUT="" DURATION=30 SCENARIO=$ROOT/tools/scenarios/paper_foggy.json SEED=1 CHANNEL=emulated ALGO=ga
-DETECT=1 QUIET=0
+DETECT=1 QUIET=0 RSS_EVERY=0
 OBU_SETS=() CHEMU_SETS=() DETECT_SETS=()
 die() { echo "run_phase.sh: $*" >&2; exit 2; }
 need() { [ $# -ge 2 ] || die "$1 needs a value"; }
@@ -31,6 +33,7 @@ while [ $# -gt 0 ]; do
     --chemu-set) need "$@"; CHEMU_SETS+=(--set "$2"); shift 2 ;;
     --detect-set) need "$@"; DETECT_SETS+=(--set "$2"); shift 2 ;;
     --quiet) QUIET=1; shift ;;
+    --rss-every) need "$@"; RSS_EVERY=$2; shift 2 ;;
     -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
@@ -38,6 +41,7 @@ done
 [ -n "$OUT" ] || die "--out DIR is required"
 [[ "$DURATION" =~ ^[0-9]+$ ]] && [ "$DURATION" -ge 1 ] || die "--duration must be a whole number of seconds >= 1"
 [[ "$SEED" =~ ^[0-9]+$ ]] || die "--seed must be a non-negative integer"
+[[ "$RSS_EVERY" =~ ^[0-9]+$ ]] || die "--rss-every must be a whole number of seconds"
 [ -f "$SCENARIO" ] || die "no such scenario file: $SCENARIO"
 case "$CHANNEL" in emulated|perfect) ;; *) die "--channel must be emulated or perfect" ;; esac
 case "$ALGO" in ga|exact|greedy|random|nearest|farthest|slowest) ;; *) die "--algo: unknown algorithm '$ALGO'" ;; esac
@@ -110,16 +114,27 @@ sleep 0.3
 start cp-world "$BIN/cp-world" --scenario "$SCENARIO" --live --seed "$SEED" --duration $((DURATION + 5))
 
 say "run: $((${#OBUS[@]})) OBUs (ego $EGO), channel $CHANNEL, selection $ALGO, ${DURATION} s -> $OUT"
+sample_rss() { # seconds
+  for ((i=0; i<${#PIDS[@]}; i++)); do
+    local kb; kb=$(awk '/^VmRSS:/ {print $2}' "/proc/${PIDS[$i]}/status" 2>/dev/null) || continue
+    [ -n "$kb" ] && echo "$1,${NAMES[$i]},$kb" >>"$OUT/rss.csv"
+  done
+}
+[ "$RSS_EVERY" -gt 0 ] && echo "seconds,daemon,rss_kb" >"$OUT/rss.csv"
 dead=0
 for ((t=1; t<=DURATION; t++)); do
   sleep 1
+  [ "$RSS_EVERY" -gt 0 ] && [ $((t % RSS_EVERY)) = 0 ] && sample_rss "$t"
   for ((i=0; i<${#PIDS[@]}; i++)); do
     if ! kill -0 "${PIDS[$i]}" 2>/dev/null; then dead=1; fi
   done
-  [ $QUIET = 1 ] || printf '\r  t = %3d / %d s' "$t" "$DURATION"
+  if [ $QUIET = 0 ]; then
+    if [ -t 1 ]; then printf '\r  t = %3d / %d s' "$t" "$DURATION"
+    elif [ $((t % 10)) = 0 ] || [ "$t" = "$DURATION" ]; then echo "  t = $t / $DURATION s"; fi
+  fi
   [ $dead = 1 ] && break
 done
-[ $QUIET = 1 ] || echo
+[ $QUIET = 1 ] || [ ! -t 1 ] || echo
 if [ $dead = 1 ]; then echo "run_phase.sh: a daemon died early; see $OUT/logs" >&2; fi
 stop_all; unclean=$?
 trap - INT TERM
