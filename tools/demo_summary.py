@@ -20,6 +20,7 @@ from run_log import Run  # noqa: E402
 SOURCE_FUSED, SOURCE_ORACLE = -1, -2
 IOU_THR = 0.5
 MIN_VISIBLE = 0.3
+AGE_FRAMES = 5       # helper frames up to 5 camera periods (2.5 s at 2 Hz) older are fused
 
 
 def pct(values, q):
@@ -176,14 +177,26 @@ def summarize_phase(run_dir, ego_id):
     alone = {ego_id: Oracle()}
     alone.update({h: Oracle() for h in helpers})
     pairs = {h: Oracle() for h in helpers}
+    # As cp-detect fuses: each ego frame with the newest frame of the helper
+    # that was detected and is at most AGE_FRAMES older; a helper frame that
+    # never arrived leaves its pedestrians (its own ground truth) unfound.
+    detected = defaultdict(list)
+    for (v, fid) in dets:
+        detected[v].append(fid)
+    for v in detected:
+        detected[v].sort()
     for f in ego_frames:
         e = (dets[(ego_id, f)], gt[(ego_id, f)])
         alone[ego_id].add([e])
         for h in helpers:
-            hg = gt.get((h, f), [])
-            hd = dets.get((h, f), [])          # not delivered: no detections
-            alone[h].add([(hd, hg)])
-            pairs[h].add([e, (hd, hg)])
+            cand = [x for x in detected.get(h, []) if f - AGE_FRAMES <= x <= f]
+            if cand:
+                hf = cand[-1]
+                src = (dets[(h, hf)], gt.get((h, hf), []))
+            else:
+                src = ([], gt.get((h, f), []))
+            alone[h].add([src])
+            pairs[h].add([e, src])
     table["ego"] = alone[ego_id].metrics()
     for h in helpers:
         table[f"H{h}"] = alone[h].metrics()

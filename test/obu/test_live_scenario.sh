@@ -8,7 +8,7 @@ OUT=$(mktemp -d /tmp/cpobu-live.XXXXXX)
 trap 'rm -rf "$OUT"' EXIT
 export CPOBU_BUILD_DIR=$BLD
 "$SRC/tools/netns.sh" "$SRC/tools/run_phase.sh" --out "$OUT/run" --duration "${CP_LIVE_SECONDS:-40}" \
-  --scenario "$SRC/tools/scenarios/demo_foggy_n10.json" --seed 1 --detect-set input_size=608 --quiet
+  --scenario "$SRC/tools/scenarios/demo_foggy_n10.json" --seed 1 --detect-set eval_every=1 --detect-set fuse_max_age_ms=2500 --quiet
 rc=$?
 [ $rc -eq 0 ] || echo "run_phase.sh exited $rc"
 PY=${CPOBU_HOME:-$HOME/.cache/cpobu}/venv/bin/python

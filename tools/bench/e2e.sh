@@ -22,5 +22,5 @@ done
 cmake -S "$ROOT" -B "$ROOT/build" -G Ninja >/dev/null && cmake --build "$ROOT/build" -j 2 >/dev/null || { echo "e2e.sh: build failed" >&2; exit 1; }
 rm -rf "$OUT"
 "$ROOT/tools/netns.sh" "$ROOT/tools/run_phase.sh" --out "$OUT" --duration "$DURATION" --seed "$SEED" \
-  --scenario "$ROOT/tools/scenarios/demo_foggy_n10.json" --detect-set input_size=608 --rss-every 10 || exit 1
+  --scenario "$ROOT/tools/scenarios/demo_foggy_n10.json" --detect-set eval_every=1 --detect-set fuse_max_age_ms=2500 --rss-every 10 || exit 1
 CPOBU_BUILD_DIR=$ROOT/build "${CPOBU_HOME:-$HOME/.cache/cpobu}/venv/bin/python" "$ROOT/tools/bench/e2e_report.py" "$OUT"
