@@ -94,6 +94,77 @@ static double excluded(double n, double s)
     return ne;
 }
 
+/* Sum of PSR(x; P_sen) over x = -1500..1500 m (eq. 29.1 without beta). */
+static double psr_sum(const sl_analytical_cfg_t *c)
+{
+    double s = 0.0;
+    for (int i = 0; i < NX; i++)
+        s += phi((c->tx_power_dbm - sl_pathloss_db(i - SPAN_M) - c->sensing_dbm) /
+                 c->shadow_sigma_db);
+    return s;
+}
+
+/* CBR of eq. (34) for a density, from the PSR sum; -1 when overloaded. */
+static double cbr_of(const sl_analytical_cfg_t *c, double sum, double beta)
+{
+    double n = c->subchannels * 1000.0 / c->rate_hz;
+    double spsr = beta * sum;
+    if (n - spsr / 2.0 <= 0.0)
+        return -1.0;
+    double ne = excluded(n, spsr);
+    return ne < n ? ne / n : -1.0;
+}
+
+int sl_analytical_cbr(const sl_analytical_cfg_t *cfg, double *cbr)
+{
+    int rc = sl_analytical_cfg_check(cfg);
+    if (rc < 0)
+        return rc;
+    if (!cbr)
+        return CP_ERR_ARG;
+    double v = cbr_of(cfg, psr_sum(cfg), cfg->density_veh_per_m);
+    if (v < 0.0)
+        return CP_ERR_RANGE;
+    *cbr = v;
+    return CP_OK;
+}
+
+int sl_analytical_density_for_cbr(const sl_analytical_cfg_t *cfg, double cbr,
+                                  double *density_veh_per_m)
+{
+    int rc = sl_analytical_cfg_check(cfg);
+    if (rc < 0)
+        return rc;
+    if (!density_veh_per_m)
+        return CP_ERR_ARG;
+    const double sum = psr_sum(cfg);
+    double lo = 1e-6, hi = 1.0;
+    double chi = cbr_of(cfg, sum, hi);
+    if (chi < 0.0) {   /* overloaded at 1 veh/m: the largest density that is not */
+        double a = lo, b = hi;
+        for (int i = 0; i < 60; i++) {
+            double m = 0.5 * (a + b);
+            if (cbr_of(cfg, sum, m) < 0.0)
+                b = m;
+            else
+                a = m;
+        }
+        hi = a;
+        chi = cbr_of(cfg, sum, hi);
+    }
+    if (!(cbr >= cbr_of(cfg, sum, lo) && cbr <= chi))
+        return CP_ERR_RANGE;
+    for (int i = 0; i < 60; i++) {
+        double m = 0.5 * (lo + hi);
+        if (cbr_of(cfg, sum, m) < cbr)
+            lo = m;
+        else
+            hi = m;
+    }
+    *density_veh_per_m = 0.5 * (lo + hi);
+    return CP_OK;
+}
+
 /* Everything that depends on the configuration only (eqs. 22, 26-34). */
 static int model_prep(model_t *m, const sl_analytical_cfg_t *cfg)
 {

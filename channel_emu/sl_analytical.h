@@ -77,4 +77,15 @@ double sl_analytical_table_per(const sl_analytical_table_t *t, double distance_m
 int sl_analytical_table_point(const sl_analytical_table_t *t, double distance_m,
                               sl_analytical_point_t *out);
 
+/* Channel busy ratio of the Step-2 model (eq. 34) for cfg, cheap (no
+ * distance terms). Returns 0 or a negative cp_err_t. */
+int sl_analytical_cbr(const sl_analytical_cfg_t *cfg, double *cbr);
+
+/* The density (veh/m) at which the model's CBR equals cbr, the rest of cfg
+ * fixed: lets the ego turn a measured channel load (LINK_STATS cbr) into the
+ * model's density. Bisection on the monotone CBR(beta) over (0, 1] veh/m.
+ * Returns 0, or CP_ERR_RANGE when cbr is outside what (0, 1] veh/m gives. */
+int sl_analytical_density_for_cbr(const sl_analytical_cfg_t *cfg, double cbr,
+                                  double *density_veh_per_m);
+
 #endif /* SL_ANALYTICAL_H */

@@ -124,6 +124,34 @@ static void test_table(void **state)
     assert_near(sl_analytical_table_per(NULL, 100), 1.0, 0);
 }
 
+static void test_cbr_and_density(void **state)
+{
+    (void)state;
+    sl_analytical_cfg_t c;
+    sl_analytical_cfg_default(&c);
+    double cbr = 0, beta = 0;
+    assert_int_equal(sl_analytical_cbr(&c, &cbr), 0);
+    assert_near(cbr, 0.229, 5e-4);   /* spec section 3 */
+    /* the inverse recovers the density of each of the model's grid */
+    const double b[3] = {0.1, 0.2, 0.3};
+    for (int i = 0; i < 3; i++) {
+        c.density_veh_per_m = b[i];
+        assert_int_equal(sl_analytical_cbr(&c, &cbr), 0);
+        assert_int_equal(sl_analytical_density_for_cbr(&c, cbr, &beta), 0);
+        assert_near(beta, b[i], 1e-6);
+    }
+    /* CBR grows with density */
+    double c1, c2;
+    c.density_veh_per_m = 0.05;
+    assert_int_equal(sl_analytical_cbr(&c, &c1), 0);
+    c.density_veh_per_m = 0.15;
+    assert_int_equal(sl_analytical_cbr(&c, &c2), 0);
+    assert_true(c2 > c1);
+    assert_int_equal(sl_analytical_density_for_cbr(&c, 1.5, &beta), CP_ERR_RANGE);
+    assert_int_equal(sl_analytical_density_for_cbr(&c, -0.1, &beta), CP_ERR_RANGE);
+    assert_int_equal(sl_analytical_density_for_cbr(&c, 0.3, NULL), CP_ERR_ARG);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -131,6 +159,7 @@ int main(void)
         cmocka_unit_test(test_other_configs_shape),
         cmocka_unit_test(test_bad_input),
         cmocka_unit_test(test_table),
+        cmocka_unit_test(test_cbr_and_density),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
