@@ -4,8 +4,8 @@
  *
  * Numerics (where this file differs from [A] on purpose):
  * - P_R ~ N(mu_R, sigma^2) truncated at P_sen is integrated on a 0.1 dB grid
- *   as in [A]; the interference P_I ~ N(mu_I, sigma^2) on a 0.1 dB grid over
- *   +-6 sigma. Instead of [A]'s PDF cross-correlation, p_SINR (eq. 17) is
+ *   as in [A]; the interference P_I ~ N(mu_I, sigma^2) on a grid of
+ *   0.25 sigma over +-6 sigma. Instead of [A]'s PDF cross-correlation, p_SINR (eq. 17) is
  *   E_I[G(10 log10(10^(P_I/10) + 10^(N/10)))] with
  *   G(y) = E[BLER(P_R - y) | P_R >= P_sen] tabulated per distance.
  * - delta_PRO (eq. 13) uses the exact noise N, not [A]'s virtual -180 dBm
@@ -27,6 +27,8 @@
 #define STEP_DB     0.1          /* grid of the power PDFs ([A] step_dB)     */
 #define PR_SIGMAS   7.0          /* P_R grid upper end, in sigmas            */
 #define PI_SIGMAS   6.0          /* P_I grid half-width, in sigmas           */
+#define PI_STEP_SIGMA 0.25       /* P_I grid step, in sigmas (smooth integrand) */
+#define NPI_MAX     49
 #define NPR_MAX     2802         /* P_R grid points: 2 * 7 sigmas * 20 dB / 0.1 dB */
 #define NG_MAX      4096         /* G(y) grid points                          */
 #define T_RAISE_MAX 3000         /* Step-3 threshold raises of 0.1 dB         */
@@ -243,6 +245,7 @@ static int model_prep(model_t *m, const sl_analytical_cfg_t *cfg)
 /* Per-distance workspace: the truncated P_R grid and G(y). */
 typedef struct {
     double g[NG_MAX];
+    double b[NG_MAX + NPR_MAX];   /* BLER at P_sen - N + (i - ng + 1) * STEP_DB */
     int ng;
     double y0;
 } gtab_t;
@@ -286,15 +289,21 @@ static void eval_point(const model_t *m, double d, sl_analytical_point_t *out, g
         for (int j = 0; j < npr; j++)                                   /* (13) */
             pro_pre += pr_w[j] * sl_bler(m->curve, psen + j * STEP_DB - m->noise);
 
-        /* G(y) from y = N up to the largest P_R + 2 dB. */
+        /* G(y) from y = N up to the largest P_R + 2 dB. P_R and y share
+         * the 0.1 dB step, so P_R_j - y_k depends on j - k only: one BLER
+         * row b[], then a correlation. */
         gt->y0 = m->noise;
         gt->ng = (int)ceil((psen + (npr - 1) * STEP_DB + 2.0 - m->noise) / STEP_DB) + 2;
         if (gt->ng > NG_MAX)
             gt->ng = NG_MAX;
+        const int off = gt->ng - 1;   /* b[j - k + off] */
+        for (int i = 0; i < gt->ng + npr; i++)
+            gt->b[i] = sl_bler(m->curve, psen - m->noise + (i - off) * STEP_DB);
         for (int k = 0; k < gt->ng; k++) {
-            double y = gt->y0 + k * STEP_DB, g = 0.0;
+            const double *bk = &gt->b[off - k];
+            double g = 0.0;
             for (int j = 0; j < npr; j++)
-                g += pr_w[j] * sl_bler(m->curve, psen + j * STEP_DB - y);
+                g += pr_w[j] * bk[j];
             gt->g[k] = g;
         }
 
@@ -303,21 +312,24 @@ static void eval_point(const model_t *m, double d, sl_analytical_point_t *out, g
         const double nlin = pow(10.0, m->noise / 10.0);
         const double nc2 = m->n_cand * m->n_cand;
         const double tau = m->c.rate_hz;                       /* [A]: tau = lambda */
-        const int npi = (int)(2.0 * PI_SIGMAS / STEP_DB) + 1;
+        const int npi = (int)(2.0 * PI_SIGMAS / PI_STEP_SIGMA) + 1;
+        double pi_w[NPI_MAX], pw = 0.0;
+        for (int j = 0; j < npi; j++) {
+            double t = -PI_SIGMAS + j * PI_STEP_SIGMA;
+            pi_w[j] = exp(-0.5 * t * t);
+            pw += pi_w[j];
+        }
         double prod2 = 1.0, prod3 = 1.0;
         for (int k = -kmax; k <= kmax; k++) {
             if (k == 0)
                 continue;   /* the receiver itself */
             double xi = k / beta;
             double mu_i = m->c.tx_power_dbm - sl_pathloss_db(xi);
-            double psin = 0.0, pw = 0.0;                                 /* (17) */
+            double psin = 0.0;                                           /* (17) */
             for (int j = 0; j < npi; j++) {
-                double t = -PI_SIGMAS + j * STEP_DB;
-                double w = exp(-0.5 * t * t);
-                double pi_dbm = mu_i + sigma * t;
-                double y = 10.0 * log10(pow(10.0, pi_dbm / 10.0) + nlin);
-                psin += w * g_lookup(gt, y);
-                pw += w;
+                double pi_dbm = mu_i + sigma * (-PI_SIGMAS + j * PI_STEP_SIGMA);
+                double y = 10.0 * log10(sl_dbm_to_mw(pi_dbm) + nlin);
+                psin += pi_w[j] * g_lookup(gt, y);
             }
             psin /= pw;
             double pint = pro_pre < 1.0 ? (psin - pro_pre) / (1.0 - pro_pre) : 0.0; /* (18) */

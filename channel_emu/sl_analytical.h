@@ -64,7 +64,9 @@ int sl_analytical_eval_many(const sl_analytical_cfg_t *cfg, const double *distan
                             sl_analytical_point_t *out);
 
 /* Fills the table for 0..SL_TABLE_MAX_M m. Returns 0 or a negative cp_err_t
- * (the table is then marked invalid). No heap; costs a few hundred ms. */
+ * (the table is then marked invalid). No heap; about 200 kB of stack; 64 ms
+ * at 0.1 veh/m and 168 ms at 0.3 veh/m on the (loaded) development machine,
+ * so call it at start-up or on a load change, not per packet. */
 int sl_analytical_table_init(sl_analytical_table_t *t, const sl_analytical_cfg_t *cfg);
 
 /* Packet error rate 1 - PDR at a distance, linear interpolation between the
