@@ -115,7 +115,6 @@ int sl_offline_main(int argc, char **argv)
     opterr = 0;
     int o;
     while ((o = getopt_long(argc, argv, "", opts, NULL)) != -1) {
-        double d = 0.0;
         long long i = 0;
         int bad = 0;
         switch (o) {
@@ -144,10 +143,12 @@ int sl_offline_main(int argc, char **argv)
             usage(stderr);
             return 2;
         }
-        (void)d;
         if (bad) {
-            fprintf(stderr, "cp-chemu: bad value for %s: %s\n", argv[optind - 2 >= 0 ? optind - 2 : 0],
-                    optarg);
+            const char *name = "?";
+            for (int k = 0; opts[k].name; k++)
+                if (opts[k].val == o)
+                    name = opts[k].name;
+            fprintf(stderr, "cp-chemu: bad value for --%s: %s\n", name, optarg);
             return 2;
         }
     }
