@@ -46,6 +46,28 @@ static void test_determinism(void **state)
     assert_near(pdr + hd + sen + pro + col, 1.0, 1e-12);
 }
 
+static void test_bandwidth_20mhz(void **state)
+{
+    (void)state;
+    /* 20 MHz doubles the sub-channels: the same traffic loads half the
+     * channel and collides less. */
+    sl_hw_cfg_t c;
+    static sl_hw_result_t r10, r20;
+    small_cfg(&c, 5);
+    c.density = 0.3;
+    assert_int_equal(sl_hw_run(&c, &st, &r10), 0);
+    c.bandwidth_mhz = 20;
+    assert_int_equal(sl_hw_run(&c, &st, &r20), 0);
+    print_message("CBR 10 MHz %.3f, 20 MHz %.3f\n", r10.cbr, r20.cbr);
+    assert_true(r20.cbr < 0.75 * r10.cbr);
+    int64_t col10 = 0, col20 = 0;
+    for (int b = 0; b < SL_HW_NBINS; b++) {
+        col10 += r10.out[b][SL_RX_COL];
+        col20 += r20.out[b][SL_RX_COL];
+    }
+    assert_true(col20 < col10);
+}
+
 static void test_bad_config(void **state)
 {
     (void)state;
@@ -76,6 +98,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_determinism),
+        cmocka_unit_test(test_bandwidth_20mhz),
         cmocka_unit_test(test_bad_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
