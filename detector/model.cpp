@@ -122,6 +122,7 @@ int Detector::load(const ModelSpec &spec, const DetectorParams &params, std::str
         m.create(spec.input, spec.input, CV_8UC3);
     jobs_.clear();
     jobs_.reserve(static_cast<std::size_t>(kMaxBatchFrames * kMaxTiles));
+    batch_.reserve(static_cast<std::size_t>(params.batch_max));
     cand_.reset(new Candidates[kMaxBatchFrames]);
     loaded_ = true;
 
@@ -156,8 +157,8 @@ int Detector::forward(int count, std::string &err)
 {
     const bool yolo = spec_.family != Family::SsdTf;
     try {
-        std::vector<cv::Mat> batch(inputs_.begin(), inputs_.begin() + count);
-        cv::dnn::blobFromImages(batch, blob_, yolo ? 1.0 / 255.0 : 1.0, cv::Size(), cv::Scalar(), true,
+        batch_.assign(inputs_.begin(), inputs_.begin() + count);   /* headers only; capacity kept */
+        cv::dnn::blobFromImages(batch_, blob_, yolo ? 1.0 / 255.0 : 1.0, cv::Size(), cv::Scalar(), true,
                                 false, CV_32F);
         net_.setInput(blob_);
         net_.forward(outs_, out_names_);

@@ -91,6 +91,7 @@ private:
     std::vector<cv::String> out_names_;
     std::vector<cv::Mat> outs_;
     std::vector<cv::Mat> inputs_;     /* batch_max preprocessed inputs */
+    std::vector<cv::Mat> batch_;      /* the inputs of one forward */
     cv::Mat blob_;
     std::vector<Job> jobs_;           /* capacity kMaxBatchFrames * kMaxTiles */
     std::unique_ptr<Candidates[]> cand_;   /* one per frame of a call */
