@@ -19,6 +19,7 @@ YOLO_WEIGHTS_SHA=dccea06f59b781ec1234ddf8d1e94b9519a97f4245748a7d4db75d5b7080a42
 YOLO_CFG_SHA=4349b56496c065b353d40d786a28ad6e7758780db8124a22342458f780f4ff00
 BUS_SHA=c02019c4979c191eb739ddd944445ef408dad5679acab6fd520ef9d434bfbc63
 V8_ONNX_SHA=eee43d6844141b8f3b9cea25dbb4faa9f6bfde117d49329a3be43cbfd42c2ac7
+V8_OUT_SHA=cb0776b058318b49514d28dc443ab083db850f9117f44396541686190d9c24a4   # converter output, onnx 1.16.2
 ONNX_PIN=onnx==1.16.2
 ZIDANE_SHA=16d73869e3267a7d4ed00de8e860833bd1657c1b252e94c0c348277adc7b6edb
 
@@ -104,6 +105,7 @@ PY
   sha_ok "$d/best_fp16.onnx" "$V8_ONNX_SHA" || die "best_fp16.onnx: sha256 mismatch"
   mkdir -p "$MODELS"
   "$PY" "$CONVERTER" "$d/best_fp16.onnx" "$d/out.onnx" >/dev/null || die "converting the YOLOv8 model failed"
+  sha_ok "$d/out.onnx" "$V8_OUT_SHA" || die "converted YOLOv8 model: sha256 differs from the one recorded (converter or onnx changed? update V8_OUT_SHA after checking it)"
   mv "$d/out.onnx" "$V8_OUT"
   echo "$V8_WANT" > "$V8_STAMP"
   rm -rf "$d"
