@@ -2,7 +2,6 @@
 foreach(t camera fog blur night scenario occlusion replay)
   cp_add_test(NAME test_world_${t} SOURCES test_world_${t}.cpp LIBS cp_world LABEL unit TIMEOUT 120)
 endforeach()
-target_include_directories(test_world_replay PRIVATE ${CMAKE_SOURCE_DIR}/lcmtypes)
 
 cp_add_script_test(NAME test_world_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_world_cli.sh
   ${CMAKE_BINARY_DIR}/bin/cp-world LABEL scenario TIMEOUT 120)
