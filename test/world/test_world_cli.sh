@@ -49,7 +49,8 @@ ok "replay publishes 6 frames, 6 truths, 12 states (6 ticks: the two cameras are
 
 "$BIN" --scenario "$T/s.json" --live --lcm memq:// --duration 600 2>"$T/live" &
 pid=$!
-sleep 2
+for _ in $(seq 100); do grep -q "scenario cli" "$T/live" && break; sleep 0.1; done
+sleep 1.5
 kill -TERM $pid
 wait $pid; rc=$?
 [ $rc -eq 0 ] || { cat "$T/live"; fail "live exit $rc after SIGTERM"; }

@@ -17,7 +17,7 @@ cat > "$T/s.json" <<'J'
               {"id": 2, "role": "background", "lane": 0, "s_m": 20, "speed_mps": 5}],
  "pedestrians": [{"id": 0, "path": [[30, -5]]}]}
 J
-"$PY" "$HERE/live_listen.py" "$T/ready" 5 > "$T/listen" 2>&1 &
+"$PY" "$HERE/live_listen.py" "$T/ready" 8 > "$T/listen" 2>&1 &
 lp=$!
 for _ in $(seq 50); do [ -f "$T/ready" ] && break; sleep 0.1; done
 [ -f "$T/ready" ] || { cat "$T/listen"; echo "FAIL: listener not ready"; exit 1; }
