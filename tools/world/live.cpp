@@ -38,7 +38,9 @@ int run_live(Simulation &sim, lcm_t *lc, const RunOptions &opt, const volatile s
         if (sim.camera_due()) {
             cp_mono_ns_t t0 = cp_mono_now();
             sim.render_cameras(frames);
-            st->render_ms_max = std::max(st->render_ms_max, (double)(cp_mono_now() - t0) / 1e6);
+            const double ms = (double)(cp_mono_now() - t0) / 1e6;
+            st->render_ms_max = std::max(st->render_ms_max, ms);
+            st->render_ms_sum += ms;
             for (const auto &f : frames) {
                 int64_t now = cp_wall_now();
                 if (pub.frame(f, f.jpeg.data(), f.jpeg.size(), now, capture) < 0)

@@ -28,6 +28,7 @@ struct RunStats {
     int64_t slips = 0;
     int64_t max_late_ns = 0;
     double render_ms_max = 0;
+    double render_ms_sum = 0;    /* over camera ticks: mean = sum / camera_ticks */
     PublishCounters pub;
     bool stopped = false;        /* ended by the stop flag */
 };

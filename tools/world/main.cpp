@@ -177,10 +177,11 @@ int main(int argc, char **argv)
         cpw::RunStats st;
         int rc = cpw::run_live(sim, lc, opt, &cp_stop_signal, &st);
         CP_INFO(605, "live done: ticks %ld camera_ticks %ld frames %llu truths %llu states %llu slips %lld "
-                     "max_late_ms %.3f render_ms_max %.1f errors %llu%s",
+                     "max_late_ms %.3f render_ms_mean %.1f render_ms_max %.1f errors %llu%s",
                 st.ticks, st.camera_ticks, (unsigned long long)st.pub.frames, (unsigned long long)st.pub.truths,
                 (unsigned long long)st.pub.states, (long long)st.slips, (double)st.max_late_ns / 1e6,
-                st.render_ms_max, (unsigned long long)st.pub.errors, st.stopped ? " (signal)" : "");
+                st.camera_ticks ? st.render_ms_sum / (double)st.camera_ticks : 0.0, st.render_ms_max,
+                (unsigned long long)st.pub.errors, st.stopped ? " (signal)" : "");
         lcm_destroy(lc);
         return rc == 0 ? 0 : 1;
     } catch (const std::exception &e) {
