@@ -99,11 +99,13 @@ static void check_image(Detector &det, const char *name, const Expected *exp, st
 
 static void test_bus(void **)
 {
+    /* With the cfg's second [yolo] mask corrected to 1,2,3 (tools/setup.d/
+     * 40-models.sh) the half-height box the wrong anchors gave at
+     * (724.6, 534.2, 50.1, 290.8) is gone; the other boxes are unchanged. */
     const Expected e[] = {{45.05f, 400.65f, 163.79f, 487.55f, 0.968f},
                           {685.76f, 468.50f, 124.24f, 423.92f, 0.661f},
-                          {724.61f, 534.22f, 50.14f, 290.77f, 0.580f},
                           {201.41f, 426.78f, 133.16f, 376.85f, 0.370f}};
-    check_image(*g_det, "bus.jpg", e, 4);
+    check_image(*g_det, "bus.jpg", e, 3);
 }
 
 static void test_zidane(void **)
