@@ -1,7 +1,4 @@
-# Tools: the scene simulator (world), the DDS bridge (dds_bridge) and the
-# selection CLI live in subfolders; scripts are used in place.
-foreach(dir world dds_bridge)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+# Tools with code to build: the scene simulator (world) and the DDS bridge
+# (dds_bridge). The scripts beside them are used in place.
+add_subdirectory(world)
+add_subdirectory(dds_bridge)

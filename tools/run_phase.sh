@@ -111,7 +111,7 @@ for l in "${OBUS[@]}"; do
   start "cp-obu.$1" "$BIN/cp-obu" --id "$1" --role "$2" --set "seed=$SEED" "${OBU_SETS[@]}" "${extra[@]}"
 done
 sleep 0.3
-start cp-world "$BIN/cp-world" --scenario "$SCENARIO" --live --seed "$SEED" --duration $((DURATION + 5))
+start cp-world "$BIN/cp-world" --scenario "$SCENARIO" --live --seed "$SEED" --duration $((DURATION + 60))
 
 say "run: $((${#OBUS[@]})) OBUs (ego $EGO), channel $CHANNEL, selection $ALGO, ${DURATION} s -> $OUT"
 sample_rss() { # seconds
@@ -121,16 +121,18 @@ sample_rss() { # seconds
   done
 }
 [ "$RSS_EVERY" -gt 0 ] && echo "seconds,daemon,rss_kb" >"$OUT/rss.csv"
-dead=0
-for ((t=1; t<=DURATION; t++)); do
+dead=0 t=0 last_rss=0
+START=$SECONDS
+while [ $((SECONDS - START)) -lt "$DURATION" ]; do
   sleep 1
-  [ "$RSS_EVERY" -gt 0 ] && [ $((t % RSS_EVERY)) = 0 ] && sample_rss "$t"
+  t=$((SECONDS - START))
+  if [ "$RSS_EVERY" -gt 0 ] && [ $((t - last_rss)) -ge "$RSS_EVERY" ]; then sample_rss "$t"; last_rss=$t; fi
   for ((i=0; i<${#PIDS[@]}; i++)); do
     if ! kill -0 "${PIDS[$i]}" 2>/dev/null; then dead=1; fi
   done
   if [ $QUIET = 0 ]; then
     if [ -t 1 ]; then printf '\r  t = %3d / %d s' "$t" "$DURATION"
-    elif [ $((t % 10)) = 0 ] || [ "$t" = "$DURATION" ]; then echo "  t = $t / $DURATION s"; fi
+    elif [ $((t % 10)) = 0 ]; then echo "  t = $t / $DURATION s"; fi
   fi
   [ $dead = 1 ] && break
 done
