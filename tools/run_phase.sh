@@ -99,7 +99,11 @@ trap 'stop_all; exit 130' INT TERM
 # Bulk camera frames of non-ego vehicles stay out of the log (they are large
 # and only the helper frames that crossed the air matter); everything else is kept.
 start lcm-logger lcm-logger -f -q -c "^(?!CAM_(?!${EGO}\$)).*" "$OUT/run.lcmlog"
-CHEMU_ARGS=(--seed "$SEED" "${CHEMU_SETS[@]}")
+# The emulator's 1 ms subframe clock runs SCHED_FIFO: on a loaded 2-core
+# machine normal scheduling slipped 26 % of its subframes (10-minute run),
+# priority 20 slipped 0.5 %. It sleeps between subframes, so it does not
+# starve the others. A --chemu-set later on the line overrides it.
+CHEMU_ARGS=(--seed "$SEED" --set rt_priority=20 "${CHEMU_SETS[@]}")
 [ "$CHANNEL" = perfect ] && CHEMU_ARGS+=(--perfect)
 start cp-chemu "$BIN/cp-chemu" "${CHEMU_ARGS[@]}"
 [ $DETECT = 1 ] && start cp-detect "$BIN/cp-detect" --ego-id "$EGO" "${DETECT_SETS[@]}"

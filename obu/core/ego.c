@@ -110,7 +110,8 @@ int ego_init(obu_t *o)
     e->next_cycle_ns = o->now.mono_ns + o->cfg.cycle_ms * CP_NS_PER_MS;
     e->n_acks = 0;
     e->own_persons = -1;
-    reasm_init(&e->reasm, &o->codec, o->cfg.frame_timeout_ms * CP_NS_PER_MS, on_frame_done, o);
+    reasm_init(&e->reasm, &o->codec, o->cfg.frame_timeout_ms * CP_NS_PER_MS, o->cfg.frame_idle_ms * CP_NS_PER_MS,
+               on_frame_done, o);
 
     sl_analytical_cfg_t sl;
     sl_analytical_cfg_default(&sl);

@@ -17,6 +17,7 @@ static int fragment_header_bytes(void)
 }
 
 static int64_t fragment_cost_bits(const obu_t *o, int air_bytes);
+static void send_period(obu_t *o);
 
 void helper_init(obu_t *o)
 {
@@ -34,11 +35,15 @@ int64_t helper_demand_bits(const obu_t *o)
     const helper_t *h = &o->helper;
     /* The demand is what the stream needs at its nominal quality, not at the
      * quality rate control fell back to (else a small grant would shrink the
-     * next demand, and the next grant, in a spiral). */
+     * next demand, and the next grant, in a spiral), and enough to put a frame
+     * on the air within stream_latency_ms when that is shorter than the
+     * camera period. */
     if (h->nominal_frame_bits <= 0 || h->camera_hz <= 0.0)
         return o->cfg.demand_bits;
-    /* bits per grant period = bits per frame * frames per period */
-    double per_period = (double)h->nominal_frame_bits * h->camera_hz * (double)o->cfg.grant_period_ms / 1000.0;
+    double frame_s = 1.0 / h->camera_hz, target_s = (double)o->cfg.stream_latency_ms / 1000.0;
+    if (target_s < frame_s)
+        frame_s = target_s;
+    double per_period = (double)h->nominal_frame_bits * ((double)o->cfg.grant_period_ms / 1000.0) / frame_s;
     return (int64_t)per_period;
 }
 
@@ -149,6 +154,7 @@ void helper_on_camera(obu_t *o, int64_t frame_id, int64_t capture_utime,
     h->camera.pixel_m /= s;
     int64_t bits = (int64_t)(h->stripes.total_bytes + h->stripes.n * fragment_header_bytes()) * 8;
     h->last_frame_bits = bits;
+    send_period(o);   /* what this period's budget still carries goes now */
     /* Rate control: a frame should fit the budget of the periods until the
      * next frame; step the quality toward that. */
     if (h->camera_hz > 0.0 && h->period_ns > 0) {
@@ -182,7 +188,7 @@ static int64_t fragment_cost_bits(const obu_t *o, int air_bytes)
 static void send_period(obu_t *o)
 {
     helper_t *h = &o->helper;
-    int64_t budget_bits = (int64_t)h->slots * h->slot_bits;
+    int64_t budget_bits = h->budget_bits;
     int hdr = fragment_header_bytes();
     static cp_frame_fragment_t f;
     while (h->have_frame && h->next_stripe < h->stripes.n) {
@@ -214,6 +220,7 @@ static void send_period(obu_t *o)
         h->fragments_sent++;
         h->next_stripe++;
     }
+    h->budget_bits = budget_bits;
     if (h->have_frame && h->next_stripe >= h->stripes.n) {
         h->have_frame = 0;
         h->frames_sent++;
@@ -234,6 +241,7 @@ void helper_tick(obu_t *o)
         return;
     }
     if (o->now.mono_ns >= h->next_period_ns) {
+        h->budget_bits = (int64_t)h->slots * h->slot_bits;
         send_period(o);
         h->next_period_ns += h->period_ns;
         if (h->next_period_ns <= o->now.mono_ns)

@@ -22,6 +22,7 @@ typedef struct {
     int64_t period_ns;
     int64_t valid_until_ns;     /* monotonic, converted from the wall-clock window */
     int64_t next_period_ns;
+    int64_t budget_bits;        /* what this grant period can still carry */
     int64_t last_request_id;
     /* stream */
     int quality;                /* current JPEG quality (rate control) */

@@ -28,6 +28,7 @@ typedef struct {
     long long stripe_rows;       /* rows per fragment stripe (halved when too big) */
     double base_delay_ms;        /* delay estimate floor reported in Acks */
     long long max_frame_age_ms;  /* a frame in flight longer is replaced by a newer one */
+    long long stream_latency_ms; /* the demand asks for a frame on the air within this */
     long long demand_bits;       /* bits per grant period, before a frame was measured */
     /* ego */
     long long cycle_ms;          /* selection cycle */
@@ -54,6 +55,7 @@ typedef struct {
     double prior_weight;         /* beacons the analytical prior is worth */
     double link_memory;          /* beacons the loss evidence remembers */
     long long frame_timeout_ms;  /* reassembly timeout after the first fragment */
+    long long frame_idle_ms;     /* close a frame no fragment reached for this long */
     long long out_jpeg_quality;  /* re-encoding of reassembled frames */
     char instance_dir[CP_CFG_STRING_MAX]; /* dump each cycle's instance here ("" = off) */
     /* sidelink prior (analytical Mode 4 model) */

@@ -5,8 +5,10 @@
 #define GREY 128
 #define MAX_STRIPE_ROWS 64
 
-void reasm_init(reasm_t *r, jpeg_codec_t *codec, int64_t timeout_ns, reasm_done_fn done, void *ctx)
+void reasm_init(reasm_t *r, jpeg_codec_t *codec, int64_t timeout_ns, int64_t idle_ns, reasm_done_fn done,
+                void *ctx)
 {
+    r->idle_ns = idle_ns;
     memset(r->slot, 0, sizeof r->slot);
     for (int i = 0; i < CP_MAX_VEHICLES; i++) {
         r->helpers[i].helper_id = -1;
@@ -85,6 +87,8 @@ static reasm_frame_t *open_frame(reasm_t *r, const cp_frame_fragment_t *f, int64
     slot->grant_seq = f->grant_seq;
     slot->camera = f->camera;
     slot->first_rx_ns = now_ns;
+    slot->last_rx_ns = now_ns;
+    slot->got_last = 0;
     slot->frag_count = f->frag_count;
     slot->n_received = 0;
     slot->width = f->width;
@@ -135,6 +139,7 @@ reasm_status_t reasm_fragment(reasm_t *r, const cp_frame_fragment_t *f, int64_t 
                                  MAX_STRIPE_ROWS, &w, &hgt);
     fr->stripe_y[f->frag_index] = f->stripe_y;
     fr->stripe_h[f->frag_index] = f->stripe_h;
+    fr->last_rx_ns = now_ns;
     if (rc != 0 || w != f->width || hgt != f->stripe_h) {
         r->corrupt++;                      /* the hole stays grey */
         return REASM_CORRUPT;
@@ -144,15 +149,24 @@ reasm_status_t reasm_fragment(reasm_t *r, const cp_frame_fragment_t *f, int64_t 
     fr->received[f->frag_index] = 1;
     fr->n_received++;
     r->accepted++;
+    if (f->frag_index == fr->frag_count - 1)
+        fr->got_last = 1;
     if (fr->n_received == fr->frag_count)
         close_frame(r, fr, now_ns);
     return REASM_ACCEPTED;
 }
 
+static int64_t close_time(const reasm_t *r, const reasm_frame_t *f)
+{
+    int64_t idle = f->got_last && REASM_LAST_GRACE_NS < r->idle_ns ? REASM_LAST_GRACE_NS : r->idle_ns;
+    int64_t a = f->first_rx_ns + r->timeout_ns, b = f->last_rx_ns + idle;
+    return a < b ? a : b;
+}
+
 void reasm_poll(reasm_t *r, int64_t now_ns)
 {
     for (int i = 0; i < OBU_REASM_SLOTS; i++)
-        if (r->slot[i].in_use && now_ns >= r->slot[i].first_rx_ns + r->timeout_ns)
+        if (r->slot[i].in_use && now_ns >= close_time(r, &r->slot[i]))
             close_frame(r, &r->slot[i], now_ns);
 }
 
@@ -160,8 +174,8 @@ int64_t reasm_next_deadline(const reasm_t *r)
 {
     int64_t t = INT64_MAX;
     for (int i = 0; i < OBU_REASM_SLOTS; i++)
-        if (r->slot[i].in_use && r->slot[i].first_rx_ns + r->timeout_ns < t)
-            t = r->slot[i].first_rx_ns + r->timeout_ns;
+        if (r->slot[i].in_use && close_time(r, &r->slot[i]) < t)
+            t = close_time(r, &r->slot[i]);
     return t;
 }
 

@@ -1,9 +1,13 @@
 /* Reassembly of helper frames at the ego. Fragments arrive in any order, may
  * repeat, may never come. Each stripe is decoded into its frame's buffer on
  * arrival (spreading the cost); a frame closes when all its fragments are
- * in, when its timeout passes, when a newer frame of the same helper starts,
- * or when the slot is needed for a newer frame. Rows of missing stripes stay
- * mid-grey. Fixed pool of OBU_REASM_SLOTS frames; nothing is allocated. */
+ * in; shortly (REASM_LAST_GRACE_NS) after its last fragment arrived (a
+ * helper sends in index order over a first-in first-out sidelink queue, so
+ * little can still come; the grace covers reordering); when no
+ * fragment of it arrived for idle_ns; when its timeout passes; when a newer
+ * frame of the same helper starts; or when the slot is needed for a newer
+ * frame. Rows of missing stripes stay mid-grey. Fixed pool of
+ * OBU_REASM_SLOTS frames; nothing is allocated. */
 #ifndef OBU_REASSEMBLY_H
 #define OBU_REASSEMBLY_H
 
@@ -31,6 +35,8 @@ typedef struct {
     int64_t grant_seq;
     cp_camera_model_t camera;
     int64_t first_rx_ns;
+    int64_t last_rx_ns;
+    int got_last;               /* the highest index arrived */
     int frag_count;
     int n_received;
     int width, height;
@@ -39,6 +45,8 @@ typedef struct {
     int16_t stripe_h[CP_MAX_FRAGMENTS];
     uint8_t rgb[OBU_MAX_FRAME_W * OBU_MAX_FRAME_H * 3];
 } reasm_frame_t;
+
+#define REASM_LAST_GRACE_NS (20 * 1000000LL)
 
 typedef void (*reasm_done_fn)(void *ctx, const reasm_frame_t *f, int64_t now_ns);
 
@@ -51,6 +59,7 @@ typedef struct {
     reasm_frame_t slot[OBU_REASM_SLOTS];
     reasm_helper_t helpers[CP_MAX_VEHICLES];
     int64_t timeout_ns;
+    int64_t idle_ns;
     reasm_done_fn done;
     void *done_ctx;
     jpeg_codec_t *codec;
@@ -61,9 +70,10 @@ typedef struct {
     int64_t accepted, duplicates, stale, invalid, corrupt, evicted, closed_whole, closed_partial;
 } reasm_t;
 
-void reasm_init(reasm_t *r, jpeg_codec_t *codec, int64_t timeout_ns, reasm_done_fn done, void *ctx);
+void reasm_init(reasm_t *r, jpeg_codec_t *codec, int64_t timeout_ns, int64_t idle_ns, reasm_done_fn done,
+                void *ctx);
 reasm_status_t reasm_fragment(reasm_t *r, const cp_frame_fragment_t *f, int64_t now_ns);
-/* Closes frames whose timeout passed. */
+/* Closes frames whose timeout or idle time passed. */
 void reasm_poll(reasm_t *r, int64_t now_ns);
 /* Earliest time a frame times out (INT64_MAX if none). */
 int64_t reasm_next_deadline(const reasm_t *r);

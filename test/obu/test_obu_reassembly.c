@@ -65,7 +65,7 @@ static int teardown(void **state)
 static int reset(void **state)
 {
     (void)state;
-    reasm_init(&r, &codec, 400 * 1000000LL, done, NULL);
+    reasm_init(&r, &codec, 400 * 1000000LL, 400 * 1000000LL, done, NULL);
     closed = 0;
     return 0;
 }
