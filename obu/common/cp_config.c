@@ -109,7 +109,7 @@ int cp_config_set_pair(const cp_cfg_entry_t *table, size_t n, void *cfg, const c
     return cp_config_set(table, n, cfg, key, eq + 1, err, errlen);
 }
 
-static char *trim(char *s)
+char *cp_config_trim(char *s)
 {
     while (isspace((unsigned char)*s))
         s++;
@@ -139,7 +139,7 @@ int cp_config_load(const cp_cfg_entry_t *table, size_t n, void *cfg, const char 
         char *hash = strchr(line, '#');
         if (hash)
             *hash = '\0';
-        char *s = trim(line);
+        char *s = cp_config_trim(line);
         if (*s == '\0')
             continue;
         char *eq = strchr(s, '=');
@@ -149,7 +149,7 @@ int cp_config_load(const cp_cfg_entry_t *table, size_t n, void *cfg, const char 
             break;
         }
         *eq = '\0';
-        char *key = trim(s), *val = trim(eq + 1);
+        char *key = cp_config_trim(s), *val = cp_config_trim(eq + 1);
         char why[200];
         rc = cp_config_set(table, n, cfg, key, val, why, sizeof why);
         if (rc != CP_OK) {

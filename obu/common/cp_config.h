@@ -38,6 +38,9 @@ int cp_config_set_pair(const cp_cfg_entry_t *table, size_t n, void *cfg, const c
 int cp_config_load(const cp_cfg_entry_t *table, size_t n, void *cfg, const char *path,
                    char *err, size_t errlen);
 
+/* Strips leading and trailing white space in place; returns the start. */
+char *cp_config_trim(char *s);
+
 /* Prints the table: name, type, range, default, help. */
 void cp_config_print_help(const cp_cfg_entry_t *table, size_t n, FILE *out);
 

@@ -202,6 +202,12 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
     CP_WARN(OBU_EV_MALFORMED, "malformed %s from %d (%d bytes)", ota_kind_name(kind), p->src_id, p->len);
 }
 
+static void malformed(obu_t *o, const char *what, const char *channel, unsigned size)
+{
+    o->cnt.rx_malformed++;
+    CP_WARN(OBU_EV_MALFORMED, "malformed %s on %s (%u bytes)", what, channel, size);
+}
+
 /* One handler per subscribed channel type, so nothing dispatches on names. */
 static void on_ota_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
@@ -210,8 +216,7 @@ static void on_ota_raw(const lcm_recv_buf_t *rb, const char *channel, void *user
     o->cnt.rx_total++;
     if (cp_ota_packet_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0 || p.len < 0 ||
         p.len > CP_OTA_PACKET_T_MAX_BYTES) {
-        o->cnt.rx_malformed++;
-        CP_WARN(OBU_EV_MALFORMED, "malformed OTA packet on %s (%u bytes)", channel, rb->data_size);
+        malformed(o, "OTA packet", channel, rb->data_size);
         return;
     }
     on_ota(o, &p);
@@ -223,8 +228,7 @@ static void on_state_raw(const lcm_recv_buf_t *rb, const char *channel, void *us
     cp_vehicle_state_t s;
     o->cnt.rx_total++;
     if (cp_vehicle_state_t_decode(rb->data, 0, (int)rb->data_size, &s) < 0 || s.vehicle_id != o->id) {
-        o->cnt.rx_malformed++;
-        CP_WARN(OBU_EV_MALFORMED, "malformed vehicle state on %s (%u bytes)", channel, rb->data_size);
+        malformed(o, "vehicle state", channel, rb->data_size);
         return;
     }
     o->self = s;
@@ -239,8 +243,7 @@ static void on_camera_raw(const lcm_recv_buf_t *rb, const char *channel, void *u
     o->cnt.rx_total++;
     if (cp_camera_frame_t_decode_view(rb->data, (int)rb->data_size, &f, &jpeg) < 0 ||
         f.vehicle_id != o->id) {
-        o->cnt.rx_malformed++;
-        CP_WARN(OBU_EV_MALFORMED, "malformed camera frame on %s (%u bytes)", channel, rb->data_size);
+        malformed(o, "camera frame", channel, rb->data_size);
         return;
     }
     helper_on_camera(o, f.frame_id, f.capture_utime, &f.camera, jpeg, f.jpeg_size);
@@ -253,8 +256,7 @@ static void on_gt_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)
     static cp_ground_truth_t g;
     o->cnt.rx_total++;
     if (cp_ground_truth_t_decode(rb->data, 0, (int)rb->data_size, &g) < 0) {
-        o->cnt.rx_malformed++;
-        CP_WARN(OBU_EV_MALFORMED, "malformed ground truth on %s (%u bytes)", channel, rb->data_size);
+        malformed(o, "ground truth", channel, rb->data_size);
         return;
     }
     if (g.visibility_m > 0.0)
@@ -269,8 +271,7 @@ static void on_detections_raw(const lcm_recv_buf_t *rb, const char *channel, voi
     o->cnt.rx_total++;
     if (cp_detections_t_decode(rb->data, 0, (int)rb->data_size, &d) < 0 || d.n < 0 ||
         d.n > CP_MAX_DETECTIONS) {
-        o->cnt.rx_malformed++;
-        CP_WARN(OBU_EV_MALFORMED, "malformed detections on %s (%u bytes)", channel, rb->data_size);
+        malformed(o, "detections", channel, rb->data_size);
         return;
     }
     if (d.source_id != o->id)

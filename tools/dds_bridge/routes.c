@@ -161,16 +161,6 @@ static int finish(cpb_routes_t *rt, const raw_route_t *raw, const char *name, in
     return CP_OK;
 }
 
-static char *trim(char *s)
-{
-    while (isspace((unsigned char)*s))
-        s++;
-    char *e = s + strlen(s);
-    while (e > s && isspace((unsigned char)e[-1]))
-        *--e = '\0';
-    return s;
-}
-
 int cpb_routes_parse(cpb_routes_t *rt, FILE *f, const char *name, char *err, size_t errlen)
 {
     raw_route_t raw;
@@ -186,7 +176,7 @@ int cpb_routes_parse(cpb_routes_t *rt, FILE *f, const char *name, char *err, siz
         char *hash = strchr(line, '#');
         if (hash)
             *hash = '\0';
-        char *s = trim(line);
+        char *s = cp_config_trim(line);
         if (*s == '\0')
             continue;
         if (*s == '[') {
@@ -211,7 +201,7 @@ int cpb_routes_parse(cpb_routes_t *rt, FILE *f, const char *name, char *err, siz
             return CP_ERR_PARSE;
         }
         *eq = '\0';
-        char *key = trim(s), *val = trim(eq + 1);
+        char *key = cp_config_trim(s), *val = cp_config_trim(eq + 1);
         if (!in_block) {
             (void)snprintf(err, errlen, "%s:%d: %s: outside a [route] block", name, lineno, key);
             return CP_ERR_PARSE;
