@@ -12,7 +12,8 @@
 #                      [--phases "perfect emulated random nearest farthest"]
 #   --duration  seconds per phase (default 30)
 #   --out       the run folder (default runs/demo-<time>); each phase's LCM log
-#               is <out>/<phase>/run.lcmlog and the summary <out>/summary.json
+#               is <out>/<phase>/run.lcmlog, <out>/run.lcmlog is the main run's
+#               (emulated channel, our selection), the summary <out>/summary.json
 set -uo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 DURATION=30 SCENARIO=$ROOT/tools/scenarios/demo_foggy_n10.json SEED=1 OUT="" PHASES="perfect emulated random nearest farthest"
@@ -58,8 +59,11 @@ for p in $PHASES; do
   echo "demo: phase '$p'"
   "$ROOT/tools/netns.sh" "$ROOT/tools/run_phase.sh" "${args[@]}" || { echo "demo.sh: phase $p did not run cleanly" >&2; rc=1; }
 done
+for p in emulated $PHASES; do     # the main run's log at the top of the run folder
+  if [ -f "$OUT/$p/run.lcmlog" ]; then ln -sfn "$p/run.lcmlog" "$OUT/run.lcmlog"; break; fi
+done
 PY=${CPOBU_HOME:-$HOME/.cache/cpobu}/venv/bin/python
 CPOBU_BUILD_DIR=$ROOT/build "$PY" "$ROOT/tools/demo_summary.py" "$OUT" --phases $PHASES | tee "$OUT/summary.txt"
 [ "${PIPESTATUS[0]}" = 0 ] || rc=1
-echo "demo: run folder $OUT (LCM logs: $OUT/<phase>/run.lcmlog; summary: $OUT/summary.json)"
+echo "demo: run folder $OUT (LCM log: $OUT/run.lcmlog, per phase $OUT/<phase>/run.lcmlog; summary: $OUT/summary.json)"
 exit $rc
