@@ -104,6 +104,8 @@ static void on_frame_done(void *ctx, const reasm_frame_t *f, int64_t now_ns)
 int ego_init(obu_t *o)
 {
     ego_t *e = &o->ego;
+    memset(e, 0, offsetof(ego_t, reasm));
+    memset(&e->grant, 0, offsetof(ego_t, hf_jpeg) - offsetof(ego_t, grant));
     e->phase = EGO_IDLE;
     e->cycle = 0;
     e->request_id = 0;

@@ -64,10 +64,11 @@ typedef struct {
 
     /* reassembled-frame output */
     cp_helper_frame_t hf;
-    uint8_t hf_jpeg[CP_MAX_JPEG_BYTES];
-    uint8_t hf_buf[CP_MAX_JPEG_BYTES + 4096];
     uint8_t report_buf[4096];
     int64_t hf_seq;
+    /* Large buffers last: ego_init zeroes only what comes before them. */
+    uint8_t hf_jpeg[CP_MAX_JPEG_BYTES];
+    uint8_t hf_buf[CP_MAX_JPEG_BYTES + 4096];
 } ego_t;
 
 int ego_init(struct obu *o);

@@ -35,12 +35,13 @@ typedef struct {
     int64_t nominal_frame_bits; /* air cost of the newest frame at the nominal quality */
     double camera_hz;           /* measured camera rate */
     int64_t last_camera_ns;
-    stripe_set_t stripes;
-    uint8_t rgb[OBU_MAX_FRAME_W * OBU_MAX_FRAME_H * 3];
     /* counters */
     int64_t grants, frames_sent, frames_dropped, frames_skipped, fragments_sent, encode_failures,
         requests_answered;
     int64_t budget_exhausted;   /* periods that ended with fragments left */
+    /* Large buffers last: helper_init zeroes only what comes before them. */
+    stripe_set_t stripes;
+    uint8_t rgb[OBU_MAX_FRAME_W * OBU_MAX_FRAME_H * 3];
 } helper_t;
 
 void helper_init(struct obu *o);

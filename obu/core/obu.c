@@ -1,5 +1,6 @@
 #include "obu.h"
 
+#include <stddef.h>
 #include <string.h>
 
 #include "cp_camera_frame_t.h"
@@ -303,7 +304,7 @@ static int64_t default_clock(void *ctx)
 int obu_init(obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg, lcm_t *lc, obu_time_t now)
 {
     char err[200];
-    memset(o, 0, sizeof *o);
+    memset(o, 0, offsetof(obu_t, helper));   /* the roles zero their own state */
     o->id = id;
     o->role = role;
     o->cfg = *cfg;

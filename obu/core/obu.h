@@ -92,14 +92,17 @@ typedef struct obu {
     link_est_t links;
     obu_counters_t cnt;
 
-    helper_t helper;
-    ego_t ego;
-
     lcm_subscription_t *subs[6];
     int n_subs;
     cp_ota_packet_t ota_tx;                 /* envelope being sent */
     uint8_t inner_buf[CP_OTA_MAX_BYTES];    /* encoded inner message */
     uint8_t tx_buf[CP_OTA_MAX_BYTES + 256]; /* encoded envelope */
+
+    /* The roles' state comes last and each role initialises its own, so the
+     * frame buffers of the role a process does not play are never touched
+     * (they cost address space, not resident memory). */
+    helper_t helper;
+    ego_t ego;
 } obu_t;
 
 /* Returns 0, or a negative cp_err_t (bad config, codec or LCM failure). */

@@ -9,7 +9,8 @@ void reasm_init(reasm_t *r, jpeg_codec_t *codec, int64_t timeout_ns, int64_t idl
                 void *ctx)
 {
     r->idle_ns = idle_ns;
-    memset(r->slot, 0, sizeof r->slot);
+    for (int i = 0; i < OBU_REASM_SLOTS; i++)   /* not the frame buffers: open_frame fills them */
+        r->slot[i].in_use = 0;
     for (int i = 0; i < CP_MAX_VEHICLES; i++) {
         r->helpers[i].helper_id = -1;
         r->helpers[i].last_closed = -1;
