@@ -8,12 +8,12 @@
 #include "obu.h"
 
 /* Bytes of a fragment message besides its payload (LCM encoding of the fixed
- * fields, the fingerprint included): what a fragment costs on the air. */
-static int fragment_header_bytes(void)
+ * fields, the fingerprint included): what a fragment costs on the air. The
+ * encoding has a fixed size, so it is measured once, at init. */
+static int fragment_header_bytes(obu_t *o)
 {
-    cp_frame_fragment_t f;
-    memset(&f, 0, sizeof f);
-    return cp_frame_fragment_t_encoded_size(&f) - CP_FRAG_MAX_PAYLOAD;
+    memset(&o->tx_frag, 0, sizeof o->tx_frag);
+    return cp_frame_fragment_t_encoded_size(&o->tx_frag) - CP_FRAG_MAX_PAYLOAD;
 }
 
 static int64_t fragment_cost_bits(const obu_t *o, int air_bytes);
@@ -26,6 +26,7 @@ void helper_init(obu_t *o)
     h->ego_id = -1;
     h->last_request_id = -1;
     h->quality = (int)o->cfg.stream_quality;
+    h->frag_header_bytes = fragment_header_bytes(o);
     h->camera_hz = 0.0;
     h->last_frame_bits = 0;
 }
@@ -152,7 +153,7 @@ void helper_on_camera(obu_t *o, int64_t frame_id, int64_t capture_utime,
     h->camera.cx *= s;
     h->camera.cy *= s;
     h->camera.pixel_m /= s;
-    int64_t bits = (int64_t)(h->stripes.total_bytes + h->stripes.n * fragment_header_bytes()) * 8;
+    int64_t bits = (int64_t)(h->stripes.total_bytes + h->stripes.n * h->frag_header_bytes) * 8;
     h->last_frame_bits = bits;
     send_period(o);   /* what this period's budget still carries goes now */
     /* Rate control: a frame should fit the budget of the periods until the
@@ -162,7 +163,7 @@ void helper_on_camera(obu_t *o, int64_t frame_id, int64_t capture_utime,
         double budget = (double)h->slots * h->slot_bits * periods;
         double cost = 0.0;
         for (int k = 0; k < h->stripes.n; k++)
-            cost += (double)fragment_cost_bits(o, fragment_header_bytes() + h->stripes.len[k]);
+            cost += (double)fragment_cost_bits(o, h->frag_header_bytes + h->stripes.len[k]);
         if (h->quality == (int)o->cfg.stream_quality)
             h->nominal_frame_bits = (int64_t)cost;
         if (cost > budget && h->quality > 15)
@@ -189,31 +190,31 @@ static void send_period(obu_t *o)
 {
     helper_t *h = &o->helper;
     int64_t budget_bits = h->budget_bits;
-    int hdr = fragment_header_bytes();
-    static cp_frame_fragment_t f;
+    int hdr = h->frag_header_bytes;
+    cp_frame_fragment_t *f = &o->tx_frag;
     while (h->have_frame && h->next_stripe < h->stripes.n) {
         int k = h->next_stripe;
         int air = hdr + h->stripes.len[k];
         if (fragment_cost_bits(o, air) > budget_bits)
             break;
-        memset(&f, 0, offsetof(cp_frame_fragment_t, payload));
-        f.utime = o->now.wall_us;
-        f.src_id = o->id;
-        f.dst_id = h->ego_id;
-        f.grant_seq = h->grant_seq;
-        f.frame_id = h->frame_id;
-        f.capture_utime = h->capture_utime;
-        f.camera = h->camera;
-        f.frag_index = (int16_t)k;
-        f.frag_count = (int16_t)h->stripes.n;
-        f.width = (int16_t)h->stripes.width;
-        f.height = (int16_t)h->stripes.height;
-        f.stripe_y = h->stripes.y[k];
-        f.stripe_h = h->stripes.h[k];
-        f.jpeg_quality = h->stripes.quality[k];
-        f.payload_len = h->stripes.len[k];
-        memcpy(f.payload, h->stripes.data[k], (size_t)h->stripes.len[k]);
-        int len = cp_frame_fragment_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, &f);
+        memset(f, 0, offsetof(cp_frame_fragment_t, payload));
+        f->utime = o->now.wall_us;
+        f->src_id = o->id;
+        f->dst_id = h->ego_id;
+        f->grant_seq = h->grant_seq;
+        f->frame_id = h->frame_id;
+        f->capture_utime = h->capture_utime;
+        f->camera = h->camera;
+        f->frag_index = (int16_t)k;
+        f->frag_count = (int16_t)h->stripes.n;
+        f->width = (int16_t)h->stripes.width;
+        f->height = (int16_t)h->stripes.height;
+        f->stripe_y = h->stripes.y[k];
+        f->stripe_h = h->stripes.h[k];
+        f->jpeg_quality = h->stripes.quality[k];
+        f->payload_len = h->stripes.len[k];
+        memcpy(f->payload, h->stripes.data[k], (size_t)h->stripes.len[k]);
+        int len = cp_frame_fragment_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, f);
         if (len < 0 || obu_send_ota(o, h->ego_id, o->inner_buf, len, air) != CP_OK)
             break;
         budget_bits -= fragment_cost_bits(o, air);

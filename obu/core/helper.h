@@ -26,6 +26,7 @@ typedef struct {
     int64_t last_request_id;
     /* stream */
     int quality;                /* current JPEG quality (rate control) */
+    int frag_header_bytes;      /* air bytes of a fragment besides its payload */
     int have_frame;             /* stripes holds a frame not yet fully sent */
     int next_stripe;
     int64_t frame_id, capture_utime;

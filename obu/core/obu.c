@@ -179,18 +179,18 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
         return;
     }
     case OTA_FRAGMENT: {
-        static cp_frame_fragment_t f;   /* 1.3 kB: kept off the stack */
-        if (cp_frame_fragment_t_decode(p->data, 0, p->len, &f) < 0)
+        cp_frame_fragment_t *f = &o->rx_frag;
+        if (cp_frame_fragment_t_decode(p->data, 0, p->len, f) < 0)
             break;
-        if (f.src_id != p->src_id) {
+        if (f->src_id != p->src_id) {
             o->cnt.rx_bad_sender++;
             return;
         }
-        if (f.dst_id != o->id || o->role != OBU_ROLE_EGO) {
+        if (f->dst_id != o->id || o->role != OBU_ROLE_EGO) {
             o->cnt.rx_not_for_me++;
             return;
         }
-        ego_on_fragment(o, &f);
+        ego_on_fragment(o, f);
         return;
     }
     case OTA_UNKNOWN:
@@ -213,14 +213,14 @@ static void malformed(obu_t *o, const char *what, const char *channel, unsigned 
 static void on_ota_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     obu_t *o = user;
-    static cp_ota_packet_t p;
+    cp_ota_packet_t *p = &o->rx_ota;
     o->cnt.rx_total++;
-    if (cp_ota_packet_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0 || p.len < 0 ||
-        p.len > CP_OTA_PACKET_T_MAX_BYTES) {
+    if (cp_ota_packet_t_decode(rb->data, 0, (int)rb->data_size, p) < 0 || p->len < 0 ||
+        p->len > CP_OTA_PACKET_T_MAX_BYTES) {
         malformed(o, "OTA packet", channel, rb->data_size);
         return;
     }
-    on_ota(o, &p);
+    on_ota(o, p);
 }
 
 static void on_state_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)
@@ -254,32 +254,32 @@ static void on_camera_raw(const lcm_recv_buf_t *rb, const char *channel, void *u
 static void on_gt_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     obu_t *o = user;
-    static cp_ground_truth_t g;
+    cp_ground_truth_t *g = &o->rx_gt;
     o->cnt.rx_total++;
-    if (cp_ground_truth_t_decode(rb->data, 0, (int)rb->data_size, &g) < 0) {
+    if (cp_ground_truth_t_decode(rb->data, 0, (int)rb->data_size, g) < 0) {
         malformed(o, "ground truth", channel, rb->data_size);
         return;
     }
-    if (g.visibility_m > 0.0)
-        o->gt_visibility_m = g.visibility_m;
+    if (g->visibility_m > 0.0)
+        o->gt_visibility_m = g->visibility_m;
 }
 
 /* DETECTIONS_<id>: persons the detector found in the ego's own frames. */
 static void on_detections_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
     obu_t *o = user;
-    static cp_detections_t d;
+    cp_detections_t *d = &o->rx_dets;
     o->cnt.rx_total++;
-    if (cp_detections_t_decode(rb->data, 0, (int)rb->data_size, &d) < 0 || d.n < 0 ||
-        d.n > CP_MAX_DETECTIONS) {
+    if (cp_detections_t_decode(rb->data, 0, (int)rb->data_size, d) < 0 || d->n < 0 ||
+        d->n > CP_MAX_DETECTIONS) {
         malformed(o, "detections", channel, rb->data_size);
         return;
     }
-    if (d.source_id != o->id)
+    if (d->source_id != o->id)
         return;
     int persons = 0;
-    for (int i = 0; i < d.n; i++)
-        persons += d.dets[i].class_id == 0;
+    for (int i = 0; i < d->n; i++)
+        persons += d->dets[i].class_id == 0;
     ego_on_own_persons(o, persons);
 }
 

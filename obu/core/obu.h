@@ -14,6 +14,9 @@
 #include <stdint.h>
 
 #include "cp_beacon_t.h"
+#include "cp_detections_t.h"
+#include "cp_frame_fragment_t.h"
+#include "cp_ground_truth_t.h"
 #include "cp_ota_packet_t.h"
 #include "cp_rng.h"
 #include "cp_vehicle_state_t.h"
@@ -97,6 +100,11 @@ typedef struct obu {
     cp_ota_packet_t ota_tx;                 /* envelope being sent */
     uint8_t inner_buf[CP_OTA_MAX_BYTES];    /* encoded inner message */
     uint8_t tx_buf[CP_OTA_MAX_BYTES + 256]; /* encoded envelope */
+    /* Decode and encode scratch (kilobytes each: kept off the stack). */
+    cp_ota_packet_t rx_ota;
+    cp_frame_fragment_t rx_frag, tx_frag;
+    cp_ground_truth_t rx_gt;
+    cp_detections_t rx_dets;
 
     /* The roles' state comes last and each role initialises its own, so the
      * frame buffers of the role a process does not play are never touched
