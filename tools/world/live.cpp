@@ -14,6 +14,14 @@ extern "C" {
 
 namespace cpw {
 
+int finish_run(RunStats *st, const cp_period_t &period, const Publisher &pub, int rc)
+{
+    st->slips = period.slips;
+    st->max_late_ns = period.max_late_ns;
+    st->pub = pub.counters();
+    return st->pub.errors ? CP_ERR_IO : rc;
+}
+
 int run_live(Simulation &sim, lcm_t *lc, const RunOptions &opt, const volatile sig_atomic_t *stop, RunStats *st)
 {
     const Scenario &sc = sim.world().scenario();
@@ -56,12 +64,7 @@ int run_live(Simulation &sim, lcm_t *lc, const RunOptions &opt, const volatile s
             break;
         }
     }
-    st->slips = period.slips;
-    st->max_late_ns = period.max_late_ns;
-    st->pub = pub.counters();
-    if (st->pub.errors)
-        rc = CP_ERR_IO;
-    return rc;
+    return finish_run(st, period, pub, rc);
 }
 
 } // namespace cpw

@@ -12,6 +12,10 @@
 
 #include <lcm/lcm.h>
 
+extern "C" {
+#include "cp_time.h"
+}
+
 #include <csignal>
 #include <cstdint>
 
@@ -32,6 +36,10 @@ struct RunStats {
     PublishCounters pub;
     bool stopped = false;        /* ended by the stop flag */
 };
+
+/* Closes a run's statistics (slips, lateness, publish counters); returns
+ * rc, or CP_ERR_IO when any publication failed. Shared by live and replay. */
+int finish_run(RunStats *st, const cp_period_t &period, const Publisher &pub, int rc);
 
 /* Runs the simulation until duration or *stop; returns 0 or a negative cp_err_t. */
 int run_live(Simulation &sim, lcm_t *lc, const RunOptions &opt, const volatile sig_atomic_t *stop, RunStats *st);

@@ -266,12 +266,7 @@ int run_replay(const Dataset &ds, lcm_t *lc, const RunOptions &opt, const volati
             break;
         }
     }
-    st->slips = period.slips;
-    st->max_late_ns = period.max_late_ns;
-    st->pub = pub.counters();
-    if (st->pub.errors)
-        rc = CP_ERR_IO;
-    return rc;
+    return finish_run(st, period, pub, rc);
 }
 
 } // namespace cpw
