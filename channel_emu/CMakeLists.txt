@@ -6,6 +6,7 @@ add_library(cp_sidelink STATIC
   bler.c
   emu.c
   grid.c
+  highway_rx.c
   highway_sim.c
   pathloss.c
   reception.c
@@ -14,7 +15,7 @@ add_library(cp_sidelink STATIC
   sps.c
   tbs.c)
 target_include_directories(cp_sidelink PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cp_sidelink PUBLIC cp_common m)
+target_link_libraries(cp_sidelink PUBLIC cp_common Threads::Threads m)
 cp_warnings(cp_sidelink)
 
 # cp-chemu: thin main over the library (--simulate offline, else the daemon).

@@ -100,7 +100,7 @@ int sl_offline_main(int argc, char **argv)
     const char *csv = NULL, *plot = NULL;
     int analytical = 0;
     enum { O_SIM = 256, O_DENS, O_RATE, O_PT, O_S, O_BW, O_B, O_ROAD, O_LANES, O_DUR, O_WARM,
-           O_KEEP, O_SEED, O_CSV, O_PLOT, O_ANA, O_HELP };
+           O_KEEP, O_SEED, O_FLOOR, O_HARQ, O_CUT, O_THREADS, O_CSV, O_PLOT, O_ANA, O_HELP };
     static const struct option opts[] = {
         {"simulate", no_argument, 0, O_SIM},       {"density", required_argument, 0, O_DENS},
         {"rate-hz", required_argument, 0, O_RATE}, {"tx-power-dbm", required_argument, 0, O_PT},
@@ -110,6 +110,8 @@ int sl_offline_main(int argc, char **argv)
         {"warmup-s", required_argument, 0, O_WARM}, {"prob-keep", required_argument, 0, O_KEEP},
         {"seed", required_argument, 0, O_SEED},     {"csv", required_argument, 0, O_CSV},
         {"plot", required_argument, 0, O_PLOT},     {"analytical", no_argument, 0, O_ANA},
+        {"rssi-floor-dbm", required_argument, 0, O_FLOOR}, {"harq", required_argument, 0, O_HARQ},
+        {"interf-cut-db", required_argument, 0, O_CUT}, {"threads", required_argument, 0, O_THREADS},
         {"help", no_argument, 0, O_HELP},           {0, 0, 0, 0}};
     optind = 1;
     opterr = 0;
@@ -134,6 +136,10 @@ int sl_offline_main(int argc, char **argv)
             bad = parse_int(optarg, &i) || i < 0;
             c.seed = (uint64_t)i;
             break;
+        case O_FLOOR: bad = parse_double(optarg, &c.rssi_floor_dbm); break;
+        case O_HARQ: bad = parse_int(optarg, &i); c.harq = (int)i; break;
+        case O_CUT: bad = parse_double(optarg, &c.interf_cut_db); break;
+        case O_THREADS: bad = parse_int(optarg, &i); c.threads = (int)i; break;
         case O_CSV: csv = optarg; break;
         case O_PLOT: plot = optarg; break;
         case O_ANA: analytical = 1; break;
@@ -226,10 +232,12 @@ int sl_offline_main(int argc, char **argv)
         }
     }
     printf("vehicles=%d packets=%lld selections=%lld keeps=%lld sps_failures=%lld "
-           "sense_truncated=%lld cbr=%.4f\n",
+           "sense_truncated=%lld cbr=%.4f occupancy=%.4f retx=%lld sa_frac=%.3f sb_frac=%.3f "
+           "raises=%.2f interf_cut_m=%.0f\n",
            res.n_vehicles, (long long)res.packets, (long long)res.selections,
            (long long)res.keeps, (long long)res.sps_failures, (long long)res.sense_truncated,
-           res.cbr);
+           res.cbr, res.occupancy, (long long)res.retx, res.sa_frac, res.sb_frac, res.raises,
+           res.interf_cut_m);
     printf("speed wall_s=%.3f cpu_s=%.3f sim_s=%.3g vehicle_s_per_wall_s=%.1f "
            "vehicle_s_per_cpu_s=%.1f realtime_x=%.2f realtime_x_cpu=%.2f\n",
            wall, cpu, sim_s, res.n_vehicles * sim_s / wall, res.n_vehicles * sim_s / cpu,

@@ -35,8 +35,7 @@ sl_rx_outcome_t sl_rx_decide(const sl_rx_cfg_t *cfg, const sl_tx_t *txs, int n_t
         return SL_RX_SEN;
     const double noise_dbm = sl_grid_noise_dbm(cfg->grid, w->n_subch);
     const double u = cp_rng_uniform(rng);
-    const double b_snr = sl_bler(cfg->grid->curve, pr - noise_dbm);
-    if (u < b_snr)
+    if (u < sl_bler(cfg->grid->curve, pr - noise_dbm))
         return SL_RX_PRO;
     /* Interference: each overlapping transmission, weighted by the share of
      * the wanted packet's sub-channels it covers. */
@@ -53,11 +52,29 @@ sl_rx_outcome_t sl_rx_decide(const sl_rx_cfg_t *cfg, const sl_tx_t *txs, int n_t
         i_mw += sl_dbm_to_mw(p) * (double)(b - a) / w->n_subch;
         info->n_interferers++;
     }
-    if (info->n_interferers == 0) {
-        info->sinr_db = pr - noise_dbm;
+    return sl_rx_decide_sinr(cfg, pr, noise_dbm, i_mw, u, info);
+}
+
+sl_rx_outcome_t sl_rx_decide_sinr(const sl_rx_cfg_t *cfg, double rx_dbm, double noise_dbm,
+                                  double interf_mw, double u, sl_rx_info_t *info)
+{
+    sl_rx_info_t tmp;
+    if (!info)
+        info = &tmp;
+    info->rx_dbm = rx_dbm;
+    if (rx_dbm < cfg->sensing_dbm) {
+        info->sinr_db = NAN;
+        return SL_RX_SEN;
+    }
+    if (u < sl_bler(cfg->grid->curve, rx_dbm - noise_dbm)) {
+        info->sinr_db = NAN;
+        return SL_RX_PRO;
+    }
+    if (!(interf_mw > 0.0)) {
+        info->sinr_db = rx_dbm - noise_dbm;
         return SL_RX_OK;
     }
-    double sinr = pr - 10.0 * log10(sl_dbm_to_mw(noise_dbm) + i_mw);
+    double sinr = rx_dbm - 10.0 * log10(sl_dbm_to_mw(noise_dbm) + interf_mw);
     info->sinr_db = sinr;
     return u < sl_bler(cfg->grid->curve, sinr) ? SL_RX_COL : SL_RX_OK;
 }

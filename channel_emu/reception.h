@@ -50,6 +50,16 @@ sl_rx_outcome_t sl_rx_decide(const sl_rx_cfg_t *cfg, const sl_tx_t *txs, int n_t
                              const double *dist_m, int rx_transmitting, cp_rng_t *rng,
                              sl_rx_info_t *info);
 
+/* The same decision once the powers are known: rx_dbm is the wanted
+ * packet's shadowed received power, interf_mw the interference summed over
+ * its sub-channels (0: none), u the packet's uniform draw. SEN if rx_dbm is
+ * below P_sen, PRO if u < BLER(SNR), COL if u < BLER(SINR). The offline
+ * highway uses it with one shadowing draw per transmitter and receiver
+ * shared by every packet that receiver decodes in the subframe. info may
+ * be NULL. */
+sl_rx_outcome_t sl_rx_decide_sinr(const sl_rx_cfg_t *cfg, double rx_dbm, double noise_dbm,
+                                  double interf_mw, double u, sl_rx_info_t *info);
+
 /* Short name: "ok", "hd", "sen", "pro", "col". */
 const char *sl_rx_outcome_name(sl_rx_outcome_t o);
 

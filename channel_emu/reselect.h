@@ -19,6 +19,7 @@ typedef struct {
     int l_subch, rri_ms, prio;
     const int64_t *avoid;
     int n_avoid;
+    int retx;                /* also reserve a blind retransmission */
 } sl_reselect_req_t;
 
 /* Selects from sense[0..n_sense) and installs the grant in mac. When nothing

@@ -57,4 +57,10 @@ double sl_distance(double x1, double y1, double x2, double y2, double wrap_m);
 int sl_sensing_collect(const sl_sensing_cfg_t *cfg, const sl_ue_t *ues, int n_ues, int self,
                        int64_t now, cp_rng_t *rng, sl_sense_t *out, int cap);
 
+/* The same over the UEs listed in cand[0..n_cand) only (the caller's
+ * neighbourhood: every UE that can reach the floor must be listed). */
+int sl_sensing_collect_from(const sl_sensing_cfg_t *cfg, const sl_ue_t *ues, const int *cand,
+                            int n_cand, int self, int64_t now, cp_rng_t *rng, sl_sense_t *out,
+                            int cap);
+
 #endif /* SL_SENSING_H */

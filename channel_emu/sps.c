@@ -177,42 +177,52 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
     for (int y = 0; y < nsf; y++)
         n_hd += w->hd[y] ? nx : 0;
 
-    /* Steps 4, 6, 7: RSRP exclusion, raised by 3 dB until 20 % remain. */
-    int n_sa = 0, raises = 0, n_rsrp0 = 0;
-    for (raises = 0; raises <= SL_SPS_MAX_RAISES; raises++) {
-        for (int c = 0; c < m_total; c++)
-            w->excl[c] = w->hd[c / nx];
-        const double raise = raises * cfg->raise_db;
-        for (int i = 0; i < n_sense; i++) {
-            const sl_sense_t *e = &sense[i];
-            if (!e->decoded || e->rri_ms <= 0 || e->subframe < w0 || e->subframe >= n ||
-                w->unmonitored[pmod(e->subframe, SL_SENSE_WINDOW)])
-                continue;
-            int prx = e->prio >= 1 && e->prio <= 8 ? e->prio : 8;
-            if (!((double)e->rx_dbm > cfg->thresh_dbm[req->prio - 1][prx - 1] + raise))
-                continue;
-            int qn = q_count(e->rri_ms, n - e->subframe);
-            int x0 = e->subch - L + 1, x1 = e->subch + e->n_subch - 1;   /* overlapping x */
-            if (x0 < 0)
-                x0 = 0;
-            if (x1 > nx - 1)
-                x1 = nx - 1;
-            for (int q = 1; q <= qn; q++) {
-                int64_t t = e->subframe + (int64_t)e->rri_ms * q;
-                for (int j = 0; j < req->c_resel; j++) {
-                    int64_t y = t - (int64_t)j * req->rri_ms;
-                    if (y < lo)
-                        break;
-                    if (y > hi)
-                        continue;
-                    for (int x = x0; x <= x1; x++)
-                        w->excl[(y - lo) * nx + x] = 1;
+    /* Step 6: each candidate's strongest reserving SCI, as the margin of
+     * its PSSCH-RSRP over Th(prio_TX, prio_RX); a candidate is excluded at
+     * a raise r while its margin exceeds r * 3 dB, so the loop of steps
+     * 4-7 re-counts instead of re-scanning the history. */
+    for (int c = 0; c < m_total; c++)
+        w->marg[c] = -INFINITY;
+    for (int i = 0; i < n_sense; i++) {
+        const sl_sense_t *e = &sense[i];
+        if (!e->decoded || e->rri_ms <= 0 || e->subframe < w0 || e->subframe >= n ||
+            w->unmonitored[pmod(e->subframe, SL_SENSE_WINDOW)])
+            continue;
+        int prx = e->prio >= 1 && e->prio <= 8 ? e->prio : 8;
+        float margin = (float)((double)e->rx_dbm - cfg->thresh_dbm[req->prio - 1][prx - 1]);
+        if (!(margin > 0.0f))
+            continue;   /* not above the unraised threshold: never excludes */
+        int qn = q_count(e->rri_ms, n - e->subframe);
+        int x0 = e->subch - L + 1, x1 = e->subch + e->n_subch - 1;   /* overlapping x */
+        if (x0 < 0)
+            x0 = 0;
+        if (x1 > nx - 1)
+            x1 = nx - 1;
+        for (int q = 1; q <= qn; q++) {
+            int64_t t = e->subframe + (int64_t)e->rri_ms * q;
+            for (int j = 0; j < req->c_resel; j++) {
+                int64_t y = t - (int64_t)j * req->rri_ms;
+                if (y < lo)
+                    break;
+                if (y > hi)
+                    continue;
+                for (int x = x0; x <= x1; x++) {
+                    float *mg = &w->marg[(y - lo) * nx + x];
+                    if (margin > *mg)
+                        *mg = margin;
                 }
             }
         }
+    }
+    /* Steps 4 and 7: S_A, raised by 3 dB until 20 % of M_total remain. */
+    int n_sa = 0, raises = 0, n_rsrp0 = 0;
+    for (raises = 0; raises <= SL_SPS_MAX_RAISES; raises++) {
+        const float raise = (float)(raises * cfg->raise_db);
         n_sa = 0;
-        for (int c = 0; c < m_total; c++)
+        for (int c = 0; c < m_total; c++) {
+            w->excl[c] = (uint8_t)(w->hd[c / nx] || w->marg[c] > raise);
             n_sa += !w->excl[c];
+        }
         if (raises == 0)
             n_rsrp0 = m_total - n_hd - n_sa;
         if ((double)n_sa >= cfg->min_frac * m_total)
@@ -249,6 +259,31 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
     int c = w->idx[cp_rng_range(rng, 0, n_sb - 1)];
     out->subframe = lo + c / nx;
     out->subch = c % nx;
+    out->retx_gap = 0;
+    out->retx_subch = 0;
+    if (req->retx) {
+        /* 36.321: the second opportunity among the same reported resources,
+         * within 15 subframes of the first; S_B first, then the rest of S_A. */
+        int pass_lo[2] = {0, n_sb}, pass_hi[2] = {n_sb, ns};
+        for (int pass = 0; pass < 2 && out->retx_gap == 0; pass++) {
+            int cnt = 0;
+            for (int i = pass_lo[pass]; i < pass_hi[pass]; i++) {
+                int g = w->idx[i] / nx - c / nx;
+                cnt += g >= 1 && g <= SL_SPS_RETX_MAX_GAP;
+            }
+            if (cnt == 0)
+                continue;
+            int want = (int)cp_rng_range(rng, 0, cnt - 1);
+            for (int i = pass_lo[pass]; i < pass_hi[pass]; i++) {
+                int g = w->idx[i] / nx - c / nx;
+                if (g >= 1 && g <= SL_SPS_RETX_MAX_GAP && want-- == 0) {
+                    out->retx_gap = g;
+                    out->retx_subch = w->idx[i] % nx;
+                    break;
+                }
+            }
+        }
+    }
     out->m_total = m_total;
     out->n_hd = n_hd;
     out->n_rsrp0 = n_rsrp0;
@@ -270,6 +305,8 @@ void sl_sps_mac_grant(sl_sps_mac_t *m, const sl_sps_pick_t *pick, int l_subch,
     m->reselect = 0;
     m->next_tx = pick->subframe;
     m->subch = pick->subch;
+    m->retx_gap = pick->retx_gap;
+    m->retx_subch = pick->retx_subch;
     m->l_subch = l_subch;
     m->rri_ms = rri_ms;
     m->counter = counter;

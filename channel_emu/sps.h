@@ -65,7 +65,11 @@ typedef struct {
     int c_resel;        /* 10 * SL_RESOURCE_RESELECTION_COUNTER              */
     const int64_t *avoid; /* subframes excluded outright (the UE's other     */
     int n_avoid;          /* resources: one TB per subframe), may be NULL    */
+    int retx;           /* also pick a blind HARQ retransmission resource    */
 } sl_sps_req_t;
+
+#define SL_SPS_RETX_MAX_GAP 15  /* retransmission at most 15 subframes after
+                                   the initial transmission (Rel-14)         */
 
 typedef struct {
     int64_t subframe;   /* chosen resource: subframe y ...                   */
@@ -76,6 +80,8 @@ typedef struct {
     int n_sa;           /* |S_A| after the exclusions                        */
     int n_sb;           /* |S_B|                                             */
     int raises;         /* 3 dB raises applied                               */
+    int retx_gap;       /* retransmission 1..15 subframes after, 0 = none    */
+    int retx_subch;     /* its first sub-channel                             */
 } sl_sps_pick_t;
 
 typedef struct {
@@ -85,12 +91,15 @@ typedef struct {
     uint8_t unmonitored[SL_SENSE_WINDOW];
     uint8_t hd[SL_SPS_MAX_T2];                 /* per candidate subframe    */
     uint8_t excl[SL_SPS_MAX_CAND];
+    float marg[SL_SPS_MAX_CAND];               /* strongest RSRP margin     */
     int16_t idx[SL_SPS_MAX_CAND];
     float metric[SL_SPS_MAX_CAND];
     uint32_t key[SL_SPS_MAX_CAND];
 } sl_sps_work_t;
 
-/* Runs the PHY procedure and the MAC's final pick. sense: n_sense entries of
+/* Runs the PHY procedure and the MAC's final pick (and, with req.retx, the
+ * retransmission's: uniform among the S_B candidates 1..15 subframes after
+ * the chosen one, else among the rest of S_A, else none). sense: n_sense entries of
  * the window [now-1000, now-1] (others are ignored); own_tx: subframes the
  * UE transmitted in (not monitored). Returns 0 or a negative cp_err_t. */
 int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
@@ -104,6 +113,7 @@ typedef struct {
     int reselect;       /* the next packet triggers a reselection            */
     int64_t next_tx;    /* next reserved subframe                            */
     int subch, l_subch;
+    int retx_gap, retx_subch;   /* blind retransmission, gap 0 = none     */
     int rri_ms;
     int counter;        /* SL_RESOURCE_RESELECTION_COUNTER                   */
     int64_t selections; /* telemetry                                         */

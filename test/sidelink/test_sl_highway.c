@@ -68,6 +68,54 @@ static void test_bandwidth_20mhz(void **state)
     assert_true(col20 < col10);
 }
 
+static void test_two_threads_same_result(void **state)
+{
+    (void)state;
+    /* the reception side has its own generator per block, so moving it to
+     * a second thread changes nothing */
+    sl_hw_cfg_t c;
+    static sl_hw_result_t a, b;
+    small_cfg(&c, 7);
+    assert_int_equal(sl_hw_run(&c, &st, &a), 0);
+    c.threads = 2;
+    assert_int_equal(sl_hw_run(&c, &st, &b), 0);
+    assert_memory_equal(a.n, b.n, sizeof a.n);
+    assert_memory_equal(a.out, b.out, sizeof a.out);
+    assert_int_equal(a.packets, b.packets);
+    assert_true(a.n[4] > 0);
+}
+
+static void test_harq(void **state)
+{
+    (void)state;
+    /* one blind retransmission: about twice the sub-channel slots on the
+     * air, and a packet is lost only where both attempts fail, so far
+     * receivers (SEN, PRO dominated) gain clearly */
+    sl_hw_cfg_t c;
+    static sl_hw_result_t r0, r1;
+    small_cfg(&c, 11);
+    c.duration_s = 3.0;
+    assert_int_equal(sl_hw_run(&c, &st, &r0), 0);
+    c.harq = 1;
+    assert_int_equal(sl_hw_run(&c, &st, &r1), 0);
+    print_message("occupancy %.3f -> %.3f, retx %lld of %lld\n", r0.occupancy, r1.occupancy,
+                  (long long)r1.retx, (long long)r1.packets);
+    assert_int_equal(r0.retx, 0);
+    assert_true(r1.retx > 0.95 * (double)r1.packets);
+    assert_true(r1.occupancy > 1.8 * r0.occupancy && r1.occupancy < 2.2 * r0.occupancy);
+    double p0, p1, x;
+    sl_hw_bin_ratios(&r0, 18, &p0, &x, &x, &x, &x);   /* 450 m */
+    sl_hw_bin_ratios(&r1, 18, &p1, &x, &x, &x, &x);
+    print_message("PDR at 450 m %.3f -> %.3f\n", p0, p1);
+    assert_true(p1 > p0 + 0.05);
+    for (int bin = 0; bin < SL_HW_NBINS; bin++) {
+        int64_t s = 0;
+        for (int o = 0; o < SL_RX_NOUTCOMES; o++)
+            s += r1.out[bin][o];
+        assert_int_equal(s, r1.n[bin]);
+    }
+}
+
 static void test_bad_config(void **state)
 {
     (void)state;
@@ -84,10 +132,16 @@ static void test_bad_config(void **state)
     assert_int_equal(sl_hw_cfg_check(&c, &why), CP_ERR_RANGE);
     small_cfg(&c, 1);
     c.density = 1.0;
-    c.road_m = 5000;   /* 5000 vehicles > capacity */
+    c.road_m = 10000;   /* 10000 vehicles > capacity */
     assert_int_equal(sl_hw_cfg_check(&c, &why), CP_ERR_RANGE);
     small_cfg(&c, 1);
     c.duration_s = NAN;
+    assert_int_equal(sl_hw_cfg_check(&c, &why), CP_ERR_RANGE);
+    small_cfg(&c, 1);
+    c.threads = 3;
+    assert_int_equal(sl_hw_cfg_check(&c, &why), CP_ERR_RANGE);
+    small_cfg(&c, 1);
+    c.harq = 2;
     assert_int_equal(sl_hw_cfg_check(&c, &why), CP_ERR_RANGE);
     small_cfg(&c, 1);
     assert_int_equal(sl_hw_cfg_check(&c, &why), 0);
@@ -99,6 +153,8 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_determinism),
         cmocka_unit_test(test_bandwidth_20mhz),
+        cmocka_unit_test(test_two_threads_same_result),
+        cmocka_unit_test(test_harq),
         cmocka_unit_test(test_bad_config),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
