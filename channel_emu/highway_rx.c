@@ -85,8 +85,12 @@ static void receive_at(const sl_hw_rx_ctx_t *c, const sl_hw_block_t *b, sl_hw_rx
             run_lo[0] = lower_bound(rx->ox, ntx, a), run_hi[0] = lower_bound(rx->ox, ntx, e);
         }
     }
+    /* Pass 1: the wanted packets (counted, within the measured range) get
+     * their power now; everything else only when some wanted packet needs
+     * the interference on its sub-channels (below). */
     double sub[SL_MAX_SUBCH] = {0};
-    int nw = 0;
+    int sub_done[SL_MAX_SUBCH] = {0};
+    int nw = 0, nr = 0;
     for (int run = 0; run < 2; run++)
         for (int oi = run_lo[run]; oi < run_hi[run]; oi++) {
             const int j = rx->order[oi];
@@ -97,10 +101,13 @@ static void receive_at(const sl_hw_rx_ctx_t *c, const sl_hw_block_t *b, sl_hw_rx
             double d = sqrt(dx * dx + dy * dy);
             if (cut && d > c->cut_m)
                 continue;
-            const int wanted = tx->counted && d <= SL_HW_MAX_BIN_M;
+            if (!(tx->counted && d <= SL_HW_MAX_BIN_M)) {
+                rx->reach[nr] = j;
+                rx->reach_d[nr++] = d;
+                continue;
+            }
             if (hd) {   /* the receiver sends: nothing is decoded, no draws */
-                if (wanted)
-                    count(rx, tx, r, d, SL_RX_HD);
+                count(rx, tx, r, d, SL_RX_HD);
                 continue;
             }
             double p = (double)tx->tx_dbm - sl_pathloss_fast_db(c->pl, d) -
@@ -108,29 +115,50 @@ static void receive_at(const sl_hw_rx_ctx_t *c, const sl_hw_block_t *b, sl_hw_rx
             double mw = sl_dbm_to_mw(p);
             for (int s = tx->subch; s < tx->subch + tx->n_subch; s++)
                 sub[s] += mw;
-            if (wanted) {
-                rx->want[nw] = j;
-                rx->want_dbm[nw] = p;
-                rx->want_mw[nw] = mw;
-                rx->want_d[nw++] = d;
-            }
+            rx->want[nw] = j;
+            rx->want_dbm[nw] = p;
+            rx->want_mw[nw] = mw;
+            rx->want_d[nw++] = d;
         }
+    if (hd)
+        return;
     const sl_rx_cfg_t rxc = {.grid = c->grid, .sensing_dbm = cfg->sensing_dbm,
                              .sigma_db = cfg->sigma_db, .pl = c->pl};
     for (int w = 0; w < nw; w++) {
         const sl_hw_tx_t *tx = &txs[rx->want[w]];
+        const double pr = rx->want_dbm[w], noise = sl_grid_noise_dbm(c->grid, tx->n_subch);
         sl_rx_outcome_t o;
-        if (rx->want_dbm[w] < cfg->sensing_dbm) {
+        double u = 0.0;
+        if (pr < cfg->sensing_dbm) {
             o = SL_RX_SEN;
+        } else if ((u = cp_rng_uniform(&rx->rng)) < sl_bler(c->grid->curve, pr - noise)) {
+            o = SL_RX_PRO;
         } else {
+            /* the interference matters: draw the other transmitters on
+             * these sub-channels, once per receiver and subframe */
+            for (int s = tx->subch; s < tx->subch + tx->n_subch; s++) {
+                if (sub_done[s])
+                    continue;
+                for (int q = 0; q < nr; q++) {
+                    const sl_hw_tx_t *it = &txs[rx->reach[q]];
+                    if (rx->reach_d[q] < 0.0 || s < it->subch || s >= it->subch + it->n_subch)
+                        continue;
+                    double mw = sl_dbm_to_mw((double)it->tx_dbm -
+                                             sl_pathloss_fast_db(c->pl, rx->reach_d[q]) -
+                                             sl_shadowing_fast_db(c->pl, &rx->rng, cfg->sigma_db));
+                    for (int s2 = it->subch; s2 < it->subch + it->n_subch; s2++)
+                        sub[s2] += mw;
+                    rx->reach_d[q] = -1.0;   /* drawn */
+                }
+                sub_done[s] = 1;
+            }
             double tot = 0.0;
             for (int s = tx->subch; s < tx->subch + tx->n_subch; s++)
                 tot += sub[s];
             double i_mw = tot / tx->n_subch - rx->want_mw[w];
             if (i_mw < rx->want_mw[w] * 1e-12)
                 i_mw = 0.0;   /* only itself: rounding */
-            o = sl_rx_decide_sinr(&rxc, rx->want_dbm[w], sl_grid_noise_dbm(c->grid, tx->n_subch),
-                                  i_mw, cp_rng_uniform(&rx->rng), NULL);
+            o = sl_rx_decide_sinr(&rxc, pr, noise, i_mw, u, NULL);
         }
         count(rx, tx, r, rx->want_d[w], o);
     }

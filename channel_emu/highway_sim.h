@@ -114,6 +114,8 @@ typedef struct {
     double ox[SL_HW_MAX_TX_SF];
     int want[SL_HW_MAX_TX_SF];
     double want_dbm[SL_HW_MAX_TX_SF], want_mw[SL_HW_MAX_TX_SF], want_d[SL_HW_MAX_TX_SF];
+    int reach[SL_HW_MAX_TX_SF];                    /* the others within the cut */
+    double reach_d[SL_HW_MAX_TX_SF];               /* their distance, -1 once drawn */
 } sl_hw_rx_t;
 
 /* Everything a block's reception needs besides the block itself. */

@@ -136,25 +136,33 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
     memset(w->unmonitored, 0, sizeof w->unmonitored);
     for (int i = 0; i < n_own; i++)
         if (own_tx[i] >= w0 && own_tx[i] < n)
-            w->unmonitored[pmod(own_tx[i], SL_SENSE_WINDOW)] = 1;
+            w->unmonitored[own_tx[i] - w0] = 1;
     /* Step 8 needs, per candidate, the linear average S-RSSI over the
      * monitored window subframes t = y - step * j; those are exactly the
      * window's subframes with t = y (mod step), so sums per phase suffice. */
     const int step = req->rri_ms >= SL_P_STEP ? SL_P_STEP : req->rri_ms;
     memset(w->phase_mw, 0, sizeof w->phase_mw);
     memset(w->phase_cnt, 0, sizeof w->phase_cnt);
-    for (int64_t t = w0; t < n; t++)
-        if (!w->unmonitored[pmod(t, SL_SENSE_WINDOW)])
-            w->phase_cnt[pmod(t, step)]++;
+    /* window offsets (t - w0) are the index of unmonitored[] and phase_of[];
+     * one modulo per selection instead of one per sensed transmission */
+    for (int o = 0, ph = pmod(w0, step); o < SL_SENSE_WINDOW; o++) {
+        w->phase_of[o] = (uint8_t)ph;
+        if (!w->unmonitored[o])
+            w->phase_cnt[ph]++;
+        if (++ph == step)
+            ph = 0;
+    }
     for (int i = 0; i < n_sense; i++) {
         const sl_sense_t *e = &sense[i];
-        if (e->subframe < w0 || e->subframe >= n || w->unmonitored[pmod(e->subframe, SL_SENSE_WINDOW)])
+        if (e->subframe < w0 || e->subframe >= n || w->unmonitored[e->subframe - w0])
             continue;
         if (e->subch < 0 || e->n_subch < 1 || e->subch + e->n_subch > S)
             continue;
-        double p = sl_dbm_to_mw((double)e->rx_dbm) / e->n_subch;
+        double p = sl_dbm_to_mw((double)e->rx_dbm);
+        if (e->n_subch > 1)
+            p /= e->n_subch;
         for (int k = e->subch; k < e->subch + e->n_subch; k++)
-            w->phase_mw[pmod(e->subframe, step)][k] += p;
+            w->phase_mw[w->phase_of[e->subframe - w0]][k] += p;
     }
 
     /* Step 5: half-duplex exclusion, per candidate subframe. */
@@ -186,7 +194,7 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
     for (int i = 0; i < n_sense; i++) {
         const sl_sense_t *e = &sense[i];
         if (!e->decoded || e->rri_ms <= 0 || e->subframe < w0 || e->subframe >= n ||
-            w->unmonitored[pmod(e->subframe, SL_SENSE_WINDOW)])
+            w->unmonitored[e->subframe - w0])
             continue;
         int prx = e->prio >= 1 && e->prio <= 8 ? e->prio : 8;
         float margin = (float)((double)e->rx_dbm - cfg->thresh_dbm[req->prio - 1][prx - 1]);
@@ -235,11 +243,15 @@ int sl_sps_select(const sl_sps_cfg_t *cfg, const sl_sps_req_t *req,
 
     /* Step 8: RSSI metric of each remaining candidate. */
     const double noise_mw = sl_dbm_to_mw(cfg->noise_dbm);
+    const int ph_lo = pmod(lo, step);
     int ns = 0;
     for (int c = 0; c < m_total; c++) {
         if (w->excl[c])
             continue;
-        int ph = pmod(lo + c / nx, step), x = c % nx;
+        const int y = c / nx, x = c - y * nx;
+        int ph = ph_lo + y;   /* the candidate's phase */
+        while (ph >= step)
+            ph -= step;
         double sum = 0.0;
         for (int k = x; k < x + L; k++)
             sum += w->phase_mw[ph][k];

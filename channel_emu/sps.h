@@ -88,7 +88,8 @@ typedef struct {
     double phase_mw[SL_SPS_MAX_T2][SL_MAX_SUBCH]; /* S-RSSI summed over the
                                    monitored subframes of each phase (mod step) */
     int phase_cnt[SL_SPS_MAX_T2];
-    uint8_t unmonitored[SL_SENSE_WINDOW];
+    uint8_t unmonitored[SL_SENSE_WINDOW];      /* by t - (now - 1000)      */
+    uint8_t phase_of[SL_SENSE_WINDOW];         /* phase (mod step) of t    */
     uint8_t hd[SL_SPS_MAX_T2];                 /* per candidate subframe    */
     uint8_t excl[SL_SPS_MAX_CAND];
     float marg[SL_SPS_MAX_CAND];               /* strongest RSRP margin     */
