@@ -58,7 +58,7 @@ static void count(sl_hw_rx_t *rx, const sl_hw_tx_t *tx, int r, double d, sl_rx_o
     }
     if (tx->kind == SL_HW_TX_RETX && (rx->harq_ok[tx->ue][r >> 6] >> (r & 63) & 1))
         o = SL_RX_OK;   /* the first attempt got through */
-    int bin = (int)lround(d / SL_HW_BIN_M);
+    int bin = (int)(d / SL_HW_BIN_M + 0.5);
     rx->n[bin]++;
     rx->out[bin][o]++;
 }
@@ -98,21 +98,29 @@ static void receive_at(const sl_hw_rx_ctx_t *c, const sl_hw_block_t *b, sl_hw_rx
             if (tx->ue == r)
                 continue;
             double dx = ring_dx(xr, b->x[tx->ue], road), dy = yr - b->y[tx->ue];
-            double d = sqrt(dx * dx + dy * dy);
-            if (cut && d > c->cut_m)
+            if (!(tx->counted && dx <= SL_HW_MAX_BIN_M)) {
+                if (cut && dx > c->cut_m)
+                    continue;
+                rx->reach[nr] = j;   /* its distance when it is needed */
+                rx->reach_d[nr++] = dx;
+                rx->reach_dy[nr - 1] = dy;
                 continue;
-            if (!(tx->counted && d <= SL_HW_MAX_BIN_M)) {
+            }
+            double d = sqrt(dx * dx + dy * dy);
+            if (d > SL_HW_MAX_BIN_M) {
                 rx->reach[nr] = j;
-                rx->reach_d[nr++] = d;
+                rx->reach_d[nr] = dx;
+                rx->reach_dy[nr++] = dy;
                 continue;
             }
             if (hd) {   /* the receiver sends: nothing is decoded, no draws */
                 count(rx, tx, r, d, SL_RX_HD);
                 continue;
             }
-            double p = (double)tx->tx_dbm - sl_pathloss_fast_db(c->pl, d) -
-                       sl_shadowing_fast_db(c->pl, &rx->rng, cfg->sigma_db);
-            double mw = sl_dbm_to_mw(p);
+            double x_db, x_lin;
+            sl_shadow_draw(c->sh, &rx->rng, &x_db, &x_lin);
+            double p = (double)tx->tx_dbm - sl_pathloss_fast_db(c->pl, d) - x_db;
+            double mw = (double)tx->tx_mw * sl_pathloss_fast_gain(c->pl, d) * x_lin;
             for (int s = tx->subch; s < tx->subch + tx->n_subch; s++)
                 sub[s] += mw;
             rx->want[nw] = j;
@@ -122,11 +130,9 @@ static void receive_at(const sl_hw_rx_ctx_t *c, const sl_hw_block_t *b, sl_hw_rx
         }
     if (hd)
         return;
-    const sl_rx_cfg_t rxc = {.grid = c->grid, .sensing_dbm = cfg->sensing_dbm,
-                             .sigma_db = cfg->sigma_db, .pl = c->pl};
     for (int w = 0; w < nw; w++) {
         const sl_hw_tx_t *tx = &txs[rx->want[w]];
-        const double pr = rx->want_dbm[w], noise = sl_grid_noise_dbm(c->grid, tx->n_subch);
+        const double pr = rx->want_dbm[w], noise = c->noise_dbm[tx->n_subch];
         sl_rx_outcome_t o;
         double u = 0.0;
         if (pr < cfg->sensing_dbm) {
@@ -143,9 +149,11 @@ static void receive_at(const sl_hw_rx_ctx_t *c, const sl_hw_block_t *b, sl_hw_rx
                     const sl_hw_tx_t *it = &txs[rx->reach[q]];
                     if (rx->reach_d[q] < 0.0 || s < it->subch || s >= it->subch + it->n_subch)
                         continue;
-                    double mw = sl_dbm_to_mw((double)it->tx_dbm -
-                                             sl_pathloss_fast_db(c->pl, rx->reach_d[q]) -
-                                             sl_shadowing_fast_db(c->pl, &rx->rng, cfg->sigma_db));
+                    double x_db, x_lin;
+                    sl_shadow_draw(c->sh, &rx->rng, &x_db, &x_lin);
+                    const double dq = sqrt(rx->reach_d[q] * rx->reach_d[q] +
+                                           rx->reach_dy[q] * rx->reach_dy[q]);
+                    double mw = (double)it->tx_mw * sl_pathloss_fast_gain(c->pl, dq) * x_lin;
                     for (int s2 = it->subch; s2 < it->subch + it->n_subch; s2++)
                         sub[s2] += mw;
                     rx->reach_d[q] = -1.0;   /* drawn */
@@ -158,7 +166,12 @@ static void receive_at(const sl_hw_rx_ctx_t *c, const sl_hw_block_t *b, sl_hw_rx
             double i_mw = tot / tx->n_subch - rx->want_mw[w];
             if (i_mw < rx->want_mw[w] * 1e-12)
                 i_mw = 0.0;   /* only itself: rounding */
-            o = sl_rx_decide_sinr(&rxc, pr, noise, i_mw, u, NULL);
+            if (i_mw == 0.0)
+                o = SL_RX_OK;
+            else   /* SINR in dB from the linear sum, without exp() */
+                o = u < sl_bler(c->grid->curve, pr - 10.0 * log10(c->noise_mw[tx->n_subch] + i_mw))
+                        ? SL_RX_COL
+                        : SL_RX_OK;
         }
         count(rx, tx, r, rx->want_d[w], o);
     }

@@ -235,7 +235,8 @@ static void block_add(sl_hw_block_t *b, sl_hw_result_t *res, int ue, int subch, 
     }
     b->tx[b->n_tx++] = (sl_hw_tx_t){.ue = ue, .subch = (int8_t)subch, .n_subch = (int8_t)n_subch,
                                     .kind = (uint8_t)kind, .counted = (uint8_t)counted,
-                                    .tx_dbm = (float)tx_dbm};
+                                    .tx_dbm = (float)tx_dbm,
+                                    .tx_mw = (float)sl_dbm_to_mw(tx_dbm)};
 }
 
 int sl_hw_run(const sl_hw_cfg_t *c, sl_hw_state_t *st, sl_hw_result_t *res)
@@ -252,6 +253,7 @@ int sl_hw_run(const sl_hw_cfg_t *c, sl_hw_state_t *st, sl_hw_result_t *res)
     sl_sps_cfg_default(&st->sps, &st->grid, c->sensing_dbm);
     st->sps.prob_keep = c->prob_keep;
     sl_pathloss_table_init(&st->pl);
+    sl_shadow_table_init(&st->sh, &st->pl, c->sigma_db);
     cp_rng_seed(&st->rng, c->seed);
 
     const int nv = (int)lround(c->density * c->road_m);
@@ -310,8 +312,13 @@ int sl_hw_run(const sl_hw_cfg_t *c, sl_hw_state_t *st, sl_hw_result_t *res)
     memset(st->rx.cell_stamp, 0, sizeof st->rx.cell_stamp);
     for (int v = 0; v < nv; v++)
         st->rx.txing[v] = -1;
-    st->rx_ctx = (sl_hw_rx_ctx_t){.cfg = c, .grid = &st->grid, .pl = &st->pl, .nv = nv,
+    st->rx_ctx = (sl_hw_rx_ctx_t){.cfg = c, .grid = &st->grid, .pl = &st->pl, .sh = &st->sh, .nv = nv,
                                   .n_cells = st->n_cells, .cut_m = res->interf_cut_m};
+    for (int l = 1; l <= SL_MAX_SUBCH; l++)
+    {
+        st->rx_ctx.noise_dbm[l] = sl_grid_noise_dbm(&st->grid, l);
+        st->rx_ctx.noise_mw[l] = sl_dbm_to_mw(st->rx_ctx.noise_dbm[l]);
+    }
     st->job = -1;
     st->busy = st->quit = 0;
     if (c->threads == 2) {

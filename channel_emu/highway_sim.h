@@ -86,7 +86,7 @@ typedef struct {
     int8_t subch, n_subch;
     uint8_t kind;           /* sl_hw_tx_kind_t                           */
     uint8_t counted;        /* the packet's initial is in the measured time */
-    float tx_dbm;
+    float tx_dbm, tx_mw;
 } sl_hw_tx_t;
 
 typedef struct {
@@ -115,7 +115,8 @@ typedef struct {
     int want[SL_HW_MAX_TX_SF];
     double want_dbm[SL_HW_MAX_TX_SF], want_mw[SL_HW_MAX_TX_SF], want_d[SL_HW_MAX_TX_SF];
     int reach[SL_HW_MAX_TX_SF];                    /* the others within the cut */
-    double reach_d[SL_HW_MAX_TX_SF];               /* their distance, -1 once drawn */
+    double reach_d[SL_HW_MAX_TX_SF];               /* their |dx|, -1 once drawn */
+    double reach_dy[SL_HW_MAX_TX_SF];
 } sl_hw_rx_t;
 
 /* Everything a block's reception needs besides the block itself. */
@@ -123,8 +124,11 @@ typedef struct {
     const sl_hw_cfg_t *cfg;
     const sl_grid_t *grid;
     const sl_pl_table_t *pl;
+    const sl_shadow_table_t *sh;
     int nv, n_cells;
     double cut_m;           /* interferers beyond are ignored; >= road/2: none */
+    double noise_dbm[SL_MAX_SUBCH + 1];   /* by sub-channels of the packet */
+    double noise_mw[SL_MAX_SUBCH + 1];
     int64_t block_no;
 } sl_hw_rx_ctx_t;
 
@@ -152,6 +156,7 @@ typedef struct {
     int64_t own[SL_TXLOG_CAP];
     sl_sps_work_t work;
     sl_pl_table_t pl;
+    sl_shadow_table_t sh;
     int cell_start[SL_HW_MAX_CELLS + 1];   /* vehicles by 50 m cell of x */
     int cell_veh[SL_HW_MAX_VEH];
     int cell_fill[SL_HW_MAX_CELLS];

@@ -48,8 +48,10 @@ static double inv_phi(double u)
 
 void sl_pathloss_table_init(sl_pl_table_t *t)
 {
-    for (int i = 0; i < SL_PL_TABLE_N; i++)
+    for (int i = 0; i < SL_PL_TABLE_N; i++) {
         t->db[i] = (float)sl_pathloss_db((double)i / SL_PL_TABLE_RES);
+        t->lin[i] = (float)pow(10.0, -(double)t->db[i] / 10.0);
+    }
     t->inv_norm[0] = -40.0f;   /* never used: bin 0 is drawn exactly */
     t->inv_norm[SL_NORM_TABLE_N] = 40.0f;
     for (int i = 1; i < SL_NORM_TABLE_N; i++)
@@ -76,4 +78,40 @@ double sl_pathloss_fast_db(const sl_pl_table_t *t, double d_m)
     int i = (int)x;
     double w = x - i;
     return (1.0 - w) * (double)t->db[i] + w * (double)t->db[i + 1];
+}
+
+double sl_pathloss_fast_gain(const sl_pl_table_t *t, double d_m)
+{
+    double d = fabs(d_m);
+    if (d >= SL_PL_TABLE_MAX_M)
+        return pow(10.0, -sl_pathloss_db(d) / 10.0);
+    double x = d * SL_PL_TABLE_RES;
+    int i = (int)x;
+    double w = x - i;
+    return (1.0 - w) * (double)t->lin[i] + w * (double)t->lin[i + 1];
+}
+
+void sl_shadow_table_init(sl_shadow_table_t *s, const sl_pl_table_t *t, double sigma_db)
+{
+    s->sigma_db = sigma_db;
+    for (int i = 0; i <= SL_NORM_TABLE_N; i++) {
+        double x = sigma_db * (double)t->inv_norm[i];
+        s->db[i] = (float)x;
+        s->lin[i] = (float)pow(10.0, -x / 10.0);
+    }
+}
+
+void sl_shadow_draw(const sl_shadow_table_t *s, cp_rng_t *rng, double *x_db, double *lin)
+{
+    double u = cp_rng_uniform(rng);
+    double x = u * SL_NORM_TABLE_N;
+    int i = (int)x;
+    if (i <= 0 || i >= SL_NORM_TABLE_N - 1) {
+        *x_db = s->sigma_db * inv_phi(u);   /* the outer bins exactly */
+        *lin = pow(10.0, -*x_db / 10.0);
+        return;
+    }
+    double w = x - i;
+    *x_db = (1.0 - w) * (double)s->db[i] + w * (double)s->db[i + 1];
+    *lin = (1.0 - w) * (double)s->lin[i] + w * (double)s->lin[i + 1];
 }

@@ -41,11 +41,28 @@ double sl_shadowing_db(cp_rng_t *rng, double sigma_db);
 #define SL_NORM_TABLE_N   4096
 typedef struct {
     float db[SL_PL_TABLE_N];
+    float lin[SL_PL_TABLE_N];          /* 10^(-PL/10): received share of P_t */
     float inv_norm[SL_NORM_TABLE_N + 1];
 } sl_pl_table_t;
 void sl_pathloss_table_init(sl_pl_table_t *t);
 double sl_pathloss_fast_db(const sl_pl_table_t *t, double d_m);
 /* One shadowing draw N(0, sigma^2) in dB from the table. */
 double sl_shadowing_fast_db(const sl_pl_table_t *t, cp_rng_t *rng, double sigma_db);
+
+/* 10^(-PL(d)/10), interpolated like sl_pathloss_fast_db (exact beyond the
+ * table): the linear-domain gain, so a summed interference needs no exp(). */
+double sl_pathloss_fast_gain(const sl_pl_table_t *t, double d_m);
+
+/* Shadowing for one sigma in dB and as the linear factor 10^(-X/10) of the
+ * same draw, so a received power is available both ways without exp() or
+ * log10(). Outer bins exact as in sl_shadowing_fast_db. */
+typedef struct {
+    double sigma_db;
+    float db[SL_NORM_TABLE_N + 1];
+    float lin[SL_NORM_TABLE_N + 1];
+} sl_shadow_table_t;
+void sl_shadow_table_init(sl_shadow_table_t *s, const sl_pl_table_t *t, double sigma_db);
+/* One draw X: *x_db = X, *lin = 10^(-X/10). */
+void sl_shadow_draw(const sl_shadow_table_t *s, cp_rng_t *rng, double *x_db, double *lin);
 
 #endif /* SL_PATHLOSS_H */
