@@ -40,6 +40,7 @@ typedef struct {
     double noise;                /* dBm over the data RBs */
     sl_bler_curve_t curve;
     double psr[NX];              /* PSR(x; P_sen), x = -1500..1500 */
+    double beta;                 /* transmissions per metre and period: density x (1 + harq) */
     double spsr, ne2, na2, cbr, alpha;
     double t3, ne3, na3;
     int use3;
@@ -64,6 +65,7 @@ void sl_analytical_cfg_default(sl_analytical_cfg_t *cfg)
     cfg->sensing_dbm = -90.5;
     cfg->shadow_sigma_db = SL_SHADOW_SIGMA_DB;
     cfg->spsr_factor = 2.0;
+    cfg->harq = 0;
 }
 
 int sl_analytical_cfg_check(const sl_analytical_cfg_t *c)
@@ -78,7 +80,7 @@ int sl_analytical_cfg_check(const sl_analytical_cfg_t *c)
         !(isnan(c->noise_dbm) || (c->noise_dbm >= -150.0 && c->noise_dbm <= -50.0)) ||
         !(c->sensing_dbm >= -130.0 && c->sensing_dbm <= -50.0) ||
         !(c->shadow_sigma_db > 0.0 && c->shadow_sigma_db <= 20.0) ||
-        !(c->spsr_factor >= 0.5 && c->spsr_factor <= 4.0))
+        !(c->spsr_factor >= 0.5 && c->spsr_factor <= 4.0) || (c->harq != 0 && c->harq != 1))
         return CP_ERR_RANGE;
     return CP_OK;
 }
@@ -124,7 +126,7 @@ int sl_analytical_cbr(const sl_analytical_cfg_t *cfg, double *cbr)
         return rc;
     if (!cbr)
         return CP_ERR_ARG;
-    double v = cbr_of(cfg, psr_sum(cfg), cfg->density_veh_per_m);
+    double v = cbr_of(cfg, psr_sum(cfg) * (1 + cfg->harq), cfg->density_veh_per_m);
     if (v < 0.0)
         return CP_ERR_RANGE;
     *cbr = v;
@@ -139,7 +141,7 @@ int sl_analytical_density_for_cbr(const sl_analytical_cfg_t *cfg, double cbr,
         return rc;
     if (!density_veh_per_m)
         return CP_ERR_ARG;
-    const double sum = psr_sum(cfg);
+    const double sum = psr_sum(cfg) * (1 + cfg->harq);   /* transmissions per vehicle */
     double lo = 1e-6, hi = 1.0;
     double chi = cbr_of(cfg, sum, hi);
     if (chi < 0.0) {   /* overloaded at 1 veh/m: the largest density that is not */
@@ -174,7 +176,10 @@ static int model_prep(model_t *m, const sl_analytical_cfg_t *cfg)
     if (rc < 0)
         return rc;
     m->c = *cfg;
-    const double beta = cfg->density_veh_per_m;
+    /* HARQ: each vehicle holds two reservations per period, so the
+     * sensing, the exclusions and the interferers see twice the density */
+    const double beta = cfg->density_veh_per_m * (1 + cfg->harq);
+    m->beta = beta;
     m->n_res = cfg->subchannels * 1000.0 / cfg->rate_hz;             /* (28) */
     m->n_cand = 0.2 * m->n_res;
     int rbs = cfg->subchannels == 4 ? 10 : 12;
@@ -267,7 +272,7 @@ static void eval_point(const model_t *m, double d, sl_analytical_point_t *out, g
     const double sigma = m->c.shadow_sigma_db;
     const double psen = m->c.sensing_dbm;
     const double mu_r = m->c.tx_power_dbm - sl_pathloss_db(d);
-    const double hd = m->c.rate_hz / 1000.0;                             /* (7) */
+    const double hd = m->c.rate_hz * (1 + m->c.harq) / 1000.0;          /* (7) */
     const double sen_pre = phi((psen - mu_r) / sigma);                  /* (10) */
 
     /* P_R grid: psen + j * STEP_DB, truncated normal weights. */
@@ -307,7 +312,7 @@ static void eval_point(const model_t *m, double d, sl_analytical_point_t *out, g
             gt->g[k] = g;
         }
 
-        const double beta = m->c.density_veh_per_m;
+        const double beta = m->beta;
         const int kmax = (int)lround(INTERF_SPAN_M * beta);
         const double nlin = pow(10.0, m->noise / 10.0);
         const double nc2 = m->n_cand * m->n_cand;
@@ -356,6 +361,17 @@ static void eval_point(const model_t *m, double d, sl_analytical_point_t *out, g
     out->p_col = m->alpha * col2 * keep + (1.0 - m->alpha) * col3 * keep;   /* (6.4), (6.5), (21) */
     out->pdr = 1.0 - out->p_hd - out->p_sen - out->p_pro - out->p_col;      /* (6) */
     out->cbr = m->cbr;
+    if (m->c.harq) {
+        /* lost only if both attempts fail; shadowing, half duplex and the
+         * interferers are independent between the two subframes, and the
+         * loss keeps the cause of the attempt that decides it */
+        const double loss = 1.0 - out->pdr;
+        out->p_hd *= loss;
+        out->p_sen *= loss;
+        out->p_pro *= loss;
+        out->p_col *= loss;
+        out->pdr = 1.0 - loss * loss;
+    }
 }
 
 /* One model set-up, then n points at distance_m[i] (or i * step when

@@ -73,6 +73,7 @@ static void ana_cfg_of(const sl_hw_cfg_t *c, sl_analytical_cfg_t *a)
                                                                  : c->packet_bytes;
     a->sensing_dbm = c->sensing_dbm;
     a->shadow_sigma_db = c->sigma_db;
+    a->harq = c->harq;
 }
 
 static int write_csv(const char *path, double v[SL_HW_NBINS][6])

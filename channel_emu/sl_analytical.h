@@ -25,6 +25,8 @@ typedef struct {
     double sensing_dbm;       /* P_sen, decoding floor and exclusion threshold   */
     double shadow_sigma_db;   /* sigma of the log-normal shadowing               */
     double spsr_factor;       /* the factor 2 of eq. (32.1), documented default 2 */
+    int harq;                 /* 1: one blind retransmission per packet (not in
+                                 the paper; docs/sidelink.md "HARQ")          */
 } sl_analytical_cfg_t;
 
 /* The BLER curves of the model are for 190-byte transport blocks. */
