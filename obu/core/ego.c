@@ -10,14 +10,13 @@
 #include "cp_log.h"
 #include "cp_time.h"
 #include "instance_dump.h"
-#include "obu.h"
-
-static int64_t clock_now(obu_t *o) { return o->clock(o->clock_ctx); }
+#include "obu_events.h"
+#include "obu_tx.h"
 
 static int64_t solver_clock(void *ctx)
 {
-    obu_t *o = ctx;
-    return clock_now(o);
+    const obu_ctx_t *o = ctx;
+    return obu_clock_now(o);
 }
 
 /* Rows of a missing fragment are those no received stripe covers; the
@@ -55,8 +54,8 @@ static void fill_missing_geometry(cp_helper_frame_t *hf, const reasm_frame_t *f)
 
 static void on_frame_done(void *ctx, const reasm_frame_t *f, int64_t now_ns)
 {
-    obu_t *o = ctx;
-    ego_t *e = &o->ego;
+    ego_t *e = ctx;
+    obu_ctx_t *o = e->o;
     (void)now_ns;
     cp_helper_frame_t *hf = &e->hf;
     memset(hf, 0, offsetof(cp_helper_frame_t, jpeg));
@@ -75,17 +74,17 @@ static void on_frame_done(void *ctx, const reasm_frame_t *f, int64_t now_ns)
     fill_missing_geometry(hf, f);
     hf->missing_fraction = (float)reasm_missing_fraction(f);
     int len = jpeg_encode(&o->codec, f->rgb, f->width, f->width * 3, f->height,
-                          (int)o->cfg.out_jpeg_quality, e->hf_jpeg, (int)sizeof e->hf_jpeg);
+                          (int)o->cfg.out_jpeg_quality, e->fr->hf_jpeg, (int)sizeof e->fr->hf_jpeg);
     if (len < 0) {
         CP_WARN(OBU_EV_ENCODE_FAIL, "re-encoding frame %lld of helper %d: %s", (long long)f->frame_id,
                 f->helper_id, cp_strerror(len));
         return;
     }
     hf->jpeg_size = len;
-    hf->jpeg = e->hf_jpeg;
+    hf->jpeg = e->fr->hf_jpeg;
     char ch[CP_CHANNEL_MAX];
     int rc = CP_PUBLISH(o->lc, cp_channel(ch, CP_CH_HELPER_FRAME, o->id), cp_helper_frame_t, hf,
-                        e->hf_buf, sizeof e->hf_buf);
+                        e->fr->hf_buf, sizeof e->fr->hf_buf);
     hf->jpeg = NULL;
     if (rc != CP_OK) {
         CP_WARN(OBU_EV_FRAME_DONE, "publishing helper frame: %s", cp_strerror(rc));
@@ -101,19 +100,19 @@ static void on_frame_done(void *ctx, const reasm_frame_t *f, int64_t now_ns)
              (long long)f->frame_id, f->n_received, f->frag_count, 100.0 * (double)hf->missing_fraction);
 }
 
-int ego_init(obu_t *o)
+int ego_init(ego_t *e, obu_ctx_t *o, ego_frames_t *frames)
 {
-    ego_t *e = &o->ego;
-    memset(e, 0, offsetof(ego_t, reasm));
-    memset(&e->grant, 0, offsetof(ego_t, hf_jpeg) - offsetof(ego_t, grant));
+    memset(e, 0, sizeof *e);
+    e->o = o;
+    e->fr = frames;
     e->phase = EGO_IDLE;
     e->cycle = 0;
     e->request_id = 0;
     e->next_cycle_ns = o->now.mono_ns + o->cfg.cycle_ms * CP_NS_PER_MS;
     e->n_acks = 0;
     e->own_persons = -1;
-    reasm_init(&e->reasm, &o->codec, o->cfg.frame_timeout_ms * CP_NS_PER_MS, o->cfg.frame_idle_ms * CP_NS_PER_MS,
-               on_frame_done, o);
+    reasm_init(&frames->reasm, &o->codec, o->cfg.frame_timeout_ms * CP_NS_PER_MS,
+               o->cfg.frame_idle_ms * CP_NS_PER_MS, on_frame_done, e);
 
     sl_analytical_cfg_t sl;
     sl_analytical_cfg_default(&sl);
@@ -141,9 +140,9 @@ int ego_init(obu_t *o)
     return CP_OK;
 }
 
-void ego_on_ack(obu_t *o, const cp_beacon_t *b)
+void ego_on_ack(ego_t *e, const cp_beacon_t *b)
 {
-    ego_t *e = &o->ego;
+    const obu_ctx_t *o = e->o;
     if (e->phase != EGO_COLLECT || b->request_id != e->request_id || !b->volunteer)
         return;
     for (int i = 0; i < e->n_acks; i++)
@@ -161,23 +160,24 @@ void ego_on_ack(obu_t *o, const cp_beacon_t *b)
     e->n_acks++;
 }
 
-void ego_on_fragment(obu_t *o, const cp_frame_fragment_t *f)
+void ego_on_fragment(ego_t *e, const cp_frame_fragment_t *f)
 {
-    reasm_status_t st = reasm_fragment(&o->ego.reasm, f, o->now.mono_ns);
+    reasm_status_t st = reasm_fragment(&e->fr->reasm, f, e->o->now.mono_ns);
     if (st == REASM_INVALID || st == REASM_CORRUPT)
         CP_WARN(OBU_EV_FRAGMENT_BAD, "fragment %d/%d of frame %lld from %d rejected: %s", f->frag_index,
                 f->frag_count, (long long)f->frame_id, f->src_id,
                 st == REASM_INVALID ? "invalid geometry or count" : "stripe does not decode");
 }
 
-void ego_on_own_persons(obu_t *o, int persons)
+void ego_on_own_persons(ego_t *e, int persons)
 {
-    o->ego.own_persons = persons;
-    o->ego.own_det_ns = o->now.mono_ns;
+    e->own_persons = persons;
+    e->own_det_ns = e->o->now.mono_ns;
 }
 
-static int needs_help(const obu_t *o)
+static int needs_help(const ego_t *e)
 {
+    const obu_ctx_t *o = e->o;
     switch (o->rs.help_mode) {
     case OBU_HELP_ALWAYS:
         return 1;
@@ -185,8 +185,8 @@ static int needs_help(const obu_t *o)
         return obu_visual_range(o) < o->cfg.help_visibility_m;
     case OBU_HELP_DETECTIONS:
         /* no recent own detections counts as seeing nothing */
-        return o->ego.own_persons < o->cfg.help_min_detections ||
-               o->now.mono_ns - o->ego.own_det_ns > 2 * o->cfg.cycle_ms * CP_NS_PER_MS;
+        return e->own_persons < o->cfg.help_min_detections ||
+               o->now.mono_ns - e->own_det_ns > 2 * o->cfg.cycle_ms * CP_NS_PER_MS;
     }
     return 1;
 }
@@ -202,9 +202,9 @@ static int acked(const ego_t *e, int32_t id)
 /* Builds the selection instance from what the ego heard: every live
  * neighbour occludes; the volunteers that answered this request are the
  * candidates. Positions are projected on the ego's heading. */
-static void build_instance(obu_t *o)
+static void build_instance(ego_t *e)
 {
-    ego_t *e = &o->ego;
+    const obu_ctx_t *o = e->o;
     sel_instance_t *in = &e->inst;
     sel_instance_defaults(in);
     in->M = (int)o->cfg.max_helpers;
@@ -224,7 +224,7 @@ static void build_instance(obu_t *o)
     r->n_candidates = 0;
     in->n_vehicles = 0;
     for (int i = 0; i < OBU_MAX_NEIGHBOURS && in->n_vehicles < SEL_MAX_VEHICLES; i++) {
-        const obu_neighbour_t *n = &o->nb[i];
+        const nbr_entry_t *n = &o->nb.e[i];
         if (n->id < 0 || o->now.mono_ns - n->last_rx_ns > o->cfg.silent_ms * CP_NS_PER_MS)
             continue;
         const cp_beacon_t *b = &n->last;
@@ -235,8 +235,7 @@ static void build_instance(obu_t *o)
         v->lane = b->lane;
         v->speed_mps = b->speed_mps >= 0.0 ? b->speed_mps : 0.0;
         double dist = sqrt(dx * dx + dy * dy);
-        v->beta = link_est_per(&o->links, link_est_find(&o->links, n->id),
-                               sl_analytical_table_per(&e->prior, dist));
+        v->beta = link_est_per(&o->nb.est, &n->link, sl_analytical_table_per(&e->prior, dist));
         v->mean_delay_ms = b->mean_delay_ms >= 0.0 ? b->mean_delay_ms : 0.0;
         v->tx_power_dbm = b->tx_power_dbm;
         v->demand_bits = b->demand_bits > 0 ? b->demand_bits : 0;
@@ -253,9 +252,9 @@ static void build_instance(obu_t *o)
     }
 }
 
-static void publish_report(obu_t *o)
+static void publish_report(ego_t *e)
 {
-    ego_t *e = &o->ego;
+    const obu_ctx_t *o = e->o;
     char ch[CP_CHANNEL_MAX];
     e->report.utime = o->now.wall_us;
     e->report.ego_id = o->id;
@@ -266,9 +265,9 @@ static void publish_report(obu_t *o)
                      e->report_buf, sizeof e->report_buf);
 }
 
-static void start_cycle(obu_t *o)
+static void start_cycle(ego_t *e)
 {
-    ego_t *e = &o->ego;
+    obu_ctx_t *o = e->o;
     int64_t period = o->cfg.cycle_ms * CP_NS_PER_MS;
     int64_t late = o->now.mono_ns - e->next_cycle_ns;
     e->cycle_start_ns = o->now.mono_ns;
@@ -283,12 +282,12 @@ static void start_cycle(obu_t *o)
     e->report.deadline_us = (int32_t)o->cfg.deadline_us;
     if (!o->have_self) {
         CP_WARN(OBU_EV_NO_STATE, "cycle %lld: no own vehicle state yet, not asking", (long long)e->cycle);
-        publish_report(o);
+        publish_report(e);
         return;
     }
-    if (!needs_help(o)) {
+    if (!needs_help(e)) {
         e->cycles_skipped++;
-        publish_report(o);
+        publish_report(e);
         return;
     }
     e->request_id++;
@@ -305,10 +304,10 @@ static void start_cycle(obu_t *o)
     req.visibility_m = obu_visual_range(o);
     req.ack_window_ms = (int32_t)o->cfg.ack_window_ms;
     req.max_helpers = (int32_t)o->cfg.max_helpers;
-    int len = cp_help_request_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, &req);
-    if (len < 0 || obu_send_control(o, o->inner_buf, len) != CP_OK) {
+    int len = cp_help_request_t_encode(o->tx.inner, 0, (int)sizeof o->tx.inner, &req);
+    if (len < 0 || obu_tx_control(o, o->tx.inner, len) != CP_OK) {
         CP_WARN(OBU_EV_REQUEST, "cycle %lld: sending the help request failed", (long long)e->cycle);
-        publish_report(o);
+        publish_report(e);
         return;
     }
     e->report.request_id = e->request_id;
@@ -322,9 +321,9 @@ static void start_cycle(obu_t *o)
  * they are still feasible and the new set is not better by switch_margin
  * (relative), since every switch costs a grant round trip and a partial
  * frame. The baselines are left as they are, for honest comparisons. */
-static void keep_previous_if_close(obu_t *o)
+static void keep_previous_if_close(ego_t *e)
 {
-    ego_t *e = &o->ego;
+    const obu_ctx_t *o = e->o;
     sel_algo_t a = e->params.algo;
     if (e->prev_n == 0 || (a != SEL_ALGO_GA && a != SEL_ALGO_EXACT && a != SEL_ALGO_GREEDY))
         return;
@@ -343,24 +342,19 @@ static void keep_previous_if_close(obu_t *o)
     }
 }
 
-static void decide(obu_t *o)
+/* Solve: the instance from what the ego heard, the solver within its
+ * budget, the hysteresis. Leaves the decision in e->res (empty on failure). */
+static void decide_solve(ego_t *e, int64_t t0, int64_t *t_built)
 {
-    ego_t *e = &o->ego;
-    cp_ego_cycle_t *r = &e->report;
-    e->phase = EGO_IDLE;
-    r->collect_us = (int32_t)((o->now.mono_ns - e->cycle_start_ns) / CP_NS_PER_US);
-    int64_t t0 = clock_now(o);
-    build_instance(o);
-    int64_t t1 = clock_now(o);
+    const obu_ctx_t *o = e->o;
+    build_instance(e);
+    *t_built = obu_clock_now(o);
     e->params.deadline_ns = t0 + o->cfg.solver_budget_us * CP_NS_PER_US;
     int rc = sel_solve(&e->inst, &e->params, &e->ws, &e->res);
     e->solver_res = e->res;
     e->kept_previous = 0;
     if (rc == CP_OK)
-        keep_previous_if_close(o);
-    int64_t t2 = clock_now(o);
-    cp_grant_t *g = &e->grant;
-    memset(g, 0, sizeof *g);
+        keep_previous_if_close(e);
     if (rc != CP_OK) {
         char why[160] = "";
         (void)sel_validate(&e->inst, why, sizeof why);
@@ -368,6 +362,14 @@ static void decide(obu_t *o)
                  cp_strerror(rc), why);
         memset(&e->res, 0, sizeof e->res);
     }
+}
+
+/* Grant: the decision as a grant_t, broadcast as a control message. */
+static void send_grant(ego_t *e)
+{
+    obu_ctx_t *o = e->o;
+    cp_grant_t *g = &e->grant;
+    memset(g, 0, sizeof *g);
     g->utime = o->now.wall_us;
     g->seq = e->cycle;
     g->ego_id = o->id;
@@ -381,11 +383,18 @@ static void decide(obu_t *o)
     g->period_ms = (int32_t)o->cfg.grant_period_ms;
     g->valid_from_utime = o->now.wall_us;
     g->valid_until_utime = o->now.wall_us + o->cfg.grant_validity_ms * 1000;
-    int len = cp_grant_t_encode(o->inner_buf, 0, (int)sizeof o->inner_buf, g);
-    if (len < 0 || obu_send_control(o, o->inner_buf, len) != CP_OK)
+    int len = cp_grant_t_encode(o->tx.inner, 0, (int)sizeof o->tx.inner, g);
+    if (len < 0 || obu_tx_control(o, o->tx.inner, len) != CP_OK)
         CP_WARN(OBU_EV_DECISION, "cycle %lld: sending the grant failed", (long long)e->cycle);
-    int64_t t3 = clock_now(o);
+}
 
+/* Report: the phase times against the deadline, the decision, the cycle
+ * report on EGO_CYCLE_<id>, and (after the deadline-bound work) the
+ * instance dump. */
+static void report_decision(ego_t *e, int64_t t0, int64_t t1, int64_t t2, int64_t t3)
+{
+    const obu_ctx_t *o = e->o;
+    cp_ego_cycle_t *r = &e->report;
     r->estimate_us = (int32_t)((t1 - t0) / CP_NS_PER_US);
     r->solve_us = (int32_t)((t2 - t1) / CP_NS_PER_US);
     r->grant_us = (int32_t)((t3 - t2) / CP_NS_PER_US);
@@ -410,30 +419,56 @@ static void decide(obu_t *o)
     e->prev_n = e->res.n_selected;
     memcpy(e->prev_ids, e->res.selected, sizeof e->prev_ids);
     e->cycles_helped++;
-    publish_report(o);
+    publish_report(e);
     CP_INFO(OBU_EV_DECISION, "cycle %lld: %d Acks of %d vehicles, selected %d (F1 %.4f F2 %.4f, %d us%s%s)",
             (long long)e->cycle, e->n_acks, e->inst.n_vehicles, e->res.n_selected, e->res.F1, e->res.F2,
             r->total_us, e->res.deadline_hit ? ", solver budget hit" : "",
             e->kept_previous ? ", kept last cycle's helpers" : "");
-    if (o->cfg.instance_dir[0])      /* after the deadline-bound work */
+    if (o->cfg.instance_dir[0])
         (void)instance_dump(o->cfg.instance_dir, e->cycle, &e->inst, &e->params, &e->solver_res,
                             &e->res, e->kept_previous);
 }
 
-void ego_tick(obu_t *o)
+/* The decision after the Ack window: solve, grant, report, each phase
+ * timed with the injected clock. */
+static void decide(ego_t *e)
 {
-    ego_t *e = &o->ego;
-    reasm_poll(&e->reasm, o->now.mono_ns);
-    if (e->phase == EGO_COLLECT && o->now.mono_ns >= e->window_end_ns)
-        decide(o);
-    if (e->phase == EGO_IDLE && o->now.mono_ns >= e->next_cycle_ns)
-        start_cycle(o);
+    const obu_ctx_t *o = e->o;
+    e->phase = EGO_IDLE;
+    e->report.collect_us = (int32_t)((o->now.mono_ns - e->cycle_start_ns) / CP_NS_PER_US);
+    int64_t t0 = obu_clock_now(o), t1;
+    decide_solve(e, t0, &t1);
+    int64_t t2 = obu_clock_now(o);
+    send_grant(e);
+    int64_t t3 = obu_clock_now(o);
+    report_decision(e, t0, t1, t2, t3);
 }
 
-int64_t ego_next_wakeup(const obu_t *o)
+void ego_tick(ego_t *e)
 {
-    const ego_t *e = &o->ego;
+    const obu_ctx_t *o = e->o;
+    reasm_poll(&e->fr->reasm, o->now.mono_ns);
+    if (e->phase == EGO_COLLECT && o->now.mono_ns >= e->window_end_ns)
+        decide(e);
+    if (e->phase == EGO_IDLE && o->now.mono_ns >= e->next_cycle_ns)
+        start_cycle(e);
+}
+
+int64_t ego_next_wakeup(const ego_t *e)
+{
     int64_t t = e->phase == EGO_COLLECT ? e->window_end_ns : e->next_cycle_ns;
-    int64_t r = reasm_next_deadline(&e->reasm);
+    int64_t r = reasm_next_deadline(&e->fr->reasm);
     return r < t ? r : t;
+}
+
+void ego_log_counters(const ego_t *e)
+{
+    const reasm_t *r = &e->fr->reasm;
+    CP_INFO(OBU_EV_STOP, "ego: %lld cycles (%lld helped, %lld skipped, %lld kept last helpers), %lld misses, %lld slips, max decision %d us; "
+            "frames %lld (%lld whole, %lld partial); fragments accepted %lld dup %lld stale %lld invalid %lld corrupt %lld",
+            (long long)e->cycle, (long long)e->cycles_helped, (long long)e->cycles_skipped,
+            (long long)e->decisions_kept,
+            (long long)e->misses, (long long)e->slips, e->max_total_us, (long long)e->frames_published,
+            (long long)e->frames_whole, (long long)e->frames_partial, (long long)r->accepted,
+            (long long)r->duplicates, (long long)r->stale, (long long)r->invalid, (long long)r->corrupt);
 }

@@ -14,11 +14,18 @@
 #include "cp_frame_fragment_t.h"
 #include "cp_grant_t.h"
 #include "cp_helper_frame_t.h"
+#include "obu_ctx.h"
 #include "reassembly.h"
 #include "select.h"
 #include "sl_analytical.h"
 
-struct obu;
+/* The ego's frame buffers (megabytes): owned by the caller of obu_init,
+ * never zeroed as a whole (reasm_init resets what it needs). */
+typedef struct {
+    reasm_t reasm;                              /* helper frames in flight */
+    uint8_t hf_jpeg[CP_MAX_JPEG_BYTES];         /* a reassembled frame, re-encoded */
+    uint8_t hf_buf[CP_MAX_JPEG_BYTES + 4096];   /* its helper_frame_t encoding */
+} ego_frames_t;
 
 typedef enum { EGO_IDLE = 0, EGO_COLLECT } ego_phase_t;
 
@@ -29,6 +36,8 @@ typedef struct {
 } ego_ack_t;
 
 typedef struct {
+    obu_ctx_t *o;               /* the OBU's shared state */
+    ego_frames_t *fr;
     ego_phase_t phase;
     int64_t cycle;              /* cycles started */
     int64_t request_id;
@@ -50,7 +59,6 @@ typedef struct {
     int64_t decisions_kept;
     sl_analytical_table_t prior;
 
-    reasm_t reasm;
     cp_grant_t grant;
     cp_ego_cycle_t report;
 
@@ -66,16 +74,16 @@ typedef struct {
     cp_helper_frame_t hf;
     uint8_t report_buf[4096];
     int64_t hf_seq;
-    /* Large buffers last: ego_init zeroes only what comes before them. */
-    uint8_t hf_jpeg[CP_MAX_JPEG_BYTES];
-    uint8_t hf_buf[CP_MAX_JPEG_BYTES + 4096];
 } ego_t;
 
-int ego_init(struct obu *o);
-void ego_on_ack(struct obu *o, const cp_beacon_t *b);
-void ego_on_fragment(struct obu *o, const cp_frame_fragment_t *f);
-void ego_on_own_persons(struct obu *o, int persons);
-void ego_tick(struct obu *o);
-int64_t ego_next_wakeup(const struct obu *o);
+/* Returns 0 or a negative cp_err_t (the analytical prior failed). */
+int ego_init(ego_t *e, obu_ctx_t *o, ego_frames_t *frames);
+void ego_on_ack(ego_t *e, const cp_beacon_t *b);
+void ego_on_fragment(ego_t *e, const cp_frame_fragment_t *f);
+void ego_on_own_persons(ego_t *e, int persons);
+void ego_tick(ego_t *e);
+int64_t ego_next_wakeup(const ego_t *e);
+/* Logs the ego's counters and the reassembly's (at shutdown). */
+void ego_log_counters(const ego_t *e);
 
 #endif

@@ -9,11 +9,19 @@
 #include "cp_frame_fragment_t.h"
 #include "cp_grant_t.h"
 #include "cp_help_request_t.h"
+#include "obu_ctx.h"
 #include "stripes.h"
 
-struct obu;
+/* The helper's frame buffers (megabytes): owned by the caller of obu_init,
+ * never zeroed, filled frame by frame. */
+typedef struct {
+    stripe_set_t stripes;       /* the frame in flight, cut and coded */
+    uint8_t rgb[OBU_MAX_FRAME_W * OBU_MAX_FRAME_H * 3];
+} helper_frames_t;
 
 typedef struct {
+    obu_ctx_t *o;               /* the OBU's shared state */
+    helper_frames_t *fr;
     int granted;                /* a grant naming us is valid */
     int32_t ego_id;
     int64_t grant_seq;
@@ -40,20 +48,20 @@ typedef struct {
     int64_t grants, frames_sent, frames_dropped, frames_skipped, fragments_sent, encode_failures,
         requests_answered;
     int64_t budget_exhausted;   /* periods that ended with fragments left */
-    /* Large buffers last: helper_init zeroes only what comes before them. */
-    stripe_set_t stripes;
-    uint8_t rgb[OBU_MAX_FRAME_W * OBU_MAX_FRAME_H * 3];
+    cp_frame_fragment_t tx_frag; /* encode scratch (kilobytes: kept off the stack) */
 } helper_t;
 
-void helper_init(struct obu *o);
-void helper_on_request(struct obu *o, const cp_help_request_t *req);
-void helper_on_grant(struct obu *o, const cp_grant_t *g);
+void helper_init(helper_t *h, obu_ctx_t *o, helper_frames_t *frames);
+void helper_on_request(helper_t *h, const cp_help_request_t *req);
+void helper_on_grant(helper_t *h, const cp_grant_t *g);
 /* A camera frame of this vehicle (jpeg points into the receive buffer). */
-void helper_on_camera(struct obu *o, int64_t frame_id, int64_t capture_utime,
+void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
                       const cp_camera_model_t *camera, const uint8_t *jpeg, int len);
-void helper_tick(struct obu *o);
-int64_t helper_next_wakeup(const struct obu *o);
+void helper_tick(helper_t *h);
+int64_t helper_next_wakeup(const helper_t *h);
 /* Bits per grant period the stream needs at the measured camera rate. */
-int64_t helper_demand_bits(const struct obu *o);
+int64_t helper_demand_bits(const helper_t *h);
+/* Logs the helper's counters (at shutdown). */
+void helper_log_counters(const helper_t *h);
 
 #endif

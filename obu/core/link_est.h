@@ -7,7 +7,11 @@
  * link that changes. Posterior mean of a Beta-Binomial:
  *   per = (prior_weight * prior + lost) / (prior_weight + expected).
  * A bitmap of the last OBU_SEQ_WINDOW sequence numbers tells late
- * (reordered) beacons from duplicates. */
+ * (reordered) beacons from duplicates.
+ *
+ * One link_est_link_t per neighbour lives in that neighbour's entry of the
+ * neighbour table (neighbours.h), so a link's evidence goes when the
+ * neighbour does. */
 #ifndef OBU_LINK_EST_H
 #define OBU_LINK_EST_H
 
@@ -15,8 +19,8 @@
 
 #include "obu_limits.h"
 
+/* The evidence about one link. */
 typedef struct {
-    int32_t id;            /* neighbour vehicle id, -1 = free */
     int64_t last_seq;      /* highest sequence number seen */
     uint64_t window;       /* bit k set: last_seq - k was received */
     int64_t first_seq;     /* first sequence number ever seen */
@@ -25,22 +29,23 @@ typedef struct {
     int64_t last_rx_ns;    /* monotonic time of the last beacon */
     double expected_eff;   /* forgetting-weighted sequence numbers spanned */
     double received_eff;   /* forgetting-weighted beacons received */
-} link_est_entry_t;
+} link_est_link_t;
 
+/* The estimator's parameters, shared by every link. */
 typedef struct {
-    link_est_entry_t e[OBU_MAX_NEIGHBOURS];
     double prior_weight;   /* pseudo-observations behind the prior */
     double forget;         /* per-sequence-number forgetting factor, 1 - 1/memory */
-    int64_t table_full;    /* beacons dropped because the table was full */
 } link_est_t;
 
 void link_est_init(link_est_t *le, double prior_weight, double memory);
-/* Records a received beacon. Returns the entry, or NULL if the table is full. */
-link_est_entry_t *link_est_observe(link_est_t *le, int32_t id, int64_t seq, int64_t now_ns);
-link_est_entry_t *link_est_find(link_est_t *le, int32_t id);
+/* Starts a link's evidence at its first beacon. */
+void link_est_start(link_est_link_t *l, int64_t seq, int64_t now_ns);
+/* Records a further received beacon of a started link. */
+void link_est_observe(const link_est_t *le, link_est_link_t *l, int64_t seq, int64_t now_ns);
 /* Beacons expected and received within the bitmap window (expected >= received). */
-void link_est_counts(const link_est_entry_t *e, int *expected, int *received);
-/* Posterior packet error rate given the model's prior at this distance. */
-double link_est_per(const link_est_t *le, const link_est_entry_t *e, double prior_per);
+void link_est_counts(const link_est_link_t *l, int *expected, int *received);
+/* Posterior packet error rate given the model's prior at this distance
+ * (l NULL: no evidence, the prior). */
+double link_est_per(const link_est_t *le, const link_est_link_t *l, double prior_per);
 
 #endif

@@ -15,7 +15,8 @@
 #include "cp_time.h"
 #include "obu.h"
 
-static obu_t obu;   /* ~40 MB of fixed buffers: static, never on the stack */
+static obu_t obu;
+static obu_frames_t frames;   /* tens of MB of frame buffers: static, never on the stack */
 
 static void usage(FILE *out)
 {
@@ -107,7 +108,7 @@ int main(int argc, char **argv)
         CP_ERROR(OBU_EV_START, "lcm_create(%s) failed (multicast needs tools/netns.sh)", url ? url : "default");
         return 1;
     }
-    int rc = obu_init(&obu, (int32_t)id, (obu_role_t)role, &cfg, lc, now_pair());
+    int rc = obu_init(&obu, (int32_t)id, (obu_role_t)role, &cfg, lc, now_pair(), &frames);
     if (rc != CP_OK) {
         CP_ERROR(OBU_EV_START, "init failed: %s", cp_strerror(rc));
         lcm_destroy(lc);
@@ -129,30 +130,7 @@ int main(int argc, char **argv)
         obu_set_time(&obu, now_pair());
         obu_tick(&obu);
     }
-    const obu_counters_t *c = &obu.cnt;
-    CP_INFO(OBU_EV_STOP, "stopping on signal %d: rx %lld (malformed %lld, unknown type %lld, bad sender %lld), "
-            "tx %lld packets %lld bytes (%lld errors), lcm errors %lld",
-            (int)cp_stop_signal, (long long)c->rx_total, (long long)c->rx_malformed,
-            (long long)c->rx_unknown_kind, (long long)c->rx_bad_sender, (long long)c->tx_packets,
-            (long long)c->tx_bytes, (long long)c->tx_errors, (long long)lcm_errors);
-    if (role == OBU_ROLE_EGO) {
-        const ego_t *e = &obu.ego;
-        const reasm_t *r = &e->reasm;
-        CP_INFO(OBU_EV_STOP, "ego: %lld cycles (%lld helped, %lld skipped, %lld kept last helpers), %lld misses, %lld slips, max decision %d us; "
-                "frames %lld (%lld whole, %lld partial); fragments accepted %lld dup %lld stale %lld invalid %lld corrupt %lld",
-                (long long)e->cycle, (long long)e->cycles_helped, (long long)e->cycles_skipped,
-                (long long)e->decisions_kept,
-                (long long)e->misses, (long long)e->slips, e->max_total_us, (long long)e->frames_published,
-                (long long)e->frames_whole, (long long)e->frames_partial, (long long)r->accepted,
-                (long long)r->duplicates, (long long)r->stale, (long long)r->invalid, (long long)r->corrupt);
-    } else {
-        const helper_t *h = &obu.helper;
-        CP_INFO(OBU_EV_STOP, "helper: %lld requests answered, %lld grants, %lld frames sent, %lld dropped, "
-                "%lld skipped while sending, %lld fragments, %lld encode failures, quality %d",
-                (long long)h->requests_answered, (long long)h->grants, (long long)h->frames_sent,
-                (long long)h->frames_dropped, (long long)h->frames_skipped, (long long)h->fragments_sent,
-                (long long)h->encode_failures, h->quality);
-    }
+    obu_log_counters(&obu, (int)cp_stop_signal, lcm_errors);
     obu_fini(&obu);
     lcm_destroy(lc);
     return 0;

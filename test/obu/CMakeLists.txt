@@ -5,6 +5,8 @@ cp_add_test(NAME test_obu_protocol SOURCES test_obu_protocol.c LIBS obu_testbed 
 cp_add_test(NAME test_obu_jpeg_abbrev SOURCES test_obu_jpeg_abbrev.c LIBS obu_testbed LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_obu_reassembly SOURCES test_obu_reassembly.c LIBS obu_testbed LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_obu_link_est SOURCES test_obu_link_est.c LIBS obu_testbed LABEL unit TIMEOUT 60)
+cp_add_test(NAME test_obu_neighbours SOURCES test_obu_neighbours.c LIBS obu_testbed LABEL unit TIMEOUT 30)
+cp_add_test(NAME test_obu_beacon SOURCES test_obu_beacon.c LIBS obu_testbed LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_obu_bad_input SOURCES test_obu_bad_input.c LIBS obu_testbed LABEL unit TIMEOUT 120)
 cp_add_script_test(NAME test_live_scenario COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_live_scenario.sh
   LABEL scenario TIMEOUT 240 SERIAL)

@@ -9,6 +9,10 @@
 #include "cp_vehicle_state_t.h"
 #include "jpeg_codec.h"
 
+/* Frame buffers of the bench's OBUs: static like cp-obu's, touched only
+ * where a role writes them. */
+static obu_frames_t frame_pool[TB_MAX_OBUS];
+
 static int64_t fake_clock(void *ctx)
 {
     return ((testbed_t *)ctx)->mono_ns;
@@ -22,11 +26,11 @@ static void on_tx(const lcm_recv_buf_t *rb, const char *ch, void *user)
     if (cp_ota_packet_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0)
         return;
     for (int i = 0; i < tb->n; i++) {
-        if (tb->muted[i] && tb->obus[i]->id == p.src_id)
+        if (tb->muted[i] && tb->obus[i]->ctx.id == p.src_id)
             return;
     }
     for (int i = 0; i < tb->n; i++) {
-        int32_t dst = tb->obus[i]->id;
+        int32_t dst = tb->obus[i]->ctx.id;
         if (dst == p.src_id)
             continue;
         if (tb->drop && tb->drop(tb->drop_ctx, &p, dst)) {
@@ -55,11 +59,17 @@ void tb_fini(testbed_t *tb)
     lcm_destroy(tb->lc);
 }
 
-void tb_add(testbed_t *tb, obu_t *o)
+int tb_start(testbed_t *tb, obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg)
 {
-    o->clock = fake_clock;
-    o->clock_ctx = tb;
+    if (tb->n >= TB_MAX_OBUS)
+        return -1;
+    obu_time_t t = {tb->mono_ns, tb->wall_us};
+    int rc = obu_init(o, id, role, cfg, tb->lc, t, &frame_pool[tb->n]);
+    if (rc != 0)
+        return rc;
+    obu_set_clock(o, fake_clock, tb);
     tb->obus[tb->n++] = o;
+    return 0;
 }
 
 static void drain(testbed_t *tb)

@@ -29,7 +29,11 @@ typedef struct {
 
 void tb_init(testbed_t *tb);
 void tb_fini(testbed_t *tb);
-void tb_add(testbed_t *tb, obu_t *o);
+/* Starts o as vehicle id in the given role on the bench: obu_init at the
+ * bench's time with frame buffers from the bench's static pool (what
+ * cp-obu's main owns), then the bench's fake clock. Returns obu_init's
+ * result. */
+int tb_start(testbed_t *tb, obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg);
 void tb_publish_state(testbed_t *tb, int32_t id, double x, int lane, double speed, int8_t role);
 /* Publishes a camera frame of a synthetic w x h image (pattern by seed). */
 void tb_publish_camera(testbed_t *tb, int32_t id, int64_t frame_id, int w, int h, int seed);

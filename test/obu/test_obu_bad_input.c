@@ -42,11 +42,8 @@ static int setup(void **state)
     cfg.help_mode[0] = '\0';
     strcpy(cfg.help_mode, "detections");
     tb_init(&tb);
-    obu_time_t t = {tb.mono_ns, tb.wall_us};
-    assert_int_equal(obu_init(&ego, 0, OBU_ROLE_EGO, &cfg, tb.lc, t), 0);
-    assert_int_equal(obu_init(&helper, 1, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
-    tb_add(&tb, &ego);
-    tb_add(&tb, &helper);
+    assert_int_equal(tb_start(&tb, &ego, 0, OBU_ROLE_EGO, &cfg), 0);
+    assert_int_equal(tb_start(&tb, &helper, 1, OBU_ROLE_HELPER, &cfg), 0);
     tb_publish_state(&tb, 0, 0, 0, 10, 1);
     tb_publish_state(&tb, 1, 40, 0, 10, 0);
     return 0;
@@ -64,7 +61,7 @@ static void test_garbage_everywhere(void **state)
     (void)state;
     const char *chans[] = {"OTA_RX_0", "OTA_RX_1", "VEH_STATE_0", "VEH_STATE_1", "CAM_1", "GT_0", "GT_1",
                            "DETECTIONS_0"};
-    int64_t before = ego.cnt.rx_malformed + helper.cnt.rx_malformed;
+    int64_t before = ego.ctx.cnt.rx_malformed + helper.ctx.cnt.rx_malformed;
     int sent = 0;
     for (int trial = 0; trial < 400; trial++) {
         size_t len = (size_t)cp_rng_range(&rng, 0, (int64_t)sizeof buf);
@@ -73,7 +70,7 @@ static void test_garbage_everywhere(void **state)
         raw(chans[trial % 8], buf, len);
         sent++;
     }
-    int64_t after = ego.cnt.rx_malformed + helper.cnt.rx_malformed;
+    int64_t after = ego.ctx.cnt.rx_malformed + helper.ctx.cnt.rx_malformed;
     printf("%d garbage messages -> %lld counted malformed\n", sent, (long long)(after - before));
     assert_int_equal(after - before, sent);
 }
@@ -84,7 +81,7 @@ static void test_wrong_type_and_truncation(void **state)
     cp_grant_t g;
     memset(&g, 0, sizeof g);
     int len = cp_grant_t_encode(buf, 0, (int)sizeof buf, &g);
-    int64_t before = helper.cnt.rx_malformed;
+    int64_t before = helper.ctx.cnt.rx_malformed;
     raw("VEH_STATE_1", buf, (size_t)len);             /* a grant where a state belongs */
     raw("CAM_1", buf, (size_t)len);
     cp_vehicle_state_t s;
@@ -95,7 +92,7 @@ static void test_wrong_type_and_truncation(void **state)
     s.vehicle_id = 77;                                 /* someone else's state on our channel */
     len = cp_vehicle_state_t_encode(buf, 0, (int)sizeof buf, &s);
     raw("VEH_STATE_1", buf, (size_t)len);
-    assert_int_equal(helper.cnt.rx_malformed - before, 4);
+    assert_int_equal(helper.ctx.cnt.rx_malformed - before, 4);
 }
 
 static void send_ota(const char *ch, int32_t src, const void *inner, int len, int16_t claim_len)
@@ -123,18 +120,18 @@ static void test_ota_lies(void **state)
     memset(&b, 0, sizeof b);
     b.vehicle_id = 9;
     int len = cp_beacon_t_encode(inner, 0, (int)sizeof inner, &b);
-    int64_t bad_sender = ego.cnt.rx_bad_sender, malformed = ego.cnt.rx_malformed,
-            unknown = ego.cnt.rx_unknown_kind;
+    int64_t bad_sender = ego.ctx.cnt.rx_bad_sender, malformed = ego.ctx.cnt.rx_malformed,
+            unknown = ego.ctx.cnt.rx_unknown_kind;
     send_ota("OTA_RX_0", 4, inner, len, 0);            /* envelope says 4, beacon says 9 */
-    assert_int_equal(ego.cnt.rx_bad_sender - bad_sender, 1);
+    assert_int_equal(ego.ctx.cnt.rx_bad_sender - bad_sender, 1);
     send_ota("OTA_RX_0", 9, inner, len - 10, 0);       /* truncated inner beacon */
-    assert_int_equal(ego.cnt.rx_malformed - malformed, 1);
+    assert_int_equal(ego.ctx.cnt.rx_malformed - malformed, 1);
     send_ota("OTA_RX_0", 9, inner, len, -5);           /* negative length */
     send_ota("OTA_RX_0", 9, inner, len, 30000);        /* length past the array */
-    assert_int_equal(ego.cnt.rx_malformed - malformed, 3);
+    assert_int_equal(ego.ctx.cnt.rx_malformed - malformed, 3);
     memset(inner, 0xab, 64);                           /* unknown inner type */
     send_ota("OTA_RX_0", 9, inner, 64, 0);
-    assert_int_equal(ego.cnt.rx_unknown_kind - unknown, 1);
+    assert_int_equal(ego.ctx.cnt.rx_unknown_kind - unknown, 1);
     /* an unknown sender with a well-formed beacon is simply a new neighbour */
     memset(&b, 0, sizeof b);
     b.vehicle_id = 12345;
@@ -158,7 +155,7 @@ static void test_bad_fragments(void **state)
     f.stripe_h = 16;
     f.payload_len = 100;
     int len = cp_frame_fragment_t_encode(inner, 0, (int)sizeof inner, &f);
-    int64_t invalid = ego.ego.reasm.invalid;
+    int64_t invalid = ego.ego.fr->reasm.invalid;
     send_ota("OTA_RX_0", 1, inner, len, 0);
     f.frag_index = 0;
     f.payload_len = -7;
@@ -168,13 +165,13 @@ static void test_bad_fragments(void **state)
     f.width = 30000;
     len = cp_frame_fragment_t_encode(inner, 0, (int)sizeof inner, &f);
     send_ota("OTA_RX_0", 1, inner, len, 0);
-    assert_int_equal(ego.ego.reasm.invalid - invalid, 3);
+    assert_int_equal(ego.ego.fr->reasm.invalid - invalid, 3);
     f.width = 320;                                     /* well formed, garbage JPEG */
     f.jpeg_quality = 50;
     len = cp_frame_fragment_t_encode(inner, 0, (int)sizeof inner, &f);
-    int64_t corrupt = ego.ego.reasm.corrupt;
+    int64_t corrupt = ego.ego.fr->reasm.corrupt;
     send_ota("OTA_RX_0", 1, inner, len, 0);
-    assert_int_equal(ego.ego.reasm.corrupt - corrupt, 1);
+    assert_int_equal(ego.ego.fr->reasm.corrupt - corrupt, 1);
 }
 
 static void test_oversized_camera_frame(void **state)
@@ -187,9 +184,9 @@ static void test_oversized_camera_frame(void **state)
     c.jpeg_size = 0;
     int len = cp_camera_frame_t_encode(buf, 0, (int)sizeof buf, &c);
     buf[len - 4] = 0x06;
-    int64_t before = helper.cnt.rx_malformed;
+    int64_t before = helper.ctx.cnt.rx_malformed;
     raw("CAM_1", buf, (size_t)len);
-    assert_int_equal(helper.cnt.rx_malformed - before, 1);
+    assert_int_equal(helper.ctx.cnt.rx_malformed - before, 1);
 }
 
 int main(void)

@@ -82,15 +82,10 @@ static int setup(void **state)
     cfg.grant_validity_ms = 1500;
     cfg.silent_ms = 400;
     tb_init(&tb);
-    obu_time_t t = {tb.mono_ns, tb.wall_us};
-    assert_int_equal(obu_init(&ego, 0, OBU_ROLE_EGO, &cfg, tb.lc, t), 0);
-    assert_int_equal(obu_init(&h1, 1, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
-    assert_int_equal(obu_init(&h2, 2, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
-    assert_int_equal(obu_init(&h3, 3, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
-    tb_add(&tb, &ego);
-    tb_add(&tb, &h1);
-    tb_add(&tb, &h2);
-    tb_add(&tb, &h3);
+    assert_int_equal(tb_start(&tb, &ego, 0, OBU_ROLE_EGO, &cfg), 0);
+    assert_int_equal(tb_start(&tb, &h1, 1, OBU_ROLE_HELPER, &cfg), 0);
+    assert_int_equal(tb_start(&tb, &h2, 2, OBU_ROLE_HELPER, &cfg), 0);
+    assert_int_equal(tb_start(&tb, &h3, 3, OBU_ROLE_HELPER, &cfg), 0);
     tb.drop = drop_fn;
     (void)lcm_subscribe(tb.lc, CP_CH_EGO_CYCLE "0", on_cycle, NULL);
     (void)lcm_subscribe(tb.lc, CP_CH_HELPER_FRAME "0", on_frame, NULL);
@@ -151,10 +146,10 @@ static void test_frames_stream_whole(void **state)
     (void)state;
     obu_t *h = selected(0);
     int before = n_frames;
-    tb_publish_camera(&tb, h->id, 1, 320, 240, 0);
+    tb_publish_camera(&tb, h->ctx.id, 1, 320, 240, 0);
     tb_run(&tb, 300);
     assert_int_equal(n_frames, before + 1);
-    assert_int_equal(last_frame.helper_id, h->id);
+    assert_int_equal(last_frame.helper_id, h->ctx.id);
     assert_int_equal(last_frame.frame_id, 1);
     assert_int_equal(last_frame.n_missing, 0);
     assert_true(last_frame.frag_count >= 15);            /* 240 rows in <= 16-row stripes */
@@ -180,13 +175,13 @@ static void test_lost_fragments_leave_holes(void **state)
 {
     (void)state;
     obu_t *h = selected(1);
-    drop_frags_of = h->id;
+    drop_frags_of = h->ctx.id;
     int before = n_frames;
-    tb_publish_camera(&tb, h->id, 2, 320, 240, 1);
+    tb_publish_camera(&tb, h->ctx.id, 2, 320, 240, 1);
     tb_run(&tb, 1500);                                    /* past the reassembly timeout */
     drop_frags_of = -1;
     assert_int_equal(n_frames, before + 1);
-    assert_int_equal(last_frame.helper_id, h->id);
+    assert_int_equal(last_frame.helper_id, h->ctx.id);
     assert_int_equal(last_frame.n_missing, 2);
     for (int k = 0; k < last_frame.frag_count; k++)
         assert_int_equal(last_frame.missing[k], (k == 2 || k == 5) ? 1 : 0);

@@ -1,0 +1,26 @@
+/* Event ids of the OBU's log lines (stable: tests and log readers match
+ * them). The OBU owns the range 100-199. */
+#ifndef OBU_EVENTS_H
+#define OBU_EVENTS_H
+
+enum {
+    OBU_EV_START = 100,
+    OBU_EV_STOP,
+    OBU_EV_MALFORMED = 110,     /* undecodable message on a subscribed channel */
+    OBU_EV_UNKNOWN_KIND,        /* OTA packet with an unknown inner type */
+    OBU_EV_BAD_SENDER,          /* inner sender id disagrees with the envelope */
+    OBU_EV_TABLE_FULL,
+    OBU_EV_REQUEST = 120,       /* ego sent a help request */
+    OBU_EV_DECISION,            /* ego decided: helpers and slots */
+    OBU_EV_MISS,                /* ego cycle missed its deadline */
+    OBU_EV_NO_STATE,            /* no own vehicle state yet */
+    OBU_EV_GRANTED = 130,       /* helper got a grant */
+    OBU_EV_GRANT_END,
+    OBU_EV_FRAME_DROP,          /* helper dropped a frame it could not send in time */
+    OBU_EV_ENCODE_FAIL,
+    OBU_EV_FRAME_DONE = 140,    /* ego closed a helper frame */
+    OBU_EV_FRAGMENT_BAD,
+    OBU_EV_SELECT_FAIL
+};
+
+#endif
