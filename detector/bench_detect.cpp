@@ -24,7 +24,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "c_runtime.h"
+#include "cp_config.h"
+#include "cp_log.h"
+#include "cp_time.h"
 #include "camera.h"
 #include "camera_lcm.h"
 #include "coco.h"
@@ -36,9 +38,7 @@
 #include "model.h"
 #include "model_resolve.h"
 
-extern "C" {
 #include "cp_rng.h"
-}
 
 using namespace cpd;
 

@@ -8,7 +8,7 @@
 
 #include <cjson/cJSON.h>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 
 namespace cpd {
 

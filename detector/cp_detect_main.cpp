@@ -11,7 +11,12 @@
 
 #include <opencv2/core/utils/logger.hpp>
 
-#include "c_runtime.h"
+#include "cp_config.h"
+#include "cp_err.h"
+#include "cp_lcm.h"
+#include "cp_log.h"
+#include "cp_signal.h"
+#include "cp_time.h"
 #include "detect_config.h"
 #include "detect_node.h"
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "c_runtime.h"
+#include "cp_config.h"
 #include "model.h"
 #include "fusion_ground.h"
 

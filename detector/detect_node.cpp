@@ -7,7 +7,10 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "c_runtime.h"
+#include "cp_err.h"
+#include "cp_lcm.h"
+#include "cp_log.h"
+#include "cp_time.h"
 #include "camera_lcm.h"
 #include "cp_channels.h"
 #include "cp_decode_safe.h"

@@ -24,6 +24,7 @@
 
 #include "box.h"
 #include "camera.h"
+#include "cp_time.h"
 #include "detect_config.h"
 #include "fusion_ground.h"
 #include "metrics.h"

@@ -7,7 +7,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 
 namespace cpd {
 

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <numeric>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 
 namespace cpd {
 

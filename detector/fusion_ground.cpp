@@ -6,7 +6,7 @@
 
 #include <Eigen/Dense>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 #include "letterbox.h"
 
 namespace cpd {

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <array>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 
 namespace cpd {
 

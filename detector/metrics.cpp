@@ -5,7 +5,7 @@
 #include <array>
 #include <numeric>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 #include "cp_limits.h"
 
 namespace cpd {

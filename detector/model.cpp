@@ -8,7 +8,8 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "c_runtime.h"
+#include "cp_err.h"
+#include "cp_time.h"
 #include "nms.h"
 #include "ssd_decode.h"
 #include "yolo_decode.h"

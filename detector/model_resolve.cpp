@@ -5,7 +5,7 @@
 #include <cstring>
 #include <sys/stat.h>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 
 namespace cpd {
 

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 
 namespace cpd {
 

@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 
 namespace cpd {
 

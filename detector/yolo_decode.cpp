@@ -1,7 +1,7 @@
 /* Darknet YOLO and YOLOv8 output decoders (layouts in yolo_decode.h). */
 #include "yolo_decode.h"
 
-#include "c_runtime.h"
+#include "cp_err.h"
 
 namespace cpd {
 

@@ -8,6 +8,10 @@
 
 #include <stdio.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define CP_CH_VEH_STATE     "VEH_STATE_"     /* + id: vehicle_state_t   */
 #define CP_CH_CAM           "CAM_"           /* + id: camera_frame_t    */
 #define CP_CH_GT            "GT_"            /* + id: ground_truth_t    */
@@ -30,5 +34,9 @@ static inline const char *cp_channel(char buf[CP_CHANNEL_MAX], const char *prefi
     (void)snprintf(buf, CP_CHANNEL_MAX, "%s%d", prefix, id);
     return buf;
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* CP_CHANNELS_H */

@@ -9,6 +9,10 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum { CP_CFG_INT, CP_CFG_DOUBLE, CP_CFG_BOOL, CP_CFG_STRING } cp_cfg_type_t;
 
 #define CP_CFG_STRING_MAX 128
@@ -46,5 +50,9 @@ void cp_config_print_help(const cp_cfg_entry_t *table, size_t n, FILE *out);
 
 /* Prints the effective values, one "key = value" per line. */
 void cp_config_print(const cp_cfg_entry_t *table, size_t n, const void *cfg, FILE *out);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* CP_CONFIG_H */

@@ -3,6 +3,10 @@
 #ifndef CP_ERR_H
 #define CP_ERR_H
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum {
     CP_OK = 0,
     CP_ERR_ARG = -1,        /* bad argument from the caller           */
@@ -18,5 +22,9 @@ typedef enum {
 
 /* Static text for a code, never NULL. */
 const char *cp_strerror(int err);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* CP_ERR_H */

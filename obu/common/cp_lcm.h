@@ -9,6 +9,10 @@
 
 #include "cp_time.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 /* Encodes msg of type T into buf (cap bytes) and publishes it on ch.
  * Evaluates to 0 on success, a negative cp_err_t otherwise. */
 #define CP_PUBLISH(lc, ch, T, msg, buf, cap) \
@@ -24,5 +28,9 @@ int cp_lcm_handle_until(lcm_t *lc, cp_mono_ns_t deadline, const volatile sig_ato
 /* Handles at most one message, waiting no longer than until deadline.
  * Returns 1 when one was handled, 0 on timeout, negative on error. */
 int cp_lcm_handle_once(lcm_t *lc, cp_mono_ns_t deadline);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* CP_LCM_H */

@@ -9,6 +9,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef enum { CP_LOG_ERROR = 0, CP_LOG_WARN = 1, CP_LOG_INFO = 2, CP_LOG_DEBUG = 3 } cp_log_level_t;
 
 extern int cp_log_level;             /* messages above it are skipped */
@@ -37,5 +41,9 @@ void cp_log_emit(int level, int event, const char *fmt, ...)
 #define CP_WARN(ev, ...)  CP_LOG(CP_LOG_WARN, (ev), __VA_ARGS__)
 #define CP_INFO(ev, ...)  CP_LOG(CP_LOG_INFO, (ev), __VA_ARGS__)
 #define CP_DEBUG(ev, ...) CP_LOG(CP_LOG_DEBUG, (ev), __VA_ARGS__)
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* CP_LOG_H */

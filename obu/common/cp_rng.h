@@ -5,6 +5,10 @@
 
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef struct {
     uint64_t s[4];
     uint64_t seed;          /* as given, for logs */
@@ -26,5 +30,9 @@ double cp_rng_exponential(cp_rng_t *r, double mean);
 double cp_rng_gamma(cp_rng_t *r, double k);
 /* Beta(a, b) from two gammas. */
 double cp_rng_beta(cp_rng_t *r, double a, double b);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* CP_RNG_H */

@@ -7,6 +7,10 @@
 #include <signal.h>
 #include <stdint.h>
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 typedef int64_t cp_mono_ns_t;   /* CLOCK_MONOTONIC, ns */
 typedef int64_t cp_wall_us_t;   /* CLOCK_REALTIME, us since the epoch */
 
@@ -34,5 +38,9 @@ void cp_period_init(cp_period_t *p, cp_mono_ns_t start, cp_mono_ns_t period);
 /* Waits for the next release. A release more than one period late counts a
  * slip and the schedule skips the missed releases instead of bursting. */
 int cp_period_wait(cp_period_t *p, const volatile sig_atomic_t *stop);
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif /* CP_TIME_H */

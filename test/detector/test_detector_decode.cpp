@@ -5,7 +5,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 #include "letterbox.h"
 #include "nms.h"
 #include "ssd_decode.h"

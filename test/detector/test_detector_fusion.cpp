@@ -4,7 +4,7 @@
 
 #include <Eigen/Dense>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 #include "camera.h"
 #include "fusion_eval.h"
 #include "fusion_ground.h"

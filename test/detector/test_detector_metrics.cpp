@@ -3,7 +3,6 @@
 #include <cmath>
 #include <vector>
 
-#include "c_runtime.h"
 #include "metrics.h"
 
 extern "C" {

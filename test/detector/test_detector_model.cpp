@@ -13,7 +13,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 #include "model.h"
 #include "model_resolve.h"
 #include "testdata.h"

@@ -10,7 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "c_runtime.h"
+#include "cp_config.h"
+#include "cp_time.h"
 #include "camera.h"
 #include "camera_lcm.h"
 #include "cp_channels.h"

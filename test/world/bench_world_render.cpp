@@ -6,9 +6,7 @@
 #include "scenario.h"
 #include "simulation.h"
 
-extern "C" {
 #include "cp_time.h"
-}
 
 #include <algorithm>
 #include <cstdio>

@@ -8,9 +8,7 @@
 #include "cp_decode_safe.h"
 #include "cp_ground_truth_t.h"
 #include "cp_vehicle_state_t.h"
-extern "C" {
 #include "cp_lcm.h"
-}
 
 #include <cstdlib>
 #include <cstring>

@@ -3,11 +3,9 @@
  * the period shows up as a slip, not as drift. */
 #include "live.h"
 
-extern "C" {
 #include "cp_err.h"
 #include "cp_log.h"
 #include "cp_time.h"
-}
 
 #include <algorithm>
 #include <cmath>

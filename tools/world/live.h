@@ -12,9 +12,7 @@
 
 #include <lcm/lcm.h>
 
-extern "C" {
 #include "cp_time.h"
-}
 
 #include <csignal>
 #include <cstdint>

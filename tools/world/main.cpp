@@ -9,10 +9,8 @@
 #include "simulation.h"
 #include "sprites.h"
 
-extern "C" {
 #include "cp_log.h"
 #include "cp_signal.h"
-}
 
 #include <cerrno>
 #include <cstdio>

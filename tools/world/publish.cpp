@@ -3,12 +3,10 @@
 
 #include "camera.h"
 
-extern "C" {
 #include "cp_channels.h"
 #include "cp_err.h"
 #include "cp_lcm.h"
 #include "cp_limits.h"
-}
 #include "cp_camera_frame_t.h"
 #include "cp_ground_truth_t.h"
 #include "cp_vehicle_state_t.h"

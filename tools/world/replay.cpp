@@ -7,10 +7,8 @@
 
 #include <cjson/cJSON.h>
 
-extern "C" {
 #include "cp_err.h"
 #include "cp_time.h"
-}
 
 #include <cmath>
 #include <cstdio>
