@@ -28,10 +28,46 @@ if(NOT TARGET cmocka::cmocka)
     INTERFACE_LINK_LIBRARIES "${CMOCKA_LIBRARIES}")
 endif()
 
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs dnn videoio video)
-find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(CycloneDDS 0.10 REQUIRED CONFIG)
-pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
+# Optional: each daemon builds with just what it needs. A folder whose
+# targets need a package that is missing skips them with one message
+# (cp_requires below); cp-obu, cp-chemu and the runtime need only LCM and
+# libturbojpeg. tools/setup.sh installs everything, so the default build has
+# every target. -DCMAKE_DISABLE_FIND_PACKAGE_<name>=ON (OpenCV, Eigen3,
+# CycloneDDS, cJSON) leaves one out on purpose.
+find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs dnn videoio video)
+find_package(Eigen3 3.3 QUIET NO_MODULE)
+find_package(CycloneDDS 0.10 QUIET CONFIG)
+if(NOT CMAKE_DISABLE_FIND_PACKAGE_cJSON)
+  pkg_check_modules(CJSON QUIET IMPORTED_TARGET libcjson)
+endif()
+set(CP_HAVE_OpenCV ${OpenCV_FOUND})
+set(CP_HAVE_Eigen3 ${Eigen3_FOUND})
+set(CP_HAVE_CycloneDDS ${CycloneDDS_FOUND})
+set(CP_HAVE_cJSON ${CJSON_FOUND})
+set(CP_PACKAGE_HINT_OpenCV "apt-get install libopencv-dev")
+set(CP_PACKAGE_HINT_Eigen3 "apt-get install libeigen3-dev")
+set(CP_PACKAGE_HINT_CycloneDDS "apt-get install cyclonedds-dev cyclonedds-tools")
+set(CP_PACKAGE_HINT_cJSON "apt-get install libcjson-dev")
+foreach(p OpenCV Eigen3 CycloneDDS cJSON)
+  if(NOT CP_HAVE_${p})
+    message(STATUS "cpobu: ${p} not found (${CP_PACKAGE_HINT_${p}}); the targets that need it are skipped")
+  endif()
+endforeach()
+
+# cp_requires(<what> <package>...): in a folder's CMakeLists.txt, skips the
+# rest of the file (return()) with a message when a package is missing.
+macro(cp_requires what)
+  set(_cp_missing "")
+  foreach(_cp_p ${ARGN})
+    if(NOT CP_HAVE_${_cp_p})
+      list(APPEND _cp_missing ${_cp_p})
+    endif()
+  endforeach()
+  if(_cp_missing)
+    message(STATUS "cpobu: skipping ${what} (needs ${_cp_missing})")
+    return()
+  endif()
+endmacro()
 
 find_package(Java COMPONENTS Development)
 find_package(Python3 COMPONENTS Interpreter)

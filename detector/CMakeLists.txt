@@ -1,6 +1,7 @@
 # The detector (issue 5): OpenCV DNN pedestrian detection, late fusion (the
 # paper's oracle rule and ground-plane fusion), metrics; cp-detect and cp-eval
 # are thin mains over the cp_detect library.
+cp_requires("detector/ (cp-detect, cp-eval)" OpenCV Eigen3 cJSON)
 add_library(cp_detect STATIC
   box.cpp
   camera.cpp

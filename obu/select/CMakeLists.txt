@@ -8,13 +8,15 @@ target_link_libraries(cp_select PUBLIC cp_common m)
 set_target_properties(cp_select PROPERTIES POSITION_INDEPENDENT_CODE ON)
 cp_warnings(cp_select)
 
-add_library(cp_select_json STATIC instance_json.c)
-target_link_libraries(cp_select_json PUBLIC cp_select PkgConfig::CJSON)
-cp_warnings(cp_select_json)
+if(CP_HAVE_cJSON)   # cp-select reads JSON instances
+  add_library(cp_select_json STATIC instance_json.c)
+  target_link_libraries(cp_select_json PUBLIC cp_select PkgConfig::CJSON)
+  cp_warnings(cp_select_json)
 
-add_executable(cp-select cp_select_main.c)
-target_link_libraries(cp-select PRIVATE cp_select_json cp_select cp_common)
-cp_warnings(cp-select)
+  add_executable(cp-select cp_select_main.c)
+  target_link_libraries(cp-select PRIVATE cp_select_json cp_select cp_common)
+  cp_warnings(cp-select)
+endif()
 
 # Random instances with the paper's distributions (tests, bench, experiments).
 add_library(cp_select_gen STATIC sel_gen.c)

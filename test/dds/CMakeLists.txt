@@ -3,6 +3,7 @@
 # in a private loopback namespace (NETNS) with a loopback-only Cyclone config
 # (notes/ecosystem.md 5.3). two_hosts.sh builds two namespaces joined by a veth
 # pair. The benchmark (label bench) is tools/bench/dds.sh.
+cp_requires("test/dds/" CycloneDDS)
 add_library(dds_probe_msgs STATIC probe_msgs.c)
 target_link_libraries(dds_probe_msgs PUBLIC cp_dds_bridge cp_common)
 cp_warnings(dds_probe_msgs)

@@ -1,5 +1,6 @@
 # Detector tests (issue 5 item 7): CMocka from C++ (cmocka.h included last,
 # inside extern "C"; notes/ecosystem.md 6.3).
+cp_requires("test/detector/" OpenCV Eigen3 cJSON)
 cp_add_test(NAME test_detector_decode SOURCES test_detector_decode.cpp LIBS cp_detect LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_detector_fusion SOURCES test_detector_fusion.cpp LIBS cp_detect LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_detector_metrics SOURCES test_detector_metrics.cpp LIBS cp_detect LABEL unit TIMEOUT 30)

@@ -1,6 +1,7 @@
 # cp-dds-bridge: LCM <-> Cyclone DDS for chosen channels (README.md).
 # DDS types from idl/cpobu_msgs.idl by idlc; the core is the library
 # cp_dds_bridge (tests link it), the daemon a thin main.
+cp_requires("tools/dds_bridge/ (cp-dds-bridge)" CycloneDDS)
 idlc_generate(TARGET cp_dds_idl FILES ${CMAKE_CURRENT_SOURCE_DIR}/idl/cpobu_msgs.idl
   WARNINGS no-implicit-extensibility)
 

@@ -1,6 +1,7 @@
 # cp-world (issue 6): the scenario-driven camera simulator. Library cp_world
 # (everything but argument parsing) + thin mains: cp-world and
 # cp-world-sprites (the silhouette extractor setup also builds on its own).
+cp_requires("tools/world/ (cp-world)" OpenCV Eigen3 cJSON)
 add_library(cp_world STATIC
   scenario.cpp road.cpp kinematics.cpp camera.cpp road_texture.cpp render.cpp
   pedestrian_sprites.cpp fog.cpp blur.cpp night.cpp ground_truth.cpp
