@@ -13,19 +13,7 @@
 #include "cp_err.h"
 #include "cp_log.h"
 #include "reselect.h"
-
-/* Event ids of cp-chemu's log lines. */
-enum {
-    EV_MALFORMED = 401,
-    EV_UNKNOWN = 402,
-    EV_OVERFLOW = 403,
-    EV_OBU_NEW = 404,
-    EV_OBU_GONE = 405,
-    EV_BG = 406,
-    EV_DELIV_FULL = 407,
-    EV_LINKS_FULL = 408,
-    EV_TX_FULL = 409,
-};
+#include "sl_events.h"
 
 #define F(name, type, field, lo, hi, def, help) \
     {name, type, offsetof(sl_emu_cfg_t, field), lo, hi, def, help}

@@ -19,10 +19,9 @@
 #include "cp_signal.h"
 #include "cp_time.h"
 #include "emu.h"
+#include "sl_events.h"
 
 int sl_daemon_main(int argc, char **argv);
-
-enum { EV_START = 410, EV_STOP = 411, EV_SLIP = 412, EV_STATS = 413, EV_LCM = 414 };
 
 /* One emulator per process (several MB): static, not on the stack. */
 static sl_emu_t emu;
@@ -46,7 +45,7 @@ static void on_state(const lcm_recv_buf_t *rbuf, const char *channel, void *user
     cp_vehicle_state_t s;
     if (cp_vehicle_state_t_decode(rbuf->data, 0, (int)rbuf->data_size, &s) < 0) {
         e->rx_malformed++;
-        CP_WARN(401, "malformed vehicle state on %s", channel);
+        CP_WARN(EV_MALFORMED, "malformed vehicle state on %s", channel);
         return;
     }
     sl_emu_on_vehicle_state(e, &s, cp_mono_now());

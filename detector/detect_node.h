@@ -26,25 +26,12 @@
 #include "camera.h"
 #include "cp_time.h"
 #include "detect_config.h"
+#include "detect_events.h"
 #include "fusion_ground.h"
 #include "metrics.h"
 #include "model.h"
 
 namespace cpd {
-
-/* Log event ids of cp-detect (cp_log.h). */
-enum DetectEvent {
-    EV_START = 500,
-    EV_MODEL = 501,
-    EV_BAD_MSG = 502,
-    EV_BAD_JPEG = 503,
-    EV_DETECT_FAIL = 504,
-    EV_BAD_CAMERA = 505,
-    EV_SOURCES_FULL = 506,
-    EV_STATS = 507,
-    EV_PUBLISH_FAIL = 508,
-    EV_STOP = 509
-};
 
 constexpr int kMaxSources = 1 + CP_MAX_HELPERS;   /* ego + helpers */
 constexpr int kGtRing = 16;  /* ground-truth frames kept per vehicle (CP_MAX_VEHICLES vehicles) */

@@ -1,7 +1,9 @@
 /* Event ids of the OBU's log lines (stable: tests and log readers match
- * them). The OBU owns the range 100-199. */
+ * them). The OBU owns the range 100-199 (obu/common/cp_events.h). */
 #ifndef OBU_EVENTS_H
 #define OBU_EVENTS_H
+
+#include "cp_events.h"
 
 enum {
     OBU_EV_START = 100,
@@ -22,5 +24,8 @@ enum {
     OBU_EV_FRAGMENT_BAD,
     OBU_EV_SELECT_FAIL
 };
+
+CP_EV_IN_RANGE(OBU_EV_START, CP_EV_OBU_FIRST);
+CP_EV_IN_RANGE(OBU_EV_SELECT_FAIL, CP_EV_OBU_FIRST);
 
 #endif

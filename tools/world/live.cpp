@@ -6,6 +6,7 @@
 #include "cp_err.h"
 #include "cp_log.h"
 #include "cp_time.h"
+#include "world_events.h"
 
 #include <algorithm>
 #include <cmath>
@@ -50,7 +51,7 @@ int run_live(Simulation &sim, lcm_t *lc, const RunOptions &opt, const volatile s
             for (const auto &f : frames) {
                 int64_t now = cp_wall_now();
                 if (pub.frame(f, f.jpeg.data(), f.jpeg.size(), now, capture) < 0)
-                    CP_WARN(601, "CAM_%d frame %lld not published", f.vehicle_id, (long long)f.frame_id);
+                    CP_WARN(EV_PUBLISH_FAIL, "CAM_%d frame %lld not published", f.vehicle_id, (long long)f.frame_id);
                 (void)pub.truth(f, now);
             }
             ++st->camera_ticks;

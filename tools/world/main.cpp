@@ -11,6 +11,7 @@
 
 #include "cp_log.h"
 #include "cp_signal.h"
+#include "world_events.h"
 
 #include <cerrno>
 #include <cstdio>
@@ -133,10 +134,10 @@ int main(int argc, char **argv)
                 std::fprintf(stderr, "cp-world: cannot create LCM (%s)\n", url.empty() ? "default" : url.c_str());
                 return 1;
             }
-            CP_INFO(600, "replay %s: %ld ticks at %g Hz", replay_dir.c_str(), ds.ticks, ds.rate_hz);
+            CP_INFO(cpw::EV_REPLAY_START, "replay %s: %ld ticks at %g Hz", replay_dir.c_str(), ds.ticks, ds.rate_hz);
             cpw::RunStats st;
             int rc = cpw::run_replay(ds, lc, opt, &cp_stop_signal, &st);
-            CP_INFO(602, "replay done: ticks %ld camera_ticks %ld frames %llu truths %llu states %llu slips %lld "
+            CP_INFO(cpw::EV_REPLAY_DONE, "replay done: ticks %ld camera_ticks %ld frames %llu truths %llu states %llu slips %lld "
                          "max_late_ms %.3f errors %llu%s",
                     st.ticks, st.camera_ticks, (unsigned long long)st.pub.frames,
                     (unsigned long long)st.pub.truths, (unsigned long long)st.pub.states, (long long)st.slips,
@@ -154,7 +155,7 @@ int main(int argc, char **argv)
         if (!have_seed)
             seed = sc.seed;
         cpw::SpriteSet spr = cpw::load_sprites(sprites);
-        CP_INFO(603, "scenario %s: %zu vehicles, %zu pedestrians, seed %llu, %zu sprites", sc.name.c_str(),
+        CP_INFO(cpw::EV_SCENARIO, "scenario %s: %zu vehicles, %zu pedestrians, seed %llu, %zu sprites", sc.name.c_str(),
                 sc.vehicles.size(), sc.pedestrians.size(), seed, spr.sprites.size());
         cpw::Simulation sim(sc, spr, seed);
         if (!export_dir.empty()) {
@@ -164,7 +165,7 @@ int main(int argc, char **argv)
                 return 2;
             }
             long ticks = cpw::run_export(sim, sc, export_dir, frames);
-            CP_INFO(604, "exported %s: %ld ticks, %zu cameras", export_dir.c_str(), ticks, sim.cameras().size());
+            CP_INFO(cpw::EV_EXPORTED, "exported %s: %ld ticks, %zu cameras", export_dir.c_str(), ticks, sim.cameras().size());
             return 0;
         }
         lcm_t *lc = lcm_create(url.empty() ? nullptr : url.c_str());
@@ -174,7 +175,7 @@ int main(int argc, char **argv)
         }
         cpw::RunStats st;
         int rc = cpw::run_live(sim, lc, opt, &cp_stop_signal, &st);
-        CP_INFO(605, "live done: ticks %ld camera_ticks %ld frames %llu truths %llu states %llu slips %lld "
+        CP_INFO(cpw::EV_LIVE_DONE, "live done: ticks %ld camera_ticks %ld frames %llu truths %llu states %llu slips %lld "
                      "max_late_ms %.3f render_ms_mean %.1f render_ms_max %.1f errors %llu%s",
                 st.ticks, st.camera_ticks, (unsigned long long)st.pub.frames, (unsigned long long)st.pub.truths,
                 (unsigned long long)st.pub.states, (long long)st.slips, (double)st.max_late_ns / 1e6,
