@@ -13,6 +13,7 @@
 #include <time.h>
 
 #include "cp_channels.h"
+#include "cp_cli.h"
 #include "cp_err.h"
 #include "cp_lcm.h"
 #include "cp_log.h"
@@ -57,14 +58,35 @@ static void on_ota(const lcm_recv_buf_t *rbuf, const char *channel, void *user)
     (void)sl_emu_on_ota_tx(user, rbuf->data, (int)rbuf->data_size);
 }
 
-static void usage(FILE *f)
+/* The live daemon's command line: the runtime's (cp_cli.h) over the config
+ * table; --seed and --perfect are named settings. */
+static int check(void *ctx, char *err, size_t errlen)
 {
-    fprintf(f,
-            "usage: cp-chemu [--config FILE] [--set KEY=VALUE]... [--perfect] [--seed N]\n"
-            "       cp-chemu --simulate [flags]   (offline; --simulate --help lists them)\n"
-            "Live LTE-V2X Mode 4 sidelink emulator: OTA_TX -> OTA_RX_<id>, LINK_STATS.\n"
-            "Config keys (file lines 'key = value', or --set):\n");
-    cp_config_print_help(sl_emu_cfg_table, sl_emu_cfg_table_n, f);
+    const sl_emu_cfg_t *cfg = ctx;
+    const char *why = NULL;
+    if (sl_emu_cfg_check(cfg, &why) < 0) {
+        (void)snprintf(err, errlen, "%s", why);
+        return -1;
+    }
+    if (cp_log_parse_level(cfg->log_level) < 0) {
+        (void)snprintf(err, errlen, "log_level: '%s' is not error, warn, info or debug", cfg->log_level);
+        return -1;
+    }
+    return 0;
+}
+
+static int parse_args(int argc, char **argv, sl_emu_cfg_t *cfg)
+{
+    static const cp_cli_opt_t opts[] = {
+        {"--seed", "seed", "N", "the same as --set seed=N"},
+        {"--perfect", "perfect", NULL, "the same as --set perfect=true"},
+    };
+    sl_emu_cfg_default(cfg);
+    cp_cli_t cli = {.prog = "cp-chemu", .synopsis = "[options]\n       cp-chemu --simulate [flags]   (offline; --simulate --help lists them)",
+                    .about = "Live LTE-V2X Mode 4 sidelink emulator: OTA_TX -> OTA_RX_<id>, LINK_STATS.",
+                    .table = sl_emu_cfg_table, .n_table = sl_emu_cfg_table_n, .cfg = cfg, .opts = opts,
+                    .n_opts = sizeof opts / sizeof opts[0], .check = check, .ctx = cfg};
+    return cp_cli_parse(&cli, argc, argv);
 }
 
 /* Handles LCM traffic until the absolute monotonic deadline, then sleeps to
@@ -92,42 +114,10 @@ static int wait_until(lcm_t *lc, int64_t deadline)
 int sl_daemon_main(int argc, char **argv)
 {
     sl_emu_cfg_t cfg;
-    sl_emu_cfg_default(&cfg);
-    char err[256];
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int rc = 0;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(a, "--config") && i + 1 < argc) {
-            rc = cp_config_load(sl_emu_cfg_table, sl_emu_cfg_table_n, &cfg, argv[++i], err, sizeof err);
-        } else if (!strcmp(a, "--set") && i + 1 < argc) {
-            rc = cp_config_set_pair(sl_emu_cfg_table, sl_emu_cfg_table_n, &cfg, argv[++i], err, sizeof err);
-        } else if (!strcmp(a, "--seed") && i + 1 < argc) {
-            rc = cp_config_set(sl_emu_cfg_table, sl_emu_cfg_table_n, &cfg, "seed", argv[++i], err, sizeof err);
-        } else if (!strcmp(a, "--perfect")) {
-            cfg.perfect = 1;
-        } else {
-            fprintf(stderr, "cp-chemu: unknown or incomplete argument '%s' (--help)\n", a);
-            return 2;
-        }
-        if (rc < 0) {
-            fprintf(stderr, "cp-chemu: %s\n", err);
-            return 2;
-        }
-    }
-    const char *why = NULL;
-    if (sl_emu_cfg_check(&cfg, &why) < 0) {
-        fprintf(stderr, "cp-chemu: %s\n", why);
-        return 2;
-    }
-    int level = cp_log_parse_level(cfg.log_level);
-    if (level < 0) {
-        fprintf(stderr, "cp-chemu: log_level: '%s' is not error, warn, info or debug\n", cfg.log_level);
-        return 2;
-    }
-    cp_log_init("cp-chemu", level);
+    int prc = parse_args(argc, argv, &cfg);
+    if (prc != CP_CLI_RUN)
+        return prc;
+    cp_log_init("cp-chemu", cp_log_parse_level(cfg.log_level));
     if (cp_signal_install() < 0) {
         fprintf(stderr, "cp-chemu: cannot install signal handlers\n");
         return 1;

@@ -1,5 +1,5 @@
-/* cp-detect: the ego's perception daemon (issue 5 item 4). Thin main over
- * DetectNode (detect_node.h): arguments and config table, LCM, the loop that
+/* cp-detect: the ego's perception daemon. Thin main over DetectNode
+ * (detect_node.h): arguments (cp_cli.h over the config table), LCM, the loop that
  * drains the bus without blocking while frames are pending and detects the
  * newest frame of each source, clean stop on SIGINT/SIGTERM. */
 #include <cerrno>
@@ -11,6 +11,7 @@
 
 #include <opencv2/core/utils/logger.hpp>
 
+#include "cp_cli.h"
 #include "cp_config.h"
 #include "cp_err.h"
 #include "cp_lcm.h"
@@ -22,15 +23,40 @@
 
 namespace {
 
-const char *kUsage =
-    "usage: cp-detect --ego-id N [--model NAME|PATH] [--config FILE] [--set k=v]... [--help]\n"
-    "Detects pedestrians in CAM_<N> and HELPER_FRAME_<N>, publishes DETECTIONS_<N>, FUSED_<N>,\n"
-    "and EVAL_<N> when GT_<vehicle> is on the bus. Settings (--set key=value or a config file):\n";
+const cp_cli_opt_t kOpts[] = {
+    {"--ego-id", nullptr, "N", "the ego vehicle whose frames are detected (required)"},
+    {"--model", "model", "NAME|PATH", "the same as --set model=NAME|PATH"},
+};
 
-int usage(const std::string &msg)
+struct Args {
+    const cpd::DetectConfig *cfg;
+    long ego = -1;
+    int level = -1;
+};
+
+int on_option(void *ctx, const char *, const char *v, char *err, std::size_t errlen)
 {
-    std::fprintf(stderr, "cp-detect: %s (see --help)\n", msg.c_str());
-    return 2;
+    Args &a = *static_cast<Args *>(ctx);
+    char *end = nullptr;
+    errno = 0;
+    a.ego = std::strtol(v, &end, 10);
+    if (end == v || *end || errno || a.ego < 0 || a.ego > 1000000) {
+        std::snprintf(err, errlen, "needs a vehicle id (0..1000000), got '%s'", v);
+        return -1;
+    }
+    return 0;
+}
+
+int check(void *ctx, char *err, std::size_t errlen)
+{
+    Args &a = *static_cast<Args *>(ctx);
+    std::string e;
+    if (a.ego < 0)
+        e = "--ego-id is required";
+    else if ((a.level = cpd::config_log_level(*a.cfg, e)) >= 0)
+        return 0;
+    std::snprintf(err, errlen, "%s", e.c_str());
+    return -1;
 }
 
 void log_stats(const cpd::DetectStats &s, const char *when)
@@ -44,76 +70,9 @@ void log_stats(const cpd::DetectStats &s, const char *when)
             s.max_wait_ms, s.max_latency_ms);
 }
 
-} // namespace
-
-int main(int argc, char **argv)
+/* Until a signal: returns 0, or 1 when LCM receiving failed. */
+int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg)
 {
-    /* OpenCV's own log lines would break the one-line error rule; its
-     * failures reach us as exceptions and are reported there. */
-    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-    std::size_t ntab;
-    const cp_cfg_entry_t *tab = cpd::detect_config_table(&ntab);
-    cpd::DetectConfig cfg;
-    if (cp_config_defaults(tab, ntab, &cfg) < 0)
-        return 1;
-    long ego = -1;
-    cpd::ConfigArgs cargs;
-    std::string e;
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        if (!std::strcmp(a, "-h") || !std::strcmp(a, "--help")) {
-            std::fputs(kUsage, stdout);
-            cp_config_print_help(tab, ntab, stdout);
-            return 0;
-        }
-        if (i + 1 >= argc)
-            return usage(std::string("option '") + a + "' needs a value");
-        const char *v = argv[++i];
-        if (!std::strcmp(a, "--ego-id")) {
-            char *end = nullptr;
-            errno = 0;
-            ego = std::strtol(v, &end, 10);
-            if (end == v || *end || errno || ego < 0 || ego > 1000000)
-                return usage(std::string("--ego-id needs a vehicle id (0..1000000), got '") + v + "'");
-        } else {
-            const int taken = cpd::config_option(cfg, cargs, a, v, e);
-            if (taken < 0) {
-                std::fprintf(stderr, "cp-detect: %s\n", e.c_str());
-                return 2;
-            }
-            if (taken == 0)
-                return usage(std::string("unknown option '") + a + "'");
-        }
-    }
-    if (cpd::config_finish(cfg, cargs, e) < 0) {
-        std::fprintf(stderr, "cp-detect: %s\n", e.c_str());
-        return 2;
-    }
-    if (ego < 0)
-        return usage("--ego-id is required");
-    const int level = cp_log_parse_level(cfg.log_level);
-    if (level < 0)
-        return usage(std::string("log_level '") + cfg.log_level + "' is not error, warn, info or debug");
-    cp_log_init("cp-detect", level);
-
-    lcm_t *lc = lcm_create(cfg.lcm_url[0] ? cfg.lcm_url : nullptr);
-    if (!lc) {
-        std::fprintf(stderr, "cp-detect: cannot create LCM instance (url '%s')\n", cfg.lcm_url);
-        return 1;
-    }
-    cpd::DetectNode node;
-    if (node.init(cfg, static_cast<int>(ego), lc, e) < 0 || node.subscribe(e) < 0) {
-        std::fprintf(stderr, "cp-detect: %s\n", e.c_str());
-        lcm_destroy(lc);
-        return 2;
-    }
-    if (cp_signal_install() < 0) {
-        std::fprintf(stderr, "cp-detect: cannot install signal handlers\n");
-        lcm_destroy(lc);
-        return 1;
-    }
-    CP_INFO(cpd::EV_START, "ego %ld: detecting CAM_%ld and HELPER_FRAME_%ld", ego, ego, ego);
-
     const cp_mono_ns_t stats_period = static_cast<cp_mono_ns_t>(cfg.stats_every_s) * CP_NS_PER_S;
     cp_mono_ns_t next_stats = cp_mono_now() + stats_period;
     int rc = 0;
@@ -137,6 +96,56 @@ int main(int argc, char **argv)
             next_stats += stats_period;
         }
     }
+    return rc;
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    /* OpenCV's own log lines would break the one-line error rule; its
+     * failures reach us as exceptions and are reported there. */
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    cpd::DetectConfig cfg;
+    cp_cli_t cli;
+    if (!cpd::config_cli(cfg, "cp-detect", cli))
+        return 1;
+    Args args;
+    args.cfg = &cfg;
+    cli.synopsis = "--ego-id N [options]";
+    cli.about = "Detects pedestrians in CAM_<N> and HELPER_FRAME_<N>, publishes DETECTIONS_<N>, FUSED_<N>,\n"
+                "and EVAL_<N> when GT_<vehicle> is on the bus.";
+    cli.opts = kOpts;
+    cli.n_opts = sizeof kOpts / sizeof kOpts[0];
+    cli.on_option = on_option;
+    cli.check = check;
+    cli.ctx = &args;
+    const int prc = cp_cli_parse(&cli, argc, argv);
+    if (prc != CP_CLI_RUN)
+        return prc;
+    const long ego = args.ego;
+    cp_log_init("cp-detect", args.level);
+    std::string e;
+
+    lcm_t *lc = lcm_create(cfg.lcm_url[0] ? cfg.lcm_url : nullptr);
+    if (!lc) {
+        std::fprintf(stderr, "cp-detect: cannot create LCM instance (url '%s')\n", cfg.lcm_url);
+        return 1;
+    }
+    cpd::DetectNode node;
+    if (node.init(cfg, static_cast<int>(ego), lc, e) < 0 || node.subscribe(e) < 0) {
+        std::fprintf(stderr, "cp-detect: %s\n", e.c_str());
+        lcm_destroy(lc);
+        return 2;
+    }
+    if (cp_signal_install() < 0) {
+        std::fprintf(stderr, "cp-detect: cannot install signal handlers\n");
+        lcm_destroy(lc);
+        return 1;
+    }
+    CP_INFO(cpd::EV_START, "ego %ld: detecting CAM_%ld and HELPER_FRAME_%ld", ego, ego, ego);
+
+    const int rc = run(node, lc, cfg);
     log_stats(node.stats(), "final");
     CP_INFO(cpd::EV_STOP, "stopped (signal %d)", static_cast<int>(cp_stop_signal));
     lcm_destroy(lc);

@@ -1,5 +1,6 @@
-/* cp-eval: measures a person detector on a COCO-format folder (issue 5 item
- * 5). Thin main over eval_run.h / model.h; prints one JSON object on stdout.
+/* cp-eval: measures a person detector on a COCO-format folder. Thin main
+ * over eval_run.h / model.h (arguments: cp_cli.h over the detector's config
+ * table); prints one JSON object on stdout.
  * Exit 0 on success, 2 on bad arguments or input, 1 on an internal failure. */
 #include <cmath>
 #include <cstdio>
@@ -14,6 +15,7 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include "coco.h"
+#include "cp_cli.h"
 #include "detect_config.h"
 #include "eval_run.h"
 #include "model.h"
@@ -21,21 +23,27 @@
 
 namespace {
 
-const char *kUsage =
-    "usage: cp-eval --images DIR --gt COCO.json [--model NAME|PATH] [--dets RESULTS.json]\n"
-    "               [--score S] [--category person] [--plot PR.png] [--draw DIR]\n"
-    "               [--save-dets RESULTS.json] [--min-score S] [--config FILE] [--set k=v]...\n"
-    "Runs the model (default yolov3-tiny) over the images of COCO.json (file_name relative to\n"
-    "DIR), or takes detections from a COCO results file, and prints JSON metrics: precision,\n"
-    "recall, f1 at score S (default 0.25), mean_iou of matched boxes, ap50 (VOC all-point,\n"
-    "IoU 0.5), counts. iscrowd/ignore boxes count neither as hits nor misses. --min-score is\n"
-    "the detector's own threshold for the AP curve (default 0.05). Settings (--set):\n";
+const cp_cli_opt_t kOpts[] = {
+    {"--images", nullptr, "DIR", "folder of the images (file_name in COCO.json is relative to it); required"},
+    {"--gt", nullptr, "COCO.json", "ground truth, COCO format; required"},
+    {"--model", nullptr, "NAME|PATH", "the detector (default yolov3-tiny); excludes --dets"},
+    {"--dets", nullptr, "RESULTS.json", "take detections from a COCO results file instead of a model"},
+    {"--score", nullptr, "S", "score threshold of precision, recall, f1 (default 0.25)"},
+    {"--min-score", nullptr, "S", "the detector's own threshold for the AP curve (default 0.05)"},
+    {"--category", nullptr, "NAME", "the COCO category measured (default person)"},
+    {"--plot", nullptr, "PR.png", "write the precision-recall plot"},
+    {"--draw", nullptr, "DIR", "write every image with its boxes drawn"},
+    {"--save-dets", nullptr, "RESULTS.json", "write the detections as a COCO results file"},
+};
 
-int usage_error(const std::string &msg)
-{
-    std::fprintf(stderr, "cp-eval: %s (see --help)\n", msg.c_str());
-    return 2;
-}
+struct Args {
+    cpd::DetectConfig *cfg = nullptr;
+    const cp_cfg_entry_t *tab = nullptr;
+    std::size_t ntab = 0;
+    std::string images, gt_path, dets_path, plot, draw, save, category = "person";
+    double score = 0.25, min_score = 0.05;
+    bool model_given = false;
+};
 
 bool parse_unit(const char *s, double &v)
 {
@@ -64,69 +72,51 @@ void json_string(const char *key, const std::string &v, bool comma)
     std::printf("\"%s\n", comma ? "," : "");
 }
 
-} // namespace
-
-int main(int argc, char **argv)
+int on_option(void *ctx, const char *flag, const char *v, char *err, std::size_t errlen)
 {
-    /* OpenCV's own log lines would break the one-line error rule; its
-     * failures reach us as exceptions and are reported there. */
-    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-    std::size_t ntab;
-    const cp_cfg_entry_t *tab = cpd::detect_config_table(&ntab);
-    cpd::DetectConfig cfg;
-    if (cp_config_defaults(tab, ntab, &cfg) < 0)
-        return 1;
-    std::string images, gt_path, dets_path, plot, draw, save, category = "person";
-    double score = 0.25, min_score = 0.05;
-    cpd::ConfigArgs cargs;
-    std::string e;
-    for (int i = 1; i < argc; ++i) {
-        const char *a = argv[i];
-        const bool has = i + 1 < argc;
-        if (!std::strcmp(a, "-h") || !std::strcmp(a, "--help")) {
-            std::fputs(kUsage, stdout);
-            cp_config_print_help(tab, ntab, stdout);
-            return 0;
+    Args &a = *static_cast<Args *>(ctx);
+    const std::string f = flag;
+    if (f == "--score" || f == "--min-score") {
+        if (!parse_unit(v, f == "--score" ? a.score : a.min_score)) {
+            std::snprintf(err, errlen, "needs a number in [0,1], got '%s'", v);
+            return -1;
         }
-        if (!has)
-            return usage_error(std::string("option '") + a + "' needs a value");
-        const char *v = argv[++i];
-        if (!std::strcmp(a, "--images")) images = v;
-        else if (!std::strcmp(a, "--gt")) gt_path = v;
-        else if (!std::strcmp(a, "--dets")) dets_path = v;
-        else if (!std::strcmp(a, "--plot")) plot = v;
-        else if (!std::strcmp(a, "--draw")) draw = v;
-        else if (!std::strcmp(a, "--save-dets")) save = v;
-        else if (!std::strcmp(a, "--category")) category = v;
-        else if (!std::strcmp(a, "--score")) {
-            if (!parse_unit(v, score))
-                return usage_error(std::string("--score needs a number in [0,1], got '") + v + "'");
-        } else if (!std::strcmp(a, "--min-score")) {
-            if (!parse_unit(v, min_score))
-                return usage_error(std::string("--min-score needs a number in [0,1], got '") + v + "'");
-        } else {
-            const int taken = cpd::config_option(cfg, cargs, a, v, e);
-            if (taken < 0) {
-                std::fprintf(stderr, "cp-eval: %s\n", e.c_str());
-                return 2;
-            }
-            if (taken == 0)
-                return usage_error(std::string("unknown option '") + a + "'");
-        }
+        return 0;
     }
-    if (cpd::config_finish(cfg, cargs, e) < 0) {
-        std::fprintf(stderr, "cp-eval: %s\n", e.c_str());
-        return 2;
+    if (f == "--model") {
+        a.model_given = true;
+        return cp_config_set(a.tab, a.ntab, a.cfg, "model", v, err, errlen) == 0 ? 0 : -1;
     }
-    if (images.empty() || gt_path.empty())
-        return usage_error("--images and --gt are required");
-    if (!dets_path.empty() && cargs.model)
-        return usage_error("--dets and --model exclude each other");
-    if (!is_dir(images))
-        return usage_error(std::string("--images: not a folder: ") + images.c_str());
-    if (!draw.empty() && !is_dir(draw))
-        return usage_error(std::string("--draw: not a folder: ") + draw.c_str());
+    std::string *dst = f == "--images" ? &a.images : f == "--gt" ? &a.gt_path : f == "--dets" ? &a.dets_path
+                       : f == "--plot" ? &a.plot : f == "--draw" ? &a.draw : f == "--save-dets" ? &a.save
+                                                                               : &a.category;
+    *dst = v;
+    return 0;
+}
 
+int check(void *ctx, char *err, std::size_t errlen)
+{
+    const Args &a = *static_cast<Args *>(ctx);
+    std::string e;
+    if (a.images.empty() || a.gt_path.empty())
+        e = "--images and --gt are required";
+    else if (!a.dets_path.empty() && a.model_given)
+        e = "--dets and --model exclude each other";
+    else if (!is_dir(a.images))
+        e = "--images: not a folder: " + a.images;
+    else if (!a.draw.empty() && !is_dir(a.draw))
+        e = "--draw: not a folder: " + a.draw;
+    std::snprintf(err, errlen, "%s", e.c_str());
+    return e.empty() ? 0 : -1;
+}
+
+/* Measures and prints the JSON report: 0, or 2 with one line on stderr. */
+int run(const Args &args, const cpd::DetectConfig &cfg)
+{
+    const std::string &images = args.images, &gt_path = args.gt_path, &dets_path = args.dets_path,
+                      &plot = args.plot, &draw = args.draw, &save = args.save, &category = args.category;
+    const double score = args.score, min_score = args.min_score;
+    std::string e;
     cpd::CocoGt gt;
     if (cpd::coco_load_gt(gt_path, category, gt, e) < 0) {
         std::fprintf(stderr, "cp-eval: %s\n", e.c_str());
@@ -220,4 +210,34 @@ int main(int argc, char **argv)
     json_string("model", model_label, false);
     std::printf("}\n");
     return 0;
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    /* OpenCV's own log lines would break the one-line error rule; its
+     * failures reach us as exceptions and are reported there. */
+    cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    cpd::DetectConfig cfg;
+    cp_cli_t cli;
+    if (!cpd::config_cli(cfg, "cp-eval", cli))
+        return 1;
+    Args args;
+    args.cfg = &cfg;
+    args.tab = cli.table;
+    args.ntab = cli.n_table;
+    cli.synopsis = "--images DIR --gt COCO.json [options]";
+    cli.about = "Runs the model over the images of COCO.json, or takes detections from a COCO results file, and\n"
+                "prints JSON metrics: precision, recall, f1 at --score, mean_iou of matched boxes, ap50 (VOC\n"
+                "all-point, IoU 0.5), counts. iscrowd/ignore boxes count neither as hits nor misses.";
+    cli.opts = kOpts;
+    cli.n_opts = sizeof kOpts / sizeof kOpts[0];
+    cli.on_option = on_option;
+    cli.check = check;
+    cli.ctx = &args;
+    const int prc = cp_cli_parse(&cli, argc, argv);
+    if (prc != CP_CLI_RUN)
+        return prc;
+    return run(args, cfg);
 }

@@ -1,6 +1,8 @@
 /* The cp-detect / cp-eval config table. */
 #include "detect_config.h"
 
+#include "cp_log.h"
+
 #include <cstddef>
 #include <cstdio>
 #include <cstring>
@@ -53,47 +55,24 @@ const cp_cfg_entry_t *detect_config_table(std::size_t *n)
     return kTable;
 }
 
-int config_option(DetectConfig &cfg, ConfigArgs &a, const char *opt, const char *val, std::string &err)
+bool config_cli(DetectConfig &cfg, const char *prog, cp_cli_t &cli)
 {
     std::size_t n;
     const cp_cfg_entry_t *tab = detect_config_table(&n);
-    char e[256];
-    if (!std::strcmp(opt, "--config")) {
-        if (cp_config_load(tab, n, &cfg, val, e, sizeof e) < 0) {
-            err = e;
-            return -1;
-        }
-        return 1;
-    }
-    if (!std::strcmp(opt, "--set")) {
-        a.sets.push_back(val);
-        return 1;
-    }
-    if (!std::strcmp(opt, "--model")) {
-        a.model = val;
-        return 1;
-    }
-    return 0;
+    cli = cp_cli_t{};
+    cli.prog = prog;
+    cli.table = tab;
+    cli.n_table = n;
+    cli.cfg = &cfg;
+    return cp_config_defaults(tab, n, &cfg) >= 0;
 }
 
-int config_finish(DetectConfig &cfg, const ConfigArgs &a, std::string &err)
+int config_log_level(const DetectConfig &c, std::string &err)
 {
-    std::size_t n;
-    const cp_cfg_entry_t *tab = detect_config_table(&n);
-    char e[256];
-    for (const char *s : a.sets)
-        if (cp_config_set_pair(tab, n, &cfg, s, e, sizeof e) < 0) {
-            err = std::string("--set ") + s + ": " + e;
-            return -1;
-        }
-    if (a.model) {
-        if (std::strlen(a.model) >= sizeof cfg.model) {
-            err = "--model path too long";
-            return -1;
-        }
-        std::snprintf(cfg.model, sizeof cfg.model, "%s", a.model);
-    }
-    return 0;
+    const int level = cp_log_parse_level(c.log_level);
+    if (level < 0)
+        err = std::string("log_level '") + c.log_level + "' is not error, warn, info or debug";
+    return level;
 }
 
 DetectorParams detector_params(const DetectConfig &c)

@@ -1,14 +1,14 @@
 /* Settings of cp-detect and cp-eval as one cp_config table (obu/common
- * cp_config.h): a file of "key = value" lines (--config) and --set k=v, and
- * --help prints the table. Model and detector keys are shared by both tools;
+ * cp_config.h), so both take the command line every daemon takes
+ * (obu/common/cp_cli.h): --config, --set, --print-config, --help. Model and detector keys are shared by both tools;
  * the rest only matter to the daemon. */
 #ifndef CP_DETECT_CONFIG_H
 #define CP_DETECT_CONFIG_H
 
 #include <cstddef>
 #include <string>
-#include <vector>
 
+#include "cp_cli.h"
 #include "cp_config.h"
 #include "model.h"
 #include "fusion_ground.h"
@@ -44,20 +44,14 @@ struct DetectConfig {
 
 const cp_cfg_entry_t *detect_config_table(std::size_t *n);
 
-/* The command-line options both tools share: --config FILE (applied at
- * once, in order), --set k=v (applied by config_finish, after every file),
- * --model NAME|PATH (applied last). */
-struct ConfigArgs {
-    std::vector<const char *> sets;
-    const char *model = nullptr;
-};
+/* The command line of cp-detect and cp-eval (obu/common/cp_cli.h) over the
+ * table: fills cli's table, cfg (its defaults applied; false if a default is
+ * invalid) and the parts both tools set the same way; the caller adds its
+ * options, callbacks and context. */
+bool config_cli(DetectConfig &cfg, const char *prog, cp_cli_t &cli);
 
-/* Takes opt/val if it is one of the shared options: returns 1 (taken), 0 (not
- * a shared option), or -1 with a one-line reason in err. */
-int config_option(DetectConfig &cfg, ConfigArgs &a, const char *opt, const char *val, std::string &err);
-
-/* Applies the --set pairs and --model. Returns 0 or -1 with err set. */
-int config_finish(DetectConfig &cfg, const ConfigArgs &a, std::string &err);
+/* Log level of the config as a cp_log level, or -1 with the reason in err. */
+int config_log_level(const DetectConfig &c, std::string &err);
 
 /* Fills DetectorParams / FusionParams from the config. */
 DetectorParams detector_params(const DetectConfig &c);

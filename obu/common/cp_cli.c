@@ -76,9 +76,10 @@ static int load_files(const cp_cli_t *cli, int argc, char **argv, int *help)
 static int set_key(const cp_cli_t *cli, const char *flag, const char *key, const char *value)
 {
     char err[320];
-    if (cp_config_set(cli->table, cli->n_table, cli->cfg, key, value, err, sizeof err) != CP_OK)
-        return fail(cli, flag, err);
-    return 0;
+    if (cp_config_set(cli->table, cli->n_table, cli->cfg, key, value, err, sizeof err) == CP_OK)
+        return 0;
+    size_t k = strlen(key);   /* "key: reason" -> "--flag: reason" */
+    return fail(cli, flag, !strncmp(err, key, k) && !strncmp(err + k, ": ", 2) ? err + k + 2 : err);
 }
 
 int cp_cli_parse(const cp_cli_t *cli, int argc, char **argv)
@@ -138,6 +139,8 @@ int cp_cli_parse(const cp_cli_t *cli, int argc, char **argv)
         return fail(cli, NULL, err);
     if (print) {
         cp_config_print(cli->table, cli->n_table, cli->cfg, stdout);
+        if (cli->print_more)
+            cli->print_more(cli->ctx, stdout);
         return 0;
     }
     return CP_CLI_RUN;

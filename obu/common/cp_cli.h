@@ -63,6 +63,8 @@ typedef struct {
     int (*on_option)(void *ctx, const char *flag, const char *value, char *err, size_t errlen);
     /* After every option: returns 0, or -1 with a one-line reason. */
     int (*check)(void *ctx, char *err, size_t errlen);
+    /* --print-config: what the daemon prints after its settings (NULL: nothing). */
+    void (*print_more)(void *ctx, FILE *out);
     void *ctx;
     /* Where --lcm-url goes when the table has no lcm_url key (NULL: the
      * daemon takes no LCM URL). */

@@ -1,6 +1,7 @@
-/* cp-obu: one vehicle's OBU daemon, helper or ego. A thin loop over the OBU
- * library: wait for LCM traffic until the next timer (absolute monotonic
- * time), stamp the time, dispatch, run the timers; stop on SIGINT/SIGTERM. */
+/* cp-obu: one vehicle's OBU daemon, helper or ego. A thin main over the OBU
+ * library: parse (cp_cli.h), init, loop, fini. The loop waits for LCM
+ * traffic until the next timer (absolute monotonic time), stamps the time,
+ * dispatches and runs the timers, until SIGINT/SIGTERM. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <poll.h>
@@ -8,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "cp_config.h"
+#include "cp_cli.h"
 #include "cp_err.h"
 #include "cp_log.h"
 #include "cp_signal.h"
@@ -18,11 +19,61 @@
 static obu_t obu;
 static obu_frames_t frames;   /* tens of MB of frame buffers: static, never on the stack */
 
-static void usage(FILE *out)
+typedef struct {
+    long id;
+    int role;                 /* obu_role_t, -1 until given */
+    const obu_config_t *cfg;
+    obu_resolved_t rs;
+    char url[256];
+} args_t;
+
+static int on_option(void *ctx, const char *flag, const char *v, char *err, size_t errlen)
 {
-    fprintf(out, "usage: cp-obu --id N --role helper|ego [--config FILE] [--set KEY=VALUE]...\n"
-                 "              [--lcm-url URL] [--print-config] [--help]\n\nsettings:\n");
-    cp_config_print_help(obu_config_table, obu_config_table_len, out);
+    args_t *a = ctx;
+    if (!strcmp(flag, "--id")) {
+        char *end;
+        a->id = strtol(v, &end, 10);
+        if (*end || end == v || a->id < 0 || a->id > 1000000) {
+            (void)snprintf(err, errlen, "'%s' is not a vehicle id (0..1000000)", v);
+            return -1;
+        }
+        return 0;
+    }
+    a->role = !strcmp(v, "ego") ? OBU_ROLE_EGO : !strcmp(v, "helper") ? OBU_ROLE_HELPER : -1;
+    if (a->role < 0) {
+        (void)snprintf(err, errlen, "'%s' is not helper or ego", v);
+        return -1;
+    }
+    return 0;
+}
+
+static int check(void *ctx, char *err, size_t errlen)
+{
+    args_t *a = ctx;
+    if (a->id < 0 || a->role < 0) {
+        (void)snprintf(err, errlen, "--id and --role are required (see --help)");
+        return -1;
+    }
+    return obu_config_resolve(a->cfg, &a->rs, err, errlen) == CP_OK ? 0 : -1;
+}
+
+static int parse(int argc, char **argv, obu_config_t *cfg, args_t *a)
+{
+    static const cp_cli_opt_t opts[] = {
+        {"--id", NULL, "N", "vehicle id (required)"},
+        {"--role", NULL, "helper|ego", "the role this OBU plays (required)"},
+    };
+    a->id = -1;
+    a->role = -1;
+    a->cfg = cfg;
+    if (cp_config_defaults(obu_config_table, obu_config_table_len, cfg) != CP_OK)
+        return 1;
+    cp_cli_t cli = {.prog = "cp-obu", .synopsis = "--id N --role helper|ego [options]",
+                    .about = "One vehicle's on-board unit over LCM (obu/README.md).",
+                    .table = obu_config_table, .n_table = obu_config_table_len, .cfg = cfg,
+                    .opts = opts, .n_opts = sizeof opts / sizeof opts[0], .on_option = on_option,
+                    .check = check, .ctx = a, .lcm_url = a->url, .lcm_url_size = sizeof a->url};
+    return cp_cli_parse(&cli, argc, argv);
 }
 
 static obu_time_t now_pair(void)
@@ -31,89 +82,9 @@ static obu_time_t now_pair(void)
     return t;
 }
 
-int main(int argc, char **argv)
+/* Until a signal: returns the LCM errors seen. */
+static int64_t run(lcm_t *lc)
 {
-    static obu_config_t cfg;
-    char err[256];
-    long id = -1;
-    int role = -1, print_cfg = 0;
-    const char *url = NULL;
-    if (cp_config_defaults(obu_config_table, obu_config_table_len, &cfg) != 0)
-        return 1;
-    /* Pass 1: the config file, so --set on the command line wins over it. */
-    for (int i = 1; i < argc; i++)
-        if (!strcmp(argv[i], "--config") && i + 1 < argc &&
-            cp_config_load(obu_config_table, obu_config_table_len, &cfg, argv[++i], err, sizeof err) != 0) {
-            fprintf(stderr, "cp-obu: %s\n", err);
-            return 2;
-        }
-    for (int i = 1; i < argc; i++) {
-        const char *a = argv[i];
-        int has_val = i + 1 < argc;
-        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-            usage(stdout);
-            return 0;
-        } else if (!strcmp(a, "--id") && has_val) {
-            char *end;
-            id = strtol(argv[++i], &end, 10);
-            if (*end || id < 0 || id > 1000000) {
-                fprintf(stderr, "cp-obu: --id: '%s' is not a vehicle id (0..1000000)\n", argv[i]);
-                return 2;
-            }
-        } else if (!strcmp(a, "--role") && has_val) {
-            i++;
-            role = !strcmp(argv[i], "ego") ? OBU_ROLE_EGO : !strcmp(argv[i], "helper") ? OBU_ROLE_HELPER : -2;
-            if (role == -2) {
-                fprintf(stderr, "cp-obu: --role: '%s' is not helper or ego\n", argv[i]);
-                return 2;
-            }
-        } else if (!strcmp(a, "--config") && has_val) {
-            i++;                                  /* loaded in pass 1 */
-        } else if (!strcmp(a, "--set") && has_val) {
-            if (cp_config_set_pair(obu_config_table, obu_config_table_len, &cfg, argv[++i], err, sizeof err)) {
-                fprintf(stderr, "cp-obu: --set: %s\n", err);
-                return 2;
-            }
-        } else if (!strcmp(a, "--lcm-url") && has_val) {
-            url = argv[++i];
-        } else if (!strcmp(a, "--print-config")) {
-            print_cfg = 1;
-        } else {
-            fprintf(stderr, "cp-obu: unknown or incomplete option '%s' (see --help)\n", a);
-            return 2;
-        }
-    }
-    if (id < 0 || role < 0) {
-        fprintf(stderr, "cp-obu: --id and --role are required (see --help)\n");
-        return 2;
-    }
-    obu_resolved_t rs;
-    if (obu_config_resolve(&cfg, &rs, err, sizeof err) != 0) {
-        fprintf(stderr, "cp-obu: %s\n", err);
-        return 2;
-    }
-    if (print_cfg) {
-        cp_config_print(obu_config_table, obu_config_table_len, &cfg, stdout);
-        return 0;
-    }
-    static char component[32];
-    (void)snprintf(component, sizeof component, "cp-obu.%ld", id);
-    cp_log_init(component, rs.log_level);
-    if (cp_signal_install() != 0) {
-        CP_ERROR(OBU_EV_START, "cannot install signal handlers");
-        return 1;
-    }
-    lcm_t *lc = lcm_create(url);
-    if (!lc) {
-        CP_ERROR(OBU_EV_START, "lcm_create(%s) failed (multicast needs tools/netns.sh)", url ? url : "default");
-        return 1;
-    }
-    int rc = obu_init(&obu, (int32_t)id, (obu_role_t)role, &cfg, lc, now_pair(), &frames);
-    if (rc != CP_OK) {
-        CP_ERROR(OBU_EV_START, "init failed: %s", cp_strerror(rc));
-        lcm_destroy(lc);
-        return 1;
-    }
     struct pollfd pfd = {.fd = lcm_get_fileno(lc), .events = POLLIN, .revents = 0};
     int64_t lcm_errors = 0;
     while (!cp_stop_signal) {
@@ -130,6 +101,35 @@ int main(int argc, char **argv)
         obu_set_time(&obu, now_pair());
         obu_tick(&obu);
     }
+    return lcm_errors;
+}
+
+int main(int argc, char **argv)
+{
+    static obu_config_t cfg;
+    static args_t a;
+    int rc = parse(argc, argv, &cfg, &a);
+    if (rc != CP_CLI_RUN)
+        return rc;
+    static char component[32];
+    (void)snprintf(component, sizeof component, "cp-obu.%ld", a.id);
+    cp_log_init(component, a.rs.log_level);
+    if (cp_signal_install() != 0) {
+        CP_ERROR(OBU_EV_START, "cannot install signal handlers");
+        return 1;
+    }
+    lcm_t *lc = lcm_create(a.url[0] ? a.url : NULL);
+    if (!lc) {
+        CP_ERROR(OBU_EV_START, "lcm_create(%s) failed (multicast needs tools/netns.sh)", a.url[0] ? a.url : "default");
+        return 1;
+    }
+    rc = obu_init(&obu, (int32_t)a.id, (obu_role_t)a.role, &cfg, lc, now_pair(), &frames);
+    if (rc != CP_OK) {
+        CP_ERROR(OBU_EV_START, "init failed: %s", cp_strerror(rc));
+        lcm_destroy(lc);
+        return 1;
+    }
+    int64_t lcm_errors = run(lc);
     obu_log_counters(&obu, (int)cp_stop_signal, lcm_errors);
     obu_fini(&obu);
     lcm_destroy(lc);

@@ -23,13 +23,13 @@ printf 'domain_id = 7\nroutes = %s\n' "$T/ok.routes" > "$T/bridge.conf"
 printf 'colour = red\n' > "$T/bad.conf"
 check 2 "routes: no routes file" 
 check 0 "status_period_ms" --help
-check 2 "unknown argument '--frobnicate'" --frobnicate
+check 2 "unknown option '--frobnicate'" --frobnicate
 check 2 "unknown key 'bogus'" --set bogus=1
 check 2 "domain_id: 999 outside" --set domain_id=999
 check 2 "status_period_ms" --set status_period_ms=5
 check 2 "log_level: 'loud'" --set routes="$T/ok.routes" --set log_level=loud
 check 2 "status_channel: 'A.*'" --set routes="$T/ok.routes" --set status_channel='A.*'
-check 2 "--set needs key=value" --set
+check 2 "--set: needs a value" --set
 check 2 "$T/missing.routes" --set routes="$T/missing.routes"
 check 2 "bad.routes:1: reliability: 'fast'" --set routes="$T/bad.routes"
 check 2 "unknown key 'colour'" --config "$T/bad.conf"

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# cp-select bad-input test (specs/selection.md section 6): every kind of bad
+# cp-select bad-input test (docs/selection.md): every kind of bad
 # input exits 2 with exactly one line on stderr naming the field or flag;
 # a good instance exits 0 with one JSON object. usage: cp_select_cli.sh CP_SELECT
 set -u
@@ -65,9 +65,9 @@ expect_bad "id missing" "vehicles[0].id: missing" --instance "$(file idm '{"M": 
 expect_bad "duplicate ids" "vehicles[1].id: duplicate id 4" --instance "$(file dup "{\"M\": 2, \"vehicles\": [$(veh 4 10), $(veh 4 20)]}")"
 many=$(for i in $(seq 0 64); do veh "$i" "$i"; [ "$i" -lt 64 ] && printf ', '; done)
 expect_bad "too many vehicles" "vehicles: 65 vehicles, capacity is 64" --instance "$(file many "{\"M\": 2, \"vehicles\": [$many]}")"
-expect_bad "unknown flag" "unknown flag '--fast'" --instance "$T/good.json" --fast
+expect_bad "unknown flag" "unknown option '--fast'" --instance "$T/good.json" --fast
 expect_bad "missing --instance" "--instance: missing"
-expect_bad "flag without value" "--seed: missing value" --instance "$T/good.json" --seed
+expect_bad "flag without value" "--seed: needs a value" --instance "$T/good.json" --seed
 expect_bad "bad --algo" "--algo: unknown algorithm 'best'" --instance "$T/good.json" --algo best
 expect_bad "bad --alloc" "--alloc: unknown allocation 'fair'" --instance "$T/good.json" --alloc fair
 expect_bad "bad --pop" "--pop: '500'" --instance "$T/good.json" --pop 500

@@ -3,8 +3,8 @@
  * until SIGINT/SIGTERM, clean shutdown. See README.md for the routes file,
  * the channel <-> topic mapping and multi-host set-ups.
  *
- * usage: cp-dds-bridge [--config FILE] [--set key=value]... [--print-config] [--help]
- */
+ * usage: cp-dds-bridge [--config FILE] [--set key=value]... [--lcm-url URL] [--print-config] [--help]
+ * (the runtime's one command line, cp_cli.h) */
 #define _POSIX_C_SOURCE 200809L
 #include <lcm/lcm.h>
 #include <pthread.h>
@@ -15,6 +15,7 @@
 #include <string.h>
 
 #include "bridge.h"
+#include "cp_cli.h"
 #include "cp_config.h"
 #include "cp_err.h"
 #include "cp_log.h"
@@ -48,90 +49,58 @@ static const cp_cfg_entry_t table[] = {
 
 static cpb_bridge_t bridge; /* ~600 kB of fixed storage */
 
-static void usage(FILE *out)
+typedef struct {
+    bridge_cfg_t *cfg;
+    cpb_routes_t *routes;
+} args_t;
+
+/* The settings together, and the routes file loaded (before --print-config). */
+static int check(void *ctx, char *err, size_t errlen)
 {
-    (void)fprintf(out, "usage: cp-dds-bridge [--config FILE] [--set key=value]... [--print-config] [--help]\n"
-                       "Carries LCM channels over Cyclone DDS (routes file: tools/dds_bridge/README.md).\n\n");
+    const args_t *a = ctx;
+    const bridge_cfg_t *cfg = a->cfg;
+    if (cp_log_parse_level(cfg->log_level) < 0)
+        (void)snprintf(err, errlen, "log_level: '%s' is not error, warn, info or debug", cfg->log_level);
+    else if (cfg->routes[0] == '\0')
+        (void)snprintf(err, errlen, "routes: no routes file given (--set routes=FILE)");
+    else if (cfg->status_channel[0] && cpb_channel_valid(cfg->status_channel))
+        (void)snprintf(err, errlen, "status_channel: '%s' is not a plain LCM channel name", cfg->status_channel);
+    else
+        return cpb_routes_load(a->routes, cfg->routes, err, errlen) == CP_OK ? 0 : -1;
+    return -1;
 }
 
-static int parse_args(int argc, char **argv, bridge_cfg_t *cfg, int *print)
+static void print_routes(void *ctx, FILE *out)
 {
-    char err[256];
+    const cpb_routes_t *routes = ((const args_t *)ctx)->routes;
+    for (int i = 0; i < routes->n; i++)
+        (void)fprintf(out, "route %s %s %s %s %s history=%d deadline_ms=%lld\n", routes->r[i].channel,
+                      routes->r[i].topic, routes->r[i].type->name, cpb_dir_name(routes->r[i].dir),
+                      routes->r[i].reliable ? "reliable" : "best_effort", routes->r[i].history,
+                      routes->r[i].deadline_ms);
+}
+
+static int parse_args(int argc, char **argv, bridge_cfg_t *cfg, cpb_routes_t *routes)
+{
+    static args_t a;
+    a.cfg = cfg;
+    a.routes = routes;
     if (cp_config_defaults(table, N_TABLE, cfg) != CP_OK)
         return 2;
-    /* Config file first, so --set overrides it whatever the order. */
-    for (int i = 1; i < argc; i++)
-        if (!strcmp(argv[i], "--config")) {
-            if (i + 1 >= argc) {
-                (void)fprintf(stderr, "cp-dds-bridge: --config needs a file\n");
-                return 2;
-            }
-            if (cp_config_load(table, N_TABLE, cfg, argv[i + 1], err, sizeof err) != CP_OK) {
-                (void)fprintf(stderr, "cp-dds-bridge: %s\n", err);
-                return 2;
-            }
-        }
-    for (int i = 1; i < argc; i++) {
-        if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
-            usage(stdout);
-            cp_config_print_help(table, N_TABLE, stdout);
-            return 1;
-        } else if (!strcmp(argv[i], "--config")) {
-            i++;
-        } else if (!strcmp(argv[i], "--set")) {
-            if (i + 1 >= argc) {
-                (void)fprintf(stderr, "cp-dds-bridge: --set needs key=value\n");
-                return 2;
-            }
-            if (cp_config_set_pair(table, N_TABLE, cfg, argv[++i], err, sizeof err) != CP_OK) {
-                (void)fprintf(stderr, "cp-dds-bridge: %s\n", err);
-                return 2;
-            }
-        } else if (!strcmp(argv[i], "--print-config")) {
-            *print = 1;
-        } else {
-            (void)fprintf(stderr, "cp-dds-bridge: unknown argument '%s' (see --help)\n", argv[i]);
-            return 2;
-        }
-    }
-    if (cp_log_parse_level(cfg->log_level) < 0) {
-        (void)fprintf(stderr, "cp-dds-bridge: log_level: '%s' is not error, warn, info or debug\n", cfg->log_level);
-        return 2;
-    }
-    if (cfg->routes[0] == '\0') {
-        (void)fprintf(stderr, "cp-dds-bridge: routes: no routes file given (--set routes=FILE)\n");
-        return 2;
-    }
-    if (cfg->status_channel[0] && cpb_channel_valid(cfg->status_channel)) {
-        (void)fprintf(stderr, "cp-dds-bridge: status_channel: '%s' is not a plain LCM channel name\n",
-                      cfg->status_channel);
-        return 2;
-    }
-    return 0;
+    cp_cli_t cli = {.prog = "cp-dds-bridge", .synopsis = "[options]",
+                    .about = "Carries LCM channels over Cyclone DDS (routes file: tools/dds_bridge/README.md).",
+                    .table = table, .n_table = N_TABLE, .cfg = cfg, .check = check, .print_more = print_routes,
+                    .ctx = &a};
+    return cp_cli_parse(&cli, argc, argv);
 }
 
 int main(int argc, char **argv)
 {
     static bridge_cfg_t cfg;
     static cpb_routes_t routes;
-    int print = 0;
-    int rc = parse_args(argc, argv, &cfg, &print);
-    if (rc)
-        return rc == 1 ? 0 : 2;
-    char err[320];
-    if (cpb_routes_load(&routes, cfg.routes, err, sizeof err) != CP_OK) {
-        (void)fprintf(stderr, "cp-dds-bridge: %s\n", err);
-        return 2;
-    }
-    if (print) {
-        cp_config_print(table, N_TABLE, &cfg, stdout);
-        for (int i = 0; i < routes.n; i++)
-            (void)printf("route %s %s %s %s %s history=%d deadline_ms=%lld\n", routes.r[i].channel,
-                         routes.r[i].topic, routes.r[i].type->name, cpb_dir_name(routes.r[i].dir),
-                         routes.r[i].reliable ? "reliable" : "best_effort", routes.r[i].history,
-                         routes.r[i].deadline_ms);
-        return 0;
-    }
+    int rc = parse_args(argc, argv, &cfg, &routes);
+    if (rc != CP_CLI_RUN)
+        return rc;
     cp_log_init("cp-dds-bridge", cp_log_parse_level(cfg.log_level));
     if (cp_signal_install() != 0) {
         CP_ERROR(CPB_EV_START, "cannot install signal handlers");

@@ -1,16 +1,19 @@
-/* cp-world: scenario-driven multi-vehicle camera simulator (issue 6).
+/* cp-world: scenario-driven multi-vehicle camera simulator.
  *   cp-world --scenario FILE [--live] [--seed S] [--duration S] [--realtime-factor F]
  *   cp-world --scenario FILE --export DIR [--frames N] [--seed S]
  *   cp-world --replay DIR [--duration S] [--realtime-factor F]
- * Thin main over the cp_world library: parse, load, run, report. */
+ * Thin main over the cp_world library: parse (cp_cli.h over world_config.h),
+ * load, run, report. */
 #include "dataset.h"
 #include "live.h"
 #include "scenario.h"
 #include "simulation.h"
 #include "sprites.h"
 
+#include "cp_cli.h"
 #include "cp_log.h"
 #include "cp_signal.h"
+#include "world_config.h"
 #include "world_events.h"
 
 #include <cerrno>
@@ -22,106 +25,60 @@
 
 namespace {
 
-void usage(std::FILE *f)
-{
-    std::fprintf(f,
-                 "usage: cp-world --scenario FILE [--live] [--seed S] [--duration S] [--realtime-factor F]\n"
-                 "       cp-world --scenario FILE --export DIR [--frames N] [--seed S]\n"
-                 "       cp-world --replay DIR [--duration S] [--realtime-factor F]\n"
-                 "options:\n"
-                 "  --scenario FILE       scenario JSON (format in tools/world/README.md)\n"
-                 "  --live                publish on LCM in real time (the default mode)\n"
-                 "  --export DIR          write a dataset folder as fast as possible\n"
-                 "  --replay DIR          publish a dataset folder on LCM\n"
-                 "  --frames N            export: frames per camera (default: the scenario's duration)\n"
-                 "  --seed S              override the scenario's seed (sensor noise)\n"
-                 "  --duration S          scenario seconds to run (default: the scenario's / dataset's)\n"
-                 "  --realtime-factor F   wall speed vs scenario time, 0 = as fast as possible (default 1)\n"
-                 "  --sprites DIR         pedestrian sprites (default $CPOBU_HOME/world/sprites)\n"
-                 "  --lcm URL             LCM provider (default: LCM_DEFAULT_URL or udpm)\n"
-                 "  --log-level L         error|warn|info|debug (default info)\n");
-}
+const cp_cli_opt_t kOpts[] = {
+    {"--scenario", "scenario", "FILE", "scenario JSON (format in tools/world/README.md)"},
+    {"--live", nullptr, nullptr, "publish on LCM in real time (the default mode)"},
+    {"--export", "export_dir", "DIR", "write a dataset folder as fast as possible"},
+    {"--replay", "replay_dir", "DIR", "publish a dataset folder on LCM"},
+    {"--frames", "frames", "N", "export: frames per camera (default: the scenario's duration)"},
+    {"--seed", "seed", "S", "override the scenario's seed (sensor noise)"},
+    {"--duration", "duration_s", "S", "scenario seconds to run (default: the scenario's / dataset's)"},
+    {"--realtime-factor", "realtime_factor", "F", "wall speed vs scenario time, 0 = as fast as possible"},
+    {"--sprites", "sprites", "DIR", "pedestrian sprites (default $CPOBU_HOME/world/sprites)"},
+    {"--lcm", "lcm_url", "URL", "the same as --lcm-url"},
+    {"--log-level", "log_level", "L", "error|warn|info|debug (default info)"},
+};
 
-[[noreturn]] void die_usage(const std::string &msg)
-{
-    std::fprintf(stderr, "cp-world: %s (see --help)\n", msg.c_str());
-    std::exit(2);
-}
+int on_live(void *, const char *, const char *, char *, std::size_t) { return 0; }   /* the default mode */
 
-double parse_double(const char *opt, const char *v, double lo, double hi)
+int check(void *ctx, char *err, std::size_t errlen)
 {
-    char *end = nullptr;
-    errno = 0;
-    double d = std::strtod(v, &end);
-    if (errno || end == v || *end || !(d >= lo && d <= hi))
-        die_usage(std::string(opt) + ": expected a number in [" + std::to_string(lo) + ", " + std::to_string(hi) +
-                  "], got '" + v + "'");
-    return d;
-}
-
-unsigned long long parse_u64(const char *opt, const char *v)
-{
-    char *end = nullptr;
-    errno = 0;
-    unsigned long long x = std::strtoull(v, &end, 0);
-    if (errno || end == v || *end || v[0] == '-')
-        die_usage(std::string(opt) + ": expected a non-negative integer, got '" + v + "'");
-    return x;
+    const std::string why = cpw::world_config_check(*static_cast<cpw::WorldConfig *>(ctx));
+    std::snprintf(err, errlen, "%s", why.c_str());
+    return why.empty() ? 0 : -1;
 }
 
 } // namespace
 
 int main(int argc, char **argv)
 {
-    std::string scenario, export_dir, replay_dir, sprites = cpw::default_sprite_dir(), url, level = "info";
-    long frames = 0;
-    bool have_seed = false;
-    unsigned long long seed = 0;
+    std::size_t ntab;
+    const cp_cfg_entry_t *tab = cpw::world_config_table(&ntab);
+    cpw::WorldConfig cfg;
+    if (cp_config_defaults(tab, ntab, &cfg) != 0)
+        return 1;
+    cp_cli_t cli = {};
+    cli.prog = "cp-world";
+    cli.synopsis = "--scenario FILE [--live | --export DIR] [options]\n       cp-world --replay DIR [options]";
+    cli.about = "Scenario-driven multi-vehicle camera simulator (tools/world/README.md).";
+    cli.table = tab;
+    cli.n_table = ntab;
+    cli.cfg = &cfg;
+    cli.opts = kOpts;
+    cli.n_opts = sizeof kOpts / sizeof kOpts[0];
+    cli.on_option = on_live;
+    cli.check = check;
+    cli.ctx = &cfg;
+    const int prc = cp_cli_parse(&cli, argc, argv);
+    if (prc != CP_CLI_RUN)
+        return prc;
+    cp_log_init("cp-world", cp_log_parse_level(cfg.log_level));
+    const std::string scenario = cfg.scenario, export_dir = cfg.export_dir, replay_dir = cfg.replay_dir,
+                      url = cfg.lcm_url, sprites = cfg.sprites[0] ? cfg.sprites : cpw::default_sprite_dir();
+    const long frames = static_cast<long>(cfg.frames);
     cpw::RunOptions opt;
-    for (int i = 1; i < argc; ++i) {
-        std::string a = argv[i];
-        auto val = [&]() -> const char * {
-            if (i + 1 >= argc)
-                die_usage(a + " needs a value");
-            return argv[++i];
-        };
-        if (a == "-h" || a == "--help") {
-            usage(stdout);
-            return 0;
-        } else if (a == "--scenario")
-            scenario = val();
-        else if (a == "--live")
-            ;
-        else if (a == "--export")
-            export_dir = val();
-        else if (a == "--replay")
-            replay_dir = val();
-        else if (a == "--frames")
-            frames = (long)parse_double("--frames", val(), 1, 1e7);
-        else if (a == "--seed") {
-            seed = parse_u64("--seed", val());
-            have_seed = true;
-        } else if (a == "--duration")
-            opt.duration_s = parse_double("--duration", val(), 0, 1e7);
-        else if (a == "--realtime-factor")
-            opt.realtime_factor = parse_double("--realtime-factor", val(), 0, 1000);
-        else if (a == "--sprites")
-            sprites = val();
-        else if (a == "--lcm")
-            url = val();
-        else if (a == "--log-level")
-            level = val();
-        else
-            die_usage("unknown option '" + a + "'");
-    }
-    int lv = cp_log_parse_level(level.c_str());
-    if (lv < 0)
-        die_usage("--log-level: expected error|warn|info|debug, got '" + level + "'");
-    cp_log_init("cp-world", lv);
-    if (!export_dir.empty() && !replay_dir.empty())
-        die_usage("--export and --replay exclude each other");
-    if (replay_dir.empty() && scenario.empty())
-        die_usage("--scenario FILE is required");
+    opt.duration_s = cfg.duration_s;
+    opt.realtime_factor = cfg.realtime_factor;
     if (cp_signal_install() != 0) {
         std::fprintf(stderr, "cp-world: cannot install signal handlers\n");
         return 1;
@@ -152,8 +109,7 @@ int main(int argc, char **argv)
             std::fprintf(stderr, "cp-world: %s\n", e.what());
             return 2;
         }
-        if (!have_seed)
-            seed = sc.seed;
+        const unsigned long long seed = cfg.seed >= 0 ? static_cast<unsigned long long>(cfg.seed) : sc.seed;
         cpw::SpriteSet spr = cpw::load_sprites(sprites);
         CP_INFO(cpw::EV_SCENARIO, "scenario %s: %zu vehicles, %zu pedestrians, seed %llu, %zu sprites", sc.name.c_str(),
                 sc.vehicles.size(), sc.pedestrians.size(), seed, spr.sprites.size());
