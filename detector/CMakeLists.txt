@@ -1,19 +1,29 @@
-# The detector (issue 5): OpenCV DNN pedestrian detection, late fusion (the
+# The detector: OpenCV DNN pedestrian detection, late fusion (the
 # paper's oracle rule and ground-plane fusion), metrics; cp-detect and cp-eval
 # are thin mains over the cp_detect library.
+# The project's one pinhole camera type and its message converters, shared
+# with the scene simulator (tools/world): Eigen only.
+if(CP_HAVE_Eigen3)
+  add_library(cp_camera STATIC camera.cpp camera_lcm.cpp)
+  target_include_directories(cp_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(cp_camera PUBLIC cp_lcmtypes Eigen3::Eigen)
+  cp_warnings(cp_camera)
+endif()
+
 cp_requires("detector/ (cp-detect, cp-eval)" OpenCV Eigen3 cJSON)
 add_library(cp_detect STATIC
   box.cpp
-  camera.cpp
-  camera_lcm.cpp
   classes.cpp
   coco.cpp
   detect_config.cpp
+  detect_eval.cpp
+  detect_msgs.cpp
   detect_node.cpp
   eval_run.cpp
   fusion_eval.cpp
   fusion_ground.cpp
   fusion_oracle.cpp
+  gt_store.cpp
   letterbox.cpp
   metrics.cpp
   model.cpp
@@ -23,7 +33,7 @@ add_library(cp_detect STATIC
   tiling.cpp
   yolo_decode.cpp)
 target_include_directories(cp_detect PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cp_detect PUBLIC cp_common cp_lcmtypes ${OpenCV_LIBS} Eigen3::Eigen PkgConfig::CJSON)
+target_link_libraries(cp_detect PUBLIC cp_camera cp_common cp_lcmtypes ${OpenCV_LIBS} Eigen3::Eigen PkgConfig::CJSON)
 target_include_directories(cp_detect SYSTEM PUBLIC ${OpenCV_INCLUDE_DIRS})
 cp_warnings(cp_detect)
 

@@ -1,7 +1,10 @@
-/* Pinhole camera geometry for ground-plane fusion. Conventions as
- * lcmtypes/cp_camera_model_t.lcm: world x along the road, y left, z up;
- * camera frame x right, y down, z forward (OpenCV); R is camera-to-world,
- * position the camera centre in the world; the ground is the plane z = 0. */
+/* The project's one pinhole camera type, used by the detector (ground-plane
+ * fusion) and the scene simulator (tools/world renders with it), with one
+ * pair of converters to and from cp_camera_model_t (camera_lcm.h).
+ * Conventions as lcmtypes/cp_camera_model_t.lcm: world x along the road,
+ * y left, z up; camera frame x right, y down, z forward (OpenCV); R is
+ * camera-to-world, position the camera centre in the world; the ground is
+ * the plane z = 0. */
 #ifndef CP_DETECT_CAMERA_H
 #define CP_DETECT_CAMERA_H
 
@@ -14,6 +17,8 @@ struct Camera {
     double fx = 0, fy = 0, cx = 0, cy = 0;
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
     Eigen::Matrix3d R = Eigen::Matrix3d::Identity();   /* camera -> world */
+    double exposure_s = 0;   /* exposure time (s), for the motion-blur term */
+    double pixel_m = 0;      /* pixel pitch on the sensor (m) */
 };
 
 /* Checks intrinsics (positive size and focal lengths) and that R is a

@@ -5,8 +5,9 @@
 
 namespace cpd {
 
-bool camera_from_msg(const cp_camera_model_t &m, int img_w, int img_h, Camera &c)
+Camera camera_from_msg(const cp_camera_model_t &m)
 {
+    Camera c;
     c.width = m.width;
     c.height = m.height;
     c.fx = m.fx;
@@ -17,6 +18,13 @@ bool camera_from_msg(const cp_camera_model_t &m, int img_w, int img_h, Camera &c
     for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 3; ++k)
             c.R(r, k) = m.rotation[3 * r + k];
+    c.exposure_s = m.exposure_s;
+    c.pixel_m = m.pixel_m;
+    return c;
+}
+
+bool camera_fits(const Camera &c, int img_w, int img_h)
+{
     return camera_valid(c) && c.width == img_w && c.height == img_h;
 }
 
@@ -34,6 +42,8 @@ void camera_to_msg(const Camera &c, cp_camera_model_t &m)
     for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 3; ++k)
             m.rotation[3 * r + k] = c.R(r, k);
+    m.exposure_s = c.exposure_s;
+    m.pixel_m = c.pixel_m;
 }
 
 } // namespace cpd

@@ -8,12 +8,13 @@
 
 namespace cpd {
 
-/* Converts m; true when the result is a valid camera (camera_valid) of
- * exactly img_w x img_h pixels, the image it is meant to describe. */
-bool camera_from_msg(const cp_camera_model_t &m, int img_w, int img_h, Camera &c);
-
-/* Fills m from c (exposure and pixel pitch zero). */
+/* The two converters; every field of the message maps to one of Camera. */
+Camera camera_from_msg(const cp_camera_model_t &m);
 void camera_to_msg(const Camera &c, cp_camera_model_t &m);
+
+/* True when c is a valid camera (camera_valid) of exactly img_w x img_h
+ * pixels, the image it is meant to describe. */
+bool camera_fits(const Camera &c, int img_w, int img_h);
 
 } // namespace cpd
 

@@ -1,4 +1,6 @@
-/* cp-detect engine (behaviour in detect_node.h). */
+/* cp-detect engine (behaviour in detect_node.h): the frame slots, the
+ * sources and the detection schedule; evaluation is detect_eval.h, the
+ * ground truth gt_store.h, the outgoing messages detect_msgs.h. */
 #include "detect_node.h"
 
 #include <algorithm>
@@ -14,12 +16,9 @@
 #include "camera_lcm.h"
 #include "cp_channels.h"
 #include "cp_decode_safe.h"
-#include "cp_detections_t.h"
-#include "cp_eval_metrics_t.h"
-#include "cp_fused_objects_t.h"
 #include "cp_ground_truth_t.h"
-#include "fusion_eval.h"
-#include "fusion_oracle.h"
+#include "detect_eval.h"
+#include "detect_msgs.h"
 #include "model_resolve.h"
 
 namespace cpd {
@@ -50,16 +49,9 @@ struct DetectNode::Source {
     Counts counts;
 };
 
-struct DetectNode::GtEntry {
-    bool used = false;
-    cp_ground_truth_t gt{};
-};
-
 namespace {
 
 constexpr std::size_t kEncBytes = 64 * 1024;
-constexpr int kMaxGtVehicles = CP_MAX_VEHICLES;
-constexpr int kNoVehicle = -2147483647 - 1;
 
 void cam_cb(const lcm_recv_buf_t *rb, const char *, void *user)
 {
@@ -74,28 +66,6 @@ void helper_cb(const lcm_recv_buf_t *rb, const char *, void *user)
 void gt_cb(const lcm_recv_buf_t *rb, const char *, void *user)
 {
     static_cast<DetectNode *>(user)->on_gt(rb->data, static_cast<int>(rb->data_size));
-}
-
-/* Ground truth of one camera frame as metric boxes: pedestrians in view;
- * those less visible than min_visible are ignored. */
-std::size_t gt_boxes(const cp_ground_truth_t &g, double min_visible, GtBox *out)
-{
-    std::size_t n = 0;
-    const int np = std::clamp<int>(g.n, 0, CP_MAX_PEDESTRIANS);
-    for (int i = 0; i < np; ++i) {
-        const cp_gt_pedestrian_t &p = g.pedestrians[i];
-        if (!p.in_view || !(p.box[2] > 0) || !(p.box[3] > 0))
-            continue;
-        GtBox b;
-        b.box.x = p.box[0];
-        b.box.y = p.box[1];
-        b.box.w = p.box[2];
-        b.box.h = p.box[3];
-        b.id = p.ped_id;
-        b.ignore = p.visible_fraction < min_visible;
-        out[n++] = b;
-    }
-    return n;
 }
 
 } // namespace
@@ -125,8 +95,7 @@ int DetectNode::init(const DetectConfig &cfg, int ego_id, lcm_t *lc, std::string
     for (Slot &s : slots_)
         s.jpeg.resize(CP_MAX_JPEG_BYTES);
     sources_.assign(kMaxSources, Source());
-    gt_.assign(static_cast<std::size_t>(kMaxGtVehicles * kGtRing), GtEntry());
-    gt_vid_.assign(static_cast<std::size_t>(kMaxGtVehicles), kNoVehicle);
+    gt_.init();
     enc_.resize(kEncBytes);
     fused_.reset(new FusedList());
     /* The ego is source 0. */
@@ -242,38 +211,12 @@ void DetectNode::on_gt(const void *buf, int len)
         CP_WARN(EV_BAD_MSG, "GT: malformed ground_truth_t (%d bytes) dropped", len);
         return;
     }
-    /* Vehicle v owns ring v of the table; a new vehicle takes a free ring. */
-    int ring = -1;
-    for (int v = 0; v < kMaxGtVehicles && ring < 0; ++v)
-        if (gt_vid_[static_cast<std::size_t>(v)] == g.vehicle_id)
-            ring = v;
-    for (int v = 0; v < kMaxGtVehicles && ring < 0; ++v)
-        if (gt_vid_[static_cast<std::size_t>(v)] == kNoVehicle) {
-            gt_vid_[static_cast<std::size_t>(v)] = g.vehicle_id;
-            ring = v;
-        }
-    if (ring < 0)
-        return;   /* more vehicles with truth than the table holds */
-    GtEntry &e = gt_[static_cast<std::size_t>(ring * kGtRing) +
-                     static_cast<std::size_t>(((g.frame_id % kGtRing) + kGtRing) % kGtRing)];
-    e.used = true;
-    e.gt = g;
+    if (!gt_.put(g))
+        return;   /* more vehicles with truth than the store holds */
     /* Truth that arrives after its frame was detected. */
     Source *s = source(g.vehicle_id, false);
     if (s && s->eval_pending && s->frame_id == g.frame_id)
         evaluate_source(*s);
-}
-
-const DetectNode::GtEntry *DetectNode::find_gt(int vehicle_id, std::int64_t frame_id) const
-{
-    for (int v = 0; v < kMaxGtVehicles; ++v) {
-        if (gt_vid_[static_cast<std::size_t>(v)] != vehicle_id)
-            continue;
-        const GtEntry &e = gt_[static_cast<std::size_t>(v * kGtRing) +
-                               static_cast<std::size_t>(((frame_id % kGtRing) + kGtRing) % kGtRing)];
-        return e.used && e.gt.frame_id == frame_id ? &e : nullptr;
-    }
-    return nullptr;
 }
 
 bool DetectNode::pending() const
@@ -301,27 +244,8 @@ void DetectNode::publish_detections(const Source &s, const Slot &slot, const Det
     if (!lc_)
         return;
     cp_detections_t m;
-    std::memset(&m, 0, sizeof m);
-    m.utime = cp_wall_now();
-    m.seq = seq_det_++;
-    m.ego_id = ego_id_;
-    m.source_id = s.vehicle_id;
-    m.frame_id = slot.frame_id;
-    m.capture_utime = slot.capture_utime;
-    m.missing_fraction = slot.missing;
-    m.pre_ms = static_cast<float>(t.pre_ms);
-    m.forward_ms = static_cast<float>(t.forward_ms);
-    m.post_ms = static_cast<float>(t.post_ms);
-    m.n = static_cast<int16_t>(std::min<std::size_t>(d.n, CP_MAX_DETECTIONS));
-    for (int i = 0; i < m.n; ++i) {
-        const Box &b = d[static_cast<std::size_t>(i)];
-        m.dets[i].x = b.x;
-        m.dets[i].y = b.y;
-        m.dets[i].w = b.w;
-        m.dets[i].h = b.h;
-        m.dets[i].score = b.score;
-        m.dets[i].class_id = 0;
-    }
+    const MsgHeader h{cp_wall_now(), seq_det_++, ego_id_};
+    fill_detections(m, h, FrameInfo{s.vehicle_id, slot.frame_id, slot.capture_utime, slot.missing}, d, t);
     char ch[CP_CHANNEL_MAX];
     if (CP_PUBLISH(lc_, cp_channel(ch, CP_CH_DETECTIONS, ego_id_), cp_detections_t, &m, enc_.data(), enc_.size()) < 0)
         ++stats_.publish_fail;
@@ -333,15 +257,13 @@ void DetectNode::evaluate_source(Source &s)
 {
     if (stats_.gt_msgs == 0)
         return;
-    const GtEntry *g = find_gt(s.vehicle_id, s.frame_id);
+    const cp_ground_truth_t *g = gt_.find(s.vehicle_id, s.frame_id);
     if (!g) {
         s.eval_pending = true;   /* on_gt evaluates it if its truth comes later */
         return;
     }
     s.eval_pending = false;
-    std::array<GtBox, CP_MAX_PEDESTRIANS> boxes;
-    const std::size_t ng = gt_boxes(g->gt, cfg_.eval_min_visible, boxes.data());
-    (void)count_image(s.dets.v.data(), s.dets.n, boxes.data(), ng, static_cast<float>(cfg_.eval_iou), 0.0f, s.counts);
+    eval_frame(*g, s.dets, cfg_.eval_min_visible, static_cast<float>(cfg_.eval_iou), s.counts);
 }
 
 void DetectNode::fuse_and_evaluate(Source &ego)
@@ -370,92 +292,19 @@ void DetectNode::fuse_and_evaluate(Source &ego)
         fused_->n = 0;
     }
     ++stats_.fused_cycles;
-    if (lc_) {
-        cp_fused_objects_t m;
-        std::memset(&m, 0, sizeof m);
-        m.utime = cp_wall_now();
-        m.seq = seq_fused_++;
-        m.ego_id = ego_id_;
-        m.ego_frame_id = ego.frame_id;
-        m.oldest_capture_utime = oldest;
-        m.n_frames = static_cast<int16_t>(n);
-        m.n = static_cast<int16_t>(std::min<std::size_t>(fused_->n, CP_MAX_FUSED));
-        for (int i = 0; i < m.n; ++i) {
-            const FusedObject &o = fused_->v[static_cast<std::size_t>(i)];
-            cp_fused_object_t &f = m.objects[i];
-            f.object_id = i;
-            f.x = o.ego.x();
-            f.y = o.ego.y();
-            f.world_x = o.world.x();
-            f.world_y = o.world.y();
-            f.confidence = o.confidence;
-            f.n_sources = static_cast<int8_t>(o.n_sources);
-            for (int k = 0; k < o.n_sources; ++k)
-                f.source_ids[k] = o.source_ids[static_cast<std::size_t>(k)];
-            f.in_ego_image = o.in_ego_image;
-            f.box[0] = o.box.x;
-            f.box[1] = o.box.y;
-            f.box[2] = o.box.w;
-            f.box[3] = o.box.h;
-        }
-        char ch[CP_CHANNEL_MAX];
-        if (CP_PUBLISH(lc_, cp_channel(ch, CP_CH_FUSED, ego_id_), cp_fused_objects_t, &m, enc_.data(), enc_.size()) < 0)
-            ++stats_.publish_fail;
-        else
-            ++stats_.published;
-    }
-
+    publish_fused(ego, oldest, n);
     /* Evaluation of both fusions when the ego frame's truth is known. */
     if (stats_.gt_msgs > 0 && n > 0) {
-        const GtEntry *eg = find_gt(ego.vehicle_id, ego.frame_id);
+        const cp_ground_truth_t *eg = gt_.find(ego.vehicle_id, ego.frame_id);
         if (eg) {
-            constexpr std::size_t kPeds = kMaxOraclePeds;
-            std::array<OracleSource, kMaxSources> os;
-            std::array<std::array<GtBox, CP_MAX_PEDESTRIANS>, kMaxSources> boxes;
-            std::array<WorldPed, kPeds> peds;
-            std::array<float, kPeds> best_vis;
-            std::size_t np = 0;
-            int no = 0;
+            std::array<FusionFrame, kMaxSources> frames;
             for (int k = 0; k < n; ++k) {
                 const Source &s = *used[static_cast<std::size_t>(k)];
-                const GtEntry *g = k == 0 ? eg : find_gt(s.vehicle_id, s.frame_id);
-                if (!g)
-                    continue;
-                const std::size_t ng = gt_boxes(g->gt, cfg_.eval_min_visible, boxes[static_cast<std::size_t>(no)].data());
-                os[static_cast<std::size_t>(no)] = OracleSource{&s.dets, boxes[static_cast<std::size_t>(no)].data(), ng};
-                ++no;
-                const int gn = std::clamp<int>(g->gt.n, 0, CP_MAX_PEDESTRIANS);
-                for (int i = 0; i < gn; ++i) {
-                    const cp_gt_pedestrian_t &p = g->gt.pedestrians[i];
-                    if (!p.in_view)
-                        continue;
-                    std::size_t j = 0;
-                    while (j < np && peds[j].ped_id != p.ped_id)
-                        ++j;
-                    if (j == np) {
-                        if (np >= kPeds)
-                            continue;
-                        peds[np] = WorldPed();
-                        peds[np].ped_id = p.ped_id;
-                        peds[np].x = p.world[0];
-                        peds[np].y = p.world[1];
-                        best_vis[np] = 0.0f;
-                        ++np;
-                    }
-                    best_vis[j] = std::max(best_vis[j], p.visible_fraction);
-                    if (k == 0) {
-                        peds[j].has_ego_box = true;
-                        peds[j].ego_box.x = p.box[0];
-                        peds[j].ego_box.y = p.box[1];
-                        peds[j].ego_box.w = p.box[2];
-                        peds[j].ego_box.h = p.box[3];
-                    }
-                }
+                frames[static_cast<std::size_t>(k)] =
+                    FusionFrame{&s.dets, k == 0 ? eg : gt_.find(s.vehicle_id, s.frame_id)};
             }
-            for (std::size_t j = 0; j < np; ++j)
-                peds[j].ignore = best_vis[j] < cfg_.eval_min_visible;
-            (void)oracle_fuse(os.data(), no, static_cast<float>(cfg_.eval_iou), oracle_counts_, nullptr, nullptr);
-            (void)eval_fused(*fused_, peds.data(), np, cfg_.eval_fused_gate_m, fused_counts_, &fused_n_iou_);
+            eval_fusion(frames.data(), n, *fused_, cfg_.eval_min_visible, static_cast<float>(cfg_.eval_iou),
+                        cfg_.eval_fused_gate_m, oracle_counts_, fused_counts_, &fused_n_iou_);
         } else {
             ++stats_.eval_no_gt;
         }
@@ -463,6 +312,19 @@ void DetectNode::fuse_and_evaluate(Source &ego)
     ++ego_frames_;
     if (stats_.gt_msgs > 0 && ego_frames_ % cfg_.eval_every == 0)
         publish_eval();
+}
+
+void DetectNode::publish_fused(const Source &ego, std::int64_t oldest, int n)
+{
+    if (!lc_)
+        return;
+    cp_fused_objects_t m;
+    fill_fused(m, MsgHeader{cp_wall_now(), seq_fused_++, ego_id_}, ego.frame_id, oldest, n, *fused_);
+    char ch[CP_CHANNEL_MAX];
+    if (CP_PUBLISH(lc_, cp_channel(ch, CP_CH_FUSED, ego_id_), cp_fused_objects_t, &m, enc_.data(), enc_.size()) < 0)
+        ++stats_.publish_fail;
+    else
+        ++stats_.published;
 }
 
 void DetectNode::publish_eval()
@@ -473,19 +335,7 @@ void DetectNode::publish_eval()
     (void)cp_channel(ch, CP_CH_EVAL, ego_id_);
     auto pub = [&](int source_id, const Counts &c, double mean_iou) {
         cp_eval_metrics_t m;
-        std::memset(&m, 0, sizeof m);
-        m.utime = cp_wall_now();
-        m.seq = seq_eval_++;
-        m.ego_id = ego_id_;
-        m.source_id = source_id;
-        m.n_frames = static_cast<int32_t>(c.n_frames);
-        m.n_gt = static_cast<int32_t>(c.n_gt);
-        m.n_det = static_cast<int32_t>(c.n_det);
-        m.tp = static_cast<int32_t>(c.tp);
-        m.precision = static_cast<float>(c.precision());
-        m.recall = static_cast<float>(c.recall());
-        m.f1 = static_cast<float>(c.f1());
-        m.mean_iou = static_cast<float>(mean_iou);
+        fill_eval(m, MsgHeader{cp_wall_now(), seq_eval_++, ego_id_}, source_id, c, mean_iou);
         if (CP_PUBLISH(lc_, ch, cp_eval_metrics_t, &m, enc_.data(), enc_.size()) < 0)
             ++stats_.publish_fail;
         else
@@ -501,7 +351,7 @@ void DetectNode::publish_eval()
 
 int DetectNode::step(cp_mono_ns_t now)
 {
-        /* Round robin over sources: the pending frame of the source served
+    /* Round robin over sources: the pending frame of the source served
      * longest ago goes first (the ego on ties, since the fusion is anchored
      * on it). One step takes only the frames of one forward batch, so the
      * bus is drained between forwards and each source's newest frame waits
@@ -571,7 +421,8 @@ int DetectNode::step(cp_mono_ns_t now)
         s.served = ++serve_count_;
         s.frame_id = slot.frame_id;
         s.capture_utime = slot.capture_utime;
-        const bool ok = camera_from_msg(slot.cam, img.cols, img.rows, s.cam);
+        s.cam = camera_from_msg(slot.cam);
+        const bool ok = camera_fits(s.cam, img.cols, img.rows);
         if (!ok && s.cam_ok != ok)
             CP_WARN(EV_BAD_CAMERA, "vehicle %d: camera model invalid or not matching its %dx%d image; not fused",
                     s.vehicle_id, img.cols, img.rows);

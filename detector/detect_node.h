@@ -1,4 +1,4 @@
-/* cp-detect's engine (issue 5 item 4), a library so tests drive it over
+/* cp-detect's engine, a library so tests drive it over
  * memq:// with no daemon: takes raw LCM payloads of CAM_<ego>,
  * HELPER_FRAME_<ego> and GT_<vehicle>, keeps only the newest pending frame
  * per source (a frame overwritten before it was detected is counted as
@@ -28,13 +28,13 @@
 #include "detect_config.h"
 #include "detect_events.h"
 #include "fusion_ground.h"
+#include "gt_store.h"
 #include "metrics.h"
 #include "model.h"
 
 namespace cpd {
 
 constexpr int kMaxSources = 1 + CP_MAX_HELPERS;   /* ego + helpers */
-constexpr int kGtRing = 16;  /* ground-truth frames kept per vehicle (CP_MAX_VEHICLES vehicles) */
 
 struct DetectStats {
     long long cam_msgs = 0, helper_msgs = 0, gt_msgs = 0;
@@ -86,14 +86,13 @@ public:
 private:
     struct Slot;
     struct Source;
-    struct GtEntry;
     Source *source(int vehicle_id, bool create);
     void accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
                       std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now);
-    const GtEntry *find_gt(int vehicle_id, std::int64_t frame_id) const;
     void publish_detections(const Source &s, const Slot &slot, const Detections &d, const StageTimes &t);
     void evaluate_source(Source &s);
     void fuse_and_evaluate(Source &ego);
+    void publish_fused(const Source &ego, std::int64_t oldest, int n);
     void publish_eval();
 
     DetectConfig cfg_{};
@@ -103,8 +102,7 @@ private:
     FusionParams fusion_;
     std::vector<Slot> slots_;        /* kMaxSources pending frames */
     std::vector<Source> sources_;    /* kMaxSources */
-    std::vector<GtEntry> gt_;        /* CP_MAX_VEHICLES rings of kGtRing */
-    std::vector<int> gt_vid_;        /* vehicle id owning each ring */
+    GtStore gt_;
     std::vector<std::uint8_t> enc_;  /* encode buffer for publishing */
     std::array<cv::Mat, kMaxBatchFrames> frames_;
     std::unique_ptr<FusedList> fused_;

@@ -1,6 +1,6 @@
-/* Projection of known points (issue 6 item 8) through make_camera/project,
+/* Projection of known points through make_camera/project,
  * and the camera_model_t round trip. */
-#include "camera.h"
+#include "vehicle_camera.h"
 #include "cp_camera_model_t.h"
 
 #include <cmath>
@@ -55,7 +55,7 @@ static void test_heading_and_mount(void **state)
     s.mount_x_m = 2.0;
     /* vehicle at (100, 5) facing +y (90 degrees): the camera sits 2 m ahead */
     cpw::CameraModel c = cpw::make_camera(s, cpw::Pose2{100, 5, M_PI / 2});
-    assert_true((c.centre - Eigen::Vector3d(100, 7, 1.5)).norm() < 1e-9);
+    assert_true((c.position - Eigen::Vector3d(100, 7, 1.5)).norm() < 1e-9);
     double u, v, z;
     assert_true(cpw::project(c, Eigen::Vector3d(100, 17, 1.5), &u, &v, &z));
     assert_true(std::fabs(u - 319.5) < 1e-9 && std::fabs(z - 10) < 1e-9);
@@ -65,8 +65,8 @@ static void test_heading_and_mount(void **state)
     assert_true(cpw::project(c, Eigen::Vector3d(101, 17, 1.5), &u, &v, &z));
     assert_true(u > 319.5);
     /* rotation is orthonormal and right-handed */
-    assert_true((c.R_cw * c.R_cw.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-12);
-    assert_true(std::fabs(c.R_cw.determinant() - 1) < 1e-12);
+    assert_true((c.R * c.R.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-12);
+    assert_true(std::fabs(c.R.determinant() - 1) < 1e-12);
 }
 
 static void test_pitch_down(void **state)
@@ -86,12 +86,12 @@ static void test_camera_model_roundtrip(void **state)
     (void)state;
     cpw::CameraModel c = cpw::make_camera(spec640(), cpw::Pose2{3, -1.75, 0.3});
     cp_camera_model_t m{};
-    cpw::fill_camera_model(c, &m);
+    cpd::camera_to_msg(c, m);
     assert_int_equal(m.width, 640);
     /* row-major camera-to-world: element (0,2) is the forward axis' x */
     assert_true(std::fabs(m.rotation[2] - std::cos(0.3)) < 1e-12);
-    cpw::CameraModel b = cpw::from_camera_model(m);
-    assert_true((b.R_cw - c.R_cw).norm() == 0 && (b.centre - c.centre).norm() == 0);
+    cpw::CameraModel b = cpd::camera_from_msg(m);
+    assert_true((b.R - c.R).norm() == 0 && (b.position - c.position).norm() == 0);
     assert_true(b.fx == c.fx && b.cy == c.cy && b.exposure_s == c.exposure_s && b.pixel_m == c.pixel_m);
 }
 

@@ -1,4 +1,4 @@
-/* Dataset folders (issue 6 item 5), layout documented in README.md:
+/* Dataset folders, layout documented in README.md:
  *   DIR/dataset.json        index: format "cpobu-dataset" v1, rates, cameras
  *   DIR/scenario.json       the scenario as read
  *   DIR/poses.csv           every vehicle's state at every tick

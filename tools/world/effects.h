@@ -4,7 +4,7 @@
 #ifndef CPW_EFFECTS_H
 #define CPW_EFFECTS_H
 
-#include "camera.h"
+#include "vehicle_camera.h"
 
 #include <opencv2/core.hpp>
 

@@ -1,11 +1,11 @@
-/* Export mode (issue 6 item 5): frames per camera as JPEG files (the same
+/* Export mode: frames per camera as JPEG files (the same
  * bytes live mode publishes), COCO ground truth per camera that cp-eval reads
  * as it is (category "person", bbox [x, y, w, h], iscrowd 0, plus `ignore: 1`
  * for people less than a quarter visible), camera models and poses so fusion
  * and replay have the geometry, and the scenario itself. */
 #include "dataset.h"
 
-#include "camera.h"
+#include "vehicle_camera.h"
 
 #include <cjson/cJSON.h>
 
@@ -160,11 +160,11 @@ void DatasetWriter::add_frame(const FrameRecord &f)
     add_num(cam, "fy", f.cam.fy);
     add_num(cam, "cx", f.cam.cx);
     add_num(cam, "cy", f.cam.cy);
-    double pos[3] = {f.cam.centre.x(), f.cam.centre.y(), f.cam.centre.z()};
+    double pos[3] = {f.cam.position.x(), f.cam.position.y(), f.cam.position.z()};
     double rot[9];
     for (int r = 0; r < 3; ++r)
         for (int k = 0; k < 3; ++k)
-            rot[r * 3 + k] = f.cam.R_cw(r, k);
+            rot[r * 3 + k] = f.cam.R(r, k);
     cJSON_AddItemToObject(cam, "position", num_array(pos, 3));
     cJSON_AddItemToObject(cam, "rotation", num_array(rot, 9));
     add_num(cam, "exposure_s", f.cam.exposure_s);

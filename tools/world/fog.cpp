@@ -1,4 +1,4 @@
-/* Fog by Koschmieder's law (issue 6 item 3): the transmission over a path of
+/* Fog by Koschmieder's law: the transmission over a path of
  * length d is t = exp(-beta d), and the visibility V is the distance at which
  * contrast falls to 2 %: beta = -ln(0.02) / V = 3.912 / V. A pixel blends its
  * radiance toward the airlight: I = J t + A (1 - t), d being the range along

@@ -1,4 +1,4 @@
-/* Ground-truth records and their LCM form (issue 6 item 4). The renderer
+/* Ground-truth records and their LCM form. The renderer
  * measures visibility while it draws each silhouette (pixels that pass the
  * depth test over all of the silhouette's pixels, on or off the image). */
 #include "ground_truth.h"

@@ -1,4 +1,4 @@
-/* Ground truth of one camera frame (issue 6 item 4): every pedestrian's box
+/* Ground truth of one camera frame: every pedestrian's box
  * clipped to the image, the fraction of its silhouette that is visible after
  * occlusion and image clipping, its distance and its world foot point. */
 #ifndef CPW_GROUND_TRUTH_H

@@ -1,4 +1,4 @@
-/* Kinematics of cp-world (issue 6 item 2): vehicles follow their lanes at
+/* Kinematics of cp-world: vehicles follow their lanes at
  * their desired speeds and keep a safe gap to the vehicle ahead in the lane;
  * pedestrians walk their paths back and forth. One step per tick. */
 #ifndef CPW_KINEMATICS_H

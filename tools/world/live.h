@@ -1,4 +1,4 @@
-/* Live and replay runs on LCM (issue 6 item 5). One tick per 1/rate_hz of
+/* Live and replay runs on LCM. One tick per 1/rate_hz of
  * scenario time; a tick's wall period is that divided by the realtime factor
  * (<= 0: as fast as possible), on CLOCK_MONOTONIC absolute deadlines with
  * slips counted. Each tick publishes VEH_STATE_<id> for every vehicle and, on

@@ -1,4 +1,4 @@
-/* Night (issue 6 item 3: "night as reduced light and noise"): the scene's
+/* Night (night as reduced light and noise): the scene's
  * radiance is scaled by the ambient light plus the camera vehicle's own low
  * beams (a forward cone whose light falls with range), then lifted by the
  * camera's gain; the sensor noise added later is larger at night (the gain

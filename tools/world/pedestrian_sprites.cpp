@@ -1,4 +1,4 @@
-/* Pedestrian silhouettes from real footage (issue 6 item 3). The camera of
+/* Pedestrian silhouettes from real footage. The camera of
  * vtest.avi (Debian opencv-doc) is fixed, so the per-pixel median of frames
  * spread over the clip is the empty plaza; a person is a connected blob of
  * pixels that differ from it. Only blobs shaped like one upright walker are

@@ -1,7 +1,7 @@
 /* Message building for VEH_STATE_<id>, CAM_<id> and GT_<id> (lcmtypes/). */
 #include "publish.h"
 
-#include "camera.h"
+#include "vehicle_camera.h"
 
 #include "cp_channels.h"
 #include "cp_err.h"
@@ -55,7 +55,7 @@ int Publisher::frame(const FrameRecord &f, const unsigned char *jpeg, size_t jpe
     m.capture_utime = capture_utime;
     m.sim_time_s = f.sim_time_s;
     m.speed_mps = f.speed_mps;
-    fill_camera_model(f.cam, &m.camera);
+    cpd::camera_to_msg(f.cam, m.camera);
     m.jpeg_size = (int32_t)jpeg_size;
     m.jpeg = const_cast<uint8_t *>(jpeg); /* encode only reads it */
     char ch[CP_CHANNEL_MAX];

@@ -1,4 +1,4 @@
-/* The renderer (issue 6 item 3). Every pixel's ray is cast against the
+/* The renderer. Every pixel's ray is cast against the
  * ground plane z = 0 (road, lane markings, shoulder, grass, by road
  * coordinates), then against the other vehicles' boxes, then the pedestrian
  * silhouettes are composited as upright billboards standing on their foot
@@ -73,8 +73,8 @@ void Renderer::draw_ground(const World &w, const CameraModel &cam)
     const GroundTextures &tex = *tex_;
     const cv::Vec3f asphalt(92, 90, 88), gravel(118, 128, 136), grass(62, 112, 78), paint(222, 226, 228);
     const cv::Vec3f horizon(214, 206, 196), zenith(200, 150, 105);
-    const Eigen::Vector3d c0 = cam.R_cw.col(0), c1 = cam.R_cw.col(1), c2 = cam.R_cw.col(2);
-    const double Cx = cam.centre.x(), Cy = cam.centre.y(), Cz = cam.centre.z();
+    const Eigen::Vector3d c0 = cam.R.col(0), c1 = cam.R.col(1), c2 = cam.R.col(2);
+    const double Cx = cam.position.x(), Cy = cam.position.y(), Cz = cam.position.z();
     for (int v = 0; v < cam.height; ++v) {
         cv::Vec3f *px = img_.ptr<cv::Vec3f>(v);
         float *zb = zbuf_.ptr<float>(v);
@@ -146,7 +146,7 @@ void draw_solid(const Solid &so, const CameraModel &cam, cv::Mat &img_, cv::Mat 
     {
         /* Camera in the solid's frame. */
         const double ch = std::cos(so.pose.heading), sh = std::sin(so.pose.heading);
-        const Eigen::Vector3d rel = cam.centre - Eigen::Vector3d(so.pose.x, so.pose.y, 0);
+        const Eigen::Vector3d rel = cam.position - Eigen::Vector3d(so.pose.x, so.pose.y, 0);
         const Eigen::Vector3d o(ch * rel.x() + sh * rel.y(), -sh * rel.x() + ch * rel.y(), rel.z());
         /* Screen rectangle of the whole solid. */
         int u0 = cam.width, u1 = -1, v0 = cam.height, v1 = -1;
@@ -184,7 +184,7 @@ void draw_solid(const Solid &so, const CameraModel &cam, cv::Mat &img_, cv::Mat 
             cv::Vec3f *px = img_.ptr<cv::Vec3f>(v);
             float *zb = zbuf_.ptr<float>(v);
             for (int u = u0; u <= u1; ++u) {
-                Eigen::Vector3d d = cam.R_cw * Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1);
+                Eigen::Vector3d d = cam.R * Eigen::Vector3d((u - cam.cx) / cam.fx, (v - cam.cy) / cam.fy, 1);
                 const Eigen::Vector3d dl(ch * d.x() + sh * d.y(), -sh * d.x() + ch * d.y(), d.z());
                 double best = zb[u];
                 int face = -1;
@@ -282,7 +282,7 @@ void Renderer::draw_pedestrians(const World &w, const CameraModel &cam, std::vec
         g.world[0] = p.x;
         g.world[1] = p.y;
         g.world[2] = 0;
-        g.distance_m = (float)std::hypot(p.x - cam.centre.x(), p.y - cam.centre.y());
+        g.distance_m = (float)std::hypot(p.x - cam.position.x(), p.y - cam.position.y());
         gt.push_back(g);
         Eigen::Vector3d pc = to_camera(cam, Eigen::Vector3d(p.x, p.y, 0));
         if (pc.z() > 1.0)

@@ -1,11 +1,11 @@
-/* Per-camera renderer of cp-world (issue 6 item 3): ray-cast textured road
+/* Per-camera renderer of cp-world: ray-cast textured road
  * with lane markings, vehicles as occluding solids, real pedestrian sprites
  * standing on the ground plane, a z-depth buffer; then night lighting, fog,
  * motion blur and sensor noise; ground truth of every pedestrian. */
 #ifndef CPW_RENDER_H
 #define CPW_RENDER_H
 
-#include "camera.h"
+#include "vehicle_camera.h"
 #include "ground_truth.h"
 #include "kinematics.h"
 #include "sprites.h"

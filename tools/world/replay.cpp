@@ -1,4 +1,4 @@
-/* Replay mode (issue 6 item 5): publishes a dataset folder (cp-world's export
+/* Replay mode: publishes a dataset folder (cp-world's export
  * or converted footage, layout in README.md) with the same messages live mode
  * sends: the JPEG bytes straight from the files, the camera model and truth
  * from the COCO file, vehicle states from poses.csv. */
@@ -153,9 +153,9 @@ void read_camera(const std::string &dir, const std::string &name, const std::str
         read_array(c, "position", pos, 3, path, where + ".camera");
         read_array(c, "rotation", rot, 9, path, where + ".camera");
         for (int r = 0; r < 3; ++r) {
-            f.cam.centre[r] = pos[r];
+            f.cam.position[r] = pos[r];
             for (int q = 0; q < 3; ++q)
-                f.cam.R_cw(r, q) = rot[r * 3 + q];
+                f.cam.R(r, q) = rot[r * 3 + q];
         }
         f.cam.exposure_s = opt_num(c, "exposure_s", 0);
         f.cam.pixel_m = opt_num(c, "pixel_m", 0);

@@ -1,4 +1,4 @@
-/* Road centreline (issue 6 item 1: straight or curved roads). The curve is a
+/* Road centreline (straight or curved roads). The curve is a
  * circular arc between two straights, so both directions (s -> x,y and
  * x,y -> s) are closed-form and cheap enough to run per pixel. */
 #include "road.h"

@@ -1,4 +1,4 @@
-/* Scenario file reader (issue 6 item 1). Strict: an unknown key, a wrong type
+/* Scenario file reader. Strict: an unknown key, a wrong type
  * or a value out of range is an error that names the field by its JSON path,
  * so a typo ("speed_mph") cannot silently fall back to a default. */
 #include "scenario.h"

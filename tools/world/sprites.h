@@ -1,5 +1,5 @@
 /* Pedestrian sprites: real people cut from fixed-camera footage by background
- * subtraction (issue 6 item 3: "pedestrians from real imagery"), stored as
+ * subtraction (pedestrians from real imagery), stored as
  * RGBA PNGs whose alpha is the segmentation mask, tight to the person. */
 #ifndef CPW_SPRITES_H
 #define CPW_SPRITES_H

@@ -1,9 +1,7 @@
-/* Pinhole camera geometry (issue 6 item 3). The rotation's columns are the
+/* Pinhole camera geometry of the simulator. The rotation's columns are the
  * camera axes in world coordinates: x = right, y = down, z = forward, so
- * R_cw * p_cam + centre = p_world. */
-#include "camera.h"
-
-#include "cp_camera_model_t.h"
+ * R * p_cam + position = p_world. */
+#include "vehicle_camera.h"
 
 #include <cmath>
 
@@ -23,15 +21,15 @@ CameraModel make_camera(const CameraSpec &s, const Pose2 &veh)
     c.cx = (s.width - 1) / 2.0;
     c.cy = (s.height - 1) / 2.0;
     const double ch = std::cos(veh.heading), sh = std::sin(veh.heading);
-    c.centre = {veh.x + ch * s.mount_x_m - sh * s.mount_y_m, veh.y + sh * s.mount_x_m + ch * s.mount_y_m,
+    c.position = {veh.x + ch * s.mount_x_m - sh * s.mount_y_m, veh.y + sh * s.mount_x_m + ch * s.mount_y_m,
                 s.mount_z_m};
     const double yaw = veh.heading + s.yaw_deg * M_PI / 180.0, pitch = s.pitch_deg * M_PI / 180.0;
     Eigen::Vector3d fwd(std::cos(pitch) * std::cos(yaw), std::cos(pitch) * std::sin(yaw), -std::sin(pitch));
     Eigen::Vector3d right(std::sin(yaw), -std::cos(yaw), 0);
     Eigen::Vector3d down = fwd.cross(right);
-    c.R_cw.col(0) = right;
-    c.R_cw.col(1) = down;
-    c.R_cw.col(2) = fwd;
+    c.R.col(0) = right;
+    c.R.col(1) = down;
+    c.R.col(2) = fwd;
     c.exposure_s = s.exposure_s;
     c.pixel_m = s.pixel_m;
     return c;
@@ -39,7 +37,7 @@ CameraModel make_camera(const CameraSpec &s, const Pose2 &veh)
 
 Eigen::Vector3d to_camera(const CameraModel &cam, const Eigen::Vector3d &w)
 {
-    return cam.R_cw.transpose() * (w - cam.centre);
+    return cam.R.transpose() * (w - cam.position);
 }
 
 bool project(const CameraModel &cam, const Eigen::Vector3d &w, double *u, double *v, double *z)
@@ -51,42 +49,6 @@ bool project(const CameraModel &cam, const Eigen::Vector3d &w, double *u, double
     *u = cam.fx * p.x() / p.z() + cam.cx;
     *v = cam.fy * p.y() / p.z() + cam.cy;
     return true;
-}
-
-void fill_camera_model(const CameraModel &c, cp_camera_model_t *m)
-{
-    m->width = c.width;
-    m->height = c.height;
-    m->fx = c.fx;
-    m->fy = c.fy;
-    m->cx = c.cx;
-    m->cy = c.cy;
-    for (int i = 0; i < 3; ++i)
-        m->position[i] = c.centre[i];
-    for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k)
-            m->rotation[r * 3 + k] = c.R_cw(r, k);
-    m->exposure_s = c.exposure_s;
-    m->pixel_m = c.pixel_m;
-}
-
-CameraModel from_camera_model(const cp_camera_model_t &m)
-{
-    CameraModel c;
-    c.width = m.width;
-    c.height = m.height;
-    c.fx = m.fx;
-    c.fy = m.fy;
-    c.cx = m.cx;
-    c.cy = m.cy;
-    for (int i = 0; i < 3; ++i)
-        c.centre[i] = m.position[i];
-    for (int r = 0; r < 3; ++r)
-        for (int k = 0; k < 3; ++k)
-            c.R_cw(r, k) = m.rotation[r * 3 + k];
-    c.exposure_s = m.exposure_s;
-    c.pixel_m = m.pixel_m;
-    return c;
 }
 
 } // namespace cpw
