@@ -41,6 +41,7 @@ typedef struct {
     char seen[128];       /* the daemon's options in the order they came */
     int check_calls;
     int refuse;
+    int printed_more;     /* print_more calls */
 } ctx_t;
 
 static int on_option(void *c, const char *flag, const char *value, char *err, size_t errlen)
@@ -66,6 +67,12 @@ static int check(void *c, char *err, size_t errlen)
     return 0;
 }
 
+static void print_more(void *c, FILE *out)
+{
+    (void)out;
+    ((ctx_t *)c)->printed_more++;
+}
+
 static cfg_t cfg;
 static ctx_t ctx;
 static char url_buf[64];
@@ -75,7 +82,7 @@ static int parse(int use_table_url, int argc, char **argv)
     cp_config_defaults(table, use_table_url ? 4 : 3, &cfg);
     cp_cli_t cli = {.prog = "t", .synopsis = "[options]", .table = table, .n_table = use_table_url ? 4 : 3,
                     .cfg = &cfg, .opts = opts, .n_opts = 4, .on_option = on_option, .check = check,
-                    .ctx = &ctx, .lcm_url = use_table_url ? NULL : url_buf, .lcm_url_size = sizeof url_buf};
+                    .print_more = print_more, .ctx = &ctx, .lcm_url = use_table_url ? NULL : url_buf, .lcm_url_size = sizeof url_buf};
     return cp_cli_parse(&cli, argc, argv);
 }
 
@@ -180,9 +187,11 @@ static void test_help_and_print(void **state)
     assert_int_equal(parse_line(1, "--print-config --seed 12"), 0);
     assert_int_equal(cfg.seed, 12);
     assert_int_equal(ctx.check_calls, 1);
+    assert_int_equal(ctx.printed_more, 1);     /* the daemon's own lines after the settings */
     reset();
     ctx.refuse = 1;                                              /* checked before printing */
     assert_int_equal(parse_line(1, "--print-config --seed 12"), 2);
+    assert_int_equal(ctx.printed_more, 0);
 }
 
 int main(void)
