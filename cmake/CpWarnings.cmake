@@ -1,6 +1,6 @@
 # Warnings in one place. cp_warnings(<target>) applies them to project code;
 # generated sources (lcm-gen, idlc) are compiled without them, since lcm-gen's
-# C output trips -Wformat and -Wpedantic (notes/ecosystem.md 1.2).
+# C output trips -Wformat and -Wpedantic.
 set(CP_C_WARNINGS -Wall -Wextra -Wconversion -Wshadow -Wstrict-prototypes
     -Wmissing-prototypes -Wpointer-arith -Wcast-qual -Wwrite-strings -Wundef
     -Wformat=2 -Wvla -Wdouble-promotion)

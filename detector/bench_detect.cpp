@@ -1,4 +1,4 @@
-/* cp-bench-detect: the detector's benchmark (issue 5 item 6), run by
+/* cp-bench-detect: the detector's benchmark, run by
  * tools/bench/detector.sh, never by CI. Measures on this machine, in one run:
  *  1. per-stage latency (pre, forward, post) median and p95 at the default
  *     input, one frame per call and batches of 4 frames per forward, next to

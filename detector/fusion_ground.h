@@ -1,4 +1,4 @@
-/* Real late fusion, no ground truth needed (issue 5 item 3): every person
+/* Real late fusion, no ground truth needed: every person
  * box's foot point (bottom centre) is cast onto the ground plane with its
  * camera's intrinsics and pose (camera.h); points from different vehicles are
  * associated by gating (distance < gate_m) and a greedy nearest-pair

@@ -1,7 +1,7 @@
 /* Decoder of the TensorFlow Object Detection API SSD output as OpenCV's
  * DetectionOutput layer gives it: [1, 1, K, 7] rows of (image, class, score,
  * x1, y1, x2, y2), corners normalised to the network input, already after the
- * model's own NMS (notes/detector.md). */
+ * model's own NMS. */
 #ifndef CP_DETECT_SSD_DECODE_H
 #define CP_DETECT_SSD_DECODE_H
 

@@ -1,4 +1,4 @@
-/* Tiled inference for small, distant pedestrians (issue 5 item 2): a grid of
+/* Tiled inference for small, distant pedestrians: a grid of
  * overlapping tiles over a region of interest of the frame (the whole frame,
  * or e.g. the band around the horizon where distant pedestrians stand), each
  * tile fed to the network at full input size, so a tile smaller than the

@@ -1,5 +1,5 @@
 /* Decoders of the two YOLO output layouts, free functions testable on
- * synthetic tensors (notes/detector.md, "Decoding facts"):
+ * synthetic tensors:
  *  - Darknet YOLO through OpenCV's importer: one Mat per YOLO layer, rows of
  *    cx, cy, w, h (fractions of the network input), objectness, then per-class
  *    scores already multiplied by objectness (and zeroed below 0.2 by OpenCV).

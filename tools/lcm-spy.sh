@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # lcm-spy.sh [--lcm-url URL]: start lcm-spy with cpobu's types jar on the
 # classpath. Debian's /usr/bin/lcm-spy passes -Xincgc, which OpenJDK 17
-# rejects, so java is called directly (notes/ecosystem.md 2.2). Needs a
+# rejects, so java is called directly. Needs a
 # display; run it inside tools/netns.sh with the rest of the system.
 set -euo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)

@@ -1,6 +1,6 @@
 """Rewrite a YOLOv8 ONNX export (opset 13) so OpenCV 4.6's importer runs it.
 
-Two nodes of the export trip OpenCV 4.6 (notes/detector.md):
+Two nodes of the export trip OpenCV 4.6 (detector/README.md):
   * Split with unequal sizes (the head's box/class split [64, nc]): OpenCV 4.6
     ignores the `split` sizes input and cuts equal parts. Each such Split
     becomes one Slice per output, with explicit starts/ends on its axis.

@@ -1,5 +1,6 @@
 # cp_common: the C runtime every daemon shares: monotonic/wall time and
-# absolute-deadline periods, levelled logging with event ids, explicit PRNG
+# absolute-deadline periods, levelled logging with event ids (and their
+# registry, cp_events.h), explicit PRNG
 # state, the signal flag, error codes, table-driven config and the one
 # command line over it (cp_cli.h), LCM helpers.
 add_library(cp_common STATIC

@@ -1,5 +1,5 @@
 /* Writes the instance an ego cycle solved in cp-select's JSON format
- * (specs/selection.md section 1), plus the decision taken, so any cycle can
+ * (docs/selection.md), plus the decision taken, so any cycle can
  * be re-solved offline and compared: <dir>/cycle_<n>.json and
  * <dir>/cycle_<n>.decision.json. Called after the deadline-bound work. */
 #ifndef OBU_INSTANCE_DUMP_H

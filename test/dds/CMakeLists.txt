@@ -1,7 +1,7 @@
 # Tests of cp-dds-bridge (tools/dds_bridge). Unit tests link the library;
 # test_dds_bridge_loop and _status run a real DDS participant, so they run
 # in a private loopback namespace (NETNS) with a loopback-only Cyclone config
-# (notes/ecosystem.md 5.3). two_hosts.sh builds two namespaces joined by a veth
+# (tools/dds_bridge/README.md). two_hosts.sh builds two namespaces joined by a veth
 # pair. The benchmark (label bench) is tools/bench/dds.sh.
 cp_requires("test/dds/" CycloneDDS)
 add_library(dds_probe_msgs STATIC probe_msgs.c)

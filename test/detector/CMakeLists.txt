@@ -1,5 +1,5 @@
-# Detector tests (issue 5 item 7): CMocka from C++ (cmocka.h included last,
-# inside extern "C"; notes/ecosystem.md 6.3).
+# Detector tests: CMocka from C++ (cmocka.h included last,
+# inside extern "C", since cmocka.h has no C++ guards).
 cp_requires("test/detector/" OpenCV Eigen3 cJSON)
 cp_add_test(NAME test_detector_decode SOURCES test_detector_decode.cpp LIBS cp_detect LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_detector_fusion SOURCES test_detector_fusion.cpp LIBS cp_detect LABEL unit TIMEOUT 30)

@@ -1,5 +1,5 @@
 /* Helpers shared by the detector's cmocka tests. Include after cmocka.h
- * (it uses print_error and fail; notes/ecosystem.md 6.3). */
+ * (it uses print_error and fail). */
 #ifndef CP_TEST_DETECTOR_UTIL_H
 #define CP_TEST_DETECTOR_UTIL_H
 

@@ -1,4 +1,4 @@
-# Tests of cp_select and cp-select (specs/selection.md).
+# Tests of cp_select and cp-select (docs/selection.md).
 cp_add_test(NAME test_select_objective SOURCES test_select_objective.c
   LIBS cp_select LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_select_solvers SOURCES test_select_solvers.c

@@ -1,4 +1,4 @@
-/* The GA's contract (issue 3, specs/selection.md): reproducible with a fixed
+/* The GA's contract (docs/selection.md): reproducible with a fixed
  * seed and independent of the workspace's previous contents; anytime with
  * an injected clock (a fake clock that jumps past the deadline gives the
  * best so far and deadline_hit, the clock is read every check_every

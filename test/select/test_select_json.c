@@ -1,5 +1,5 @@
-/* The JSON instance reader and result writer (specs/selection.md sections 1
- * and 6): the spec's example parses to the values it shows, missing optional
+/* The JSON instance reader and result writer (docs/selection.md):
+ * the spec's example parses to the values it shows, missing optional
  * fields take the defaults, and the writer reports a short buffer. Bad input
  * is covered end to end by cp_select_cli.sh. */
 #include <setjmp.h>

@@ -1,4 +1,4 @@
-/* Objectives of specs/selection.md sections 2-3 against hand-computed values:
+/* Objectives of docs/selection.md against hand-computed values:
  * occlusion, vehicles behind the ego, overlapping lanes, sum vs union,
  * channel-aware weights, the empty selection, demand caps and the exact and
  * uniform allocations; and sel_validate naming the bad field. */

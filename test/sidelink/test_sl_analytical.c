@@ -1,4 +1,4 @@
-/* The analytical model against the published numbers of specs/sidelink.md
+/* The analytical model against the published numbers of docs/sidelink.md
  * section 3 (main configuration: 0.1 veh/m, 10 Hz, 20 dBm, S = 4, 190 B),
  * plus the table API the ego's link estimator uses. The tolerances say how
  * far this implementation may sit from [A]'s output: PRO is compared

@@ -1,6 +1,6 @@
 /* Path loss, BLER, TBS and grid at the reference points of
- * specs/sidelink.md sections 1.1 and 2.1. Expected path-loss values were
- * computed by hand from the section 2.1 formulas. */
+ * docs/sidelink.md. Expected path-loss values were
+ * computed by hand from its path-loss formulas. */
 #include "sl_test.h"
 
 #include "bler.h"

@@ -1,4 +1,4 @@
-/* Error attribution of specs/sidelink.md 1.4: HD before SEN before PRO
+/* Error attribution of docs/sidelink.md: HD before SEN before PRO
  * before COL, interference summed over overlapping sub-channels only. With
  * sigma = 0 the received powers are exact, so each case is deterministic
  * except the BLER draw. */

@@ -1,5 +1,5 @@
 /* The SPS procedure step by step on hand-built sensing histories
- * (specs/sidelink.md 1.2, 1.3): candidates, RSRP exclusion, the 3 dB raise
+ * (docs/sidelink.md): candidates, RSRP exclusion, the 3 dB raise
  * until 20 % remain, the lowest-RSSI 20 %, half-duplex exclusion, the
  * avoid list, the counter ranges and the keep decision. */
 #include "sl_test.h"

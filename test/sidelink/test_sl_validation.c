@@ -1,5 +1,5 @@
 /* Short validation run: the SPS highway against the analytical model for
- * the spec's main configuration (specs/sidelink.md section 3: 0.1 veh/m,
+ * the spec's main configuration (docs/sidelink.md: 0.1 veh/m,
  * 10 Hz, 20 dBm, S = 4, 190 B). The PDR MAD of eq. (35) over 0-500 m must
  * be at most 3 percentage points, and each error type must have the
  * published shape: HD flat near lambda/1000, SEN zero to 250 m then rising

@@ -1,4 +1,4 @@
-# cp-world tests (issue 6 item 8) and the render benchmark (label bench).
+# cp-world tests and the render benchmark (label bench).
 cp_requires("test/world/" OpenCV Eigen3 cJSON)
 foreach(t camera fog blur night scenario occlusion replay)
   cp_add_test(NAME test_world_${t} SOURCES test_world_${t}.cpp LIBS cp_world LABEL unit TIMEOUT 120)

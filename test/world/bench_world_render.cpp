@@ -1,4 +1,4 @@
-/* Render benchmark (issue 6 item 7): camera frames per second at 640x480
+/* Render benchmark: camera frames per second at 640x480
  * with JPEG encoding, for 1 and 4 cameras rendered together (parallel over
  * cameras, as live mode does), on the paper_n10 preset with real sprites.
  * Prints the per-tick time distribution of one run; target 4 cameras at

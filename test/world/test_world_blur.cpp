@@ -1,4 +1,4 @@
-/* Blur kernel length against the paper's formula (issue 6 item 8): a one-
+/* Blur kernel length against the paper's formula: a one-
  * pixel bright column at known depth is smeared over exactly the number of
  * pixels b = v T f / (z Q) says (at lengths the renderer applies exactly). */
 #include "effects.h"

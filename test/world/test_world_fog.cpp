@@ -1,4 +1,4 @@
-/* Fog transmission at known depths (issue 6 item 8): Koschmieder's
+/* Fog transmission at known depths: Koschmieder's
  * t = exp(-3.912 d / V), applied per pixel by range along the ray. */
 #include "effects.h"
 

@@ -1,4 +1,4 @@
-/* Night as reduced light and noise (issue 6 item 3): far scene points get the
+/* Night as reduced light and noise: far scene points get the
  * ambient light times the gain, the road just ahead gets the low beams; the
  * sensor noise has the asked sigma and is reproducible from its seed. */
 #include "effects.h"

@@ -1,4 +1,4 @@
-/* Occlusion (issue 6 item 8): a pedestrian behind a vehicle gets a visible
+/* Occlusion: a pedestrian behind a vehicle gets a visible
  * fraction < 1 or no box; one in the open is fully visible with a box of the
  * projected height; one outside the image has no box. Also kinematics:
  * followers keep their gap behind a stopped car. */

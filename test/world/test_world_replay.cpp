@@ -1,5 +1,5 @@
 /* Export then replay publishes the same frames (byte-identical JPEG) and the
- * same ground truth as live mode (issue 6 item 8), over memq://. Live and
+ * same ground truth as live mode, over memq://. Live and
  * replay runs are unpaced (realtime factor 0). */
 #include "dataset.h"
 #include "live.h"

@@ -1,4 +1,4 @@
-/* Scenario files with errors are rejected naming the field (issue 6 item 8):
+/* Scenario files with errors are rejected naming the field:
  * unknown keys, negative speeds, overlapping vehicles, and more; the paper
  * presets load. */
 #include "scenario.h"

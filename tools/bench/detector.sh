@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# detector.sh: the detector benchmark (issue 5 item 6). Builds cp-bench-detect
+# detector.sh: the detector benchmark. Builds cp-bench-detect
 # if needed and runs it: per-stage latency (pre/forward/post, median and p95)
 # at the default input for single frames and batches of 4 next to the raw
 # Net::forward time; fps of the cp-detect engine for the ego plus three

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# e2e.sh: the live end-to-end benchmark (issue 7). Runs the demo scenario
+# e2e.sh: the live end-to-end benchmark. Runs the demo scenario
 # once with the emulated channel, sampling every daemon's resident memory,
 # then reports frame-capture-to-fused latency per stage, the ego's decision
 # time and memory over the run (tools/bench/e2e_report.py).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# select.sh: the selector benchmark (issue 3): latency p50/p99/max of exact and
+# select.sh: the selector benchmark: latency p50/p99/max of exact and
 # GA at N=10/M=3 and N=64/M=8, GA optimality, heap allocations per solve and
 # the workspace size. Builds build/ if needed; prints the table and writes
 # the CSV to --out (default runs/bench/select.csv).

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# world.sh: cp-world render benchmark (issue 6 item 7). Frames per second at
+# world.sh: cp-world render benchmark. Frames per second at
 # 640x480 with JPEG encoding for 1 and 4 cameras on the paper_n10 preset
 # (parallel over cameras as in live mode); target 4 cameras at 10 Hz.
 # usage: tools/bench/world.sh [TICKS] (default 100); needs a build in build/

@@ -2,7 +2,7 @@
 # namespaces ("hosts") joined by a veth pair, 10.231.0.1/24 and .2, each with
 # lo up and multicast routed to lo, so LCM udpm stays on each host's
 # loopback while Cyclone DDS talks unicast over the veth only (no multicast,
-# peers listed: notes/ecosystem.md 5.3). Names carry the caller's pid so
+# peers listed). Names carry the caller's pid so
 # parallel runs do not collide; pair_down always cleans up.
 #
 #   pair_up WORKDIR      creates $NSA/$NSB, writes $WORKDIR/cyclone-{a,b}.xml

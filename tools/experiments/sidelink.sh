@@ -1,7 +1,7 @@
 #!/bin/sh
 # tools/experiments/sidelink.sh [OUTDIR]: the sidelink validation report.
 # Runs `cp-chemu --simulate` for the spec's main configuration and the other
-# eleven of the authors' run_all.m grid (specs/sidelink.md section 3),
+# eleven of the authors' run_all.m grid (docs/sidelink.md),
 # writes per configuration the simulated and analytical CSVs and a PNG
 # (simulated over analytical), plus P_keep sensitivity runs of the main one,
 # and OUTDIR/report.md with every MAD (eq. 35) and CBR. The model is never

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""cp-world sweep (issue 6 item 6): do the rendered frames behave like footage?
+"""cp-world sweep: do the rendered frames behave like footage?
 
 Exports scenarios that vary one thing at a time - pedestrian distance (5-80 m),
 fog visibility (20-200 m), camera speed (0-30 m/s, motion blur by the paper's
@@ -28,7 +28,7 @@ import time
 BEARINGS = [-20.0, -10.0, 0.0, 10.0, 20.0]
 # pixel heights of a 1.7 m pedestrian at these distances (f = 554.26 px):
 # 4.71 m -> 200 px, 7.25 -> 130, 10.47 -> 90, 15.7 -> 60, 23.56 -> 40
-# (the heights of notes/detector.md's pasted-silhouette table)
+# (the heights of the pasted-silhouette table in tools/world/README.md)
 DISTANCES = [4.71, 5.0, 7.25, 10.47, 15.7, 20.0, 23.56, 30.0, 40.0, 60.0, 80.0]
 VISIBILITIES = [20, 30, 50, 75, 100, 150, 200]
 SPEEDS = [0, 5, 10, 15, 20, 25, 30]

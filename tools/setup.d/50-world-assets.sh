@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# cp-world assets: real pedestrian silhouettes for the renderer (issue 6).
+# cp-world assets: real pedestrian silhouettes for the renderer.
 # 1. vtest.avi (a fixed camera over a plaza with people walking) from Debian's
 #    opencv-doc: `apt-get download` the .deb, then extract only that file.
 # 2. Cut silhouettes with masks out of it by background subtraction with the

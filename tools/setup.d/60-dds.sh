@@ -9,7 +9,7 @@
 # cyclonedds 0.10.2 is an sdist; its build helper looks for
 # $CYCLONEDDS_HOME/{include,bin,lib/libddsc.so}, while Debian keeps the
 # library under lib/x86_64-linux-gnu, hence the symlink shim
-# (shared/notes/ecosystem.md section 5.5).
+# (tools/dds_bridge/README.md).
 set -euo pipefail
 VERSION=0.10.2
 VENV=$CPOBU_HOME/venv-dds
