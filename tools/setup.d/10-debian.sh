@@ -7,6 +7,8 @@ PKGS=(
   openjdk-17-jdk-headless openjdk-17-jre libjchart2d-java # types jar, lcm-spy GUI + decoder
   cyclonedds-dev cyclonedds-tools                      # DDS bridge, idlc
   libcmocka-dev libopencv-dev libeigen3-dev libcjson-dev libturbojpeg0-dev
+  libssl-dev                                           # OpenSSL 3: ECDSA P-256 (obu/sec)
+  clang-14 libfuzzer-14-dev llvm-14                    # fuzz build: libFuzzer, coverage (test/fuzz)
   iproute2 util-linux procps                           # netns.sh
   xvfb x11-utils xdotool imagemagick                   # headless lcm-spy checks
   python3 python3-venv python3-dev
