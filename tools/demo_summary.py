@@ -64,6 +64,7 @@ class Oracle:
     def __init__(self):
         self.n_gt = self.tp = self.n_det = 0
         self.iou_sum = 0.0
+        self.per_frame = []  # [n_gt, tp, n_det, iou_sum] per add(): the report's bootstrap
 
     def add(self, per_source):  # per_source: list of (dets, gts)
         peds, best, fp = set(), {}, 0
@@ -77,6 +78,7 @@ class Oracle:
         self.tp += len(best)
         self.n_det += len(best) + fp
         self.iou_sum += sum(best.values())
+        self.per_frame.append([len(peds), len(best), len(best) + fp, round(sum(best.values()), 4)])
 
     def metrics(self):
         p = self.tp / self.n_det if self.n_det else 0.0
@@ -89,7 +91,8 @@ class Oracle:
 
 def summarize_phase(run_dir, ego_id):
     run = Run(run_dir)
-    s = {"dir": run_dir, "exit_status": run.exit_status, "undecodable": run.undecodable}
+    s = {"dir": run_dir, "exit_status": run.exit_status, "undecodable": run.undecodable,
+         "failure": read_failure(run_dir)}
     # --- cycles and decisions
     cycles = [c for c in run.msgs("ego_cycle_t") if c.ego_id == ego_id]
     helped = [c for c in cycles if c.needed_help]
@@ -153,13 +156,23 @@ def summarize_phase(run_dir, ego_id):
     s["frames"] = {str(h): dict(c, fragment_loss=c["missing"] / c["fragments"] if c["fragments"] else None)
                    for h, c in sorted(frames.items())}
     # --- detection metrics published by cp-detect (accumulated; last wins)
-    ev = {}
+    ev, ev_steps, ev_last = {}, defaultdict(list), {}
     for m in run.msgs("eval_metrics_t"):
         if m.ego_id == ego_id:
             ev[m.source_id] = {"recall": m.recall, "precision": m.precision, "f1": m.f1,
                                "mean_iou": m.mean_iou, "n_gt": m.n_gt, "n_det": m.n_det, "frames": m.n_frames}
-    s["eval"] = {("fused" if k == SOURCE_FUSED else "oracle_all" if k == SOURCE_ORACLE else str(k)): v
-                 for k, v in sorted(ev.items())}
+            # the counters are cumulative: one report's increment is one step
+            # of evaluated frames ([frames, n_gt, tp, n_det, iou_sum])
+            now = (m.n_frames, m.n_gt, m.tp, m.n_det, m.mean_iou * m.tp)
+            was = ev_last.get(m.source_id, (0, 0, 0, 0, 0.0))
+            if now[0] > was[0]:
+                ev_steps[m.source_id].append([now[0] - was[0], now[1] - was[1], now[2] - was[2], now[3] - was[3],
+                                              round(now[4] - was[4], 4)])
+            ev_last[m.source_id] = now
+    def src_name(k):
+        return "fused" if k == SOURCE_FUSED else "oracle_all" if k == SOURCE_ORACLE else str(k)
+    s["eval"] = {src_name(k): v for k, v in sorted(ev.items())}
+    s["eval_steps"] = {src_name(k): v for k, v in sorted(ev_steps.items())}
     # --- the paper's rule per source and per ego+helper pair (Table I)
     gt = {}
     for g in run.msgs("ground_truth_t"):
@@ -198,12 +211,42 @@ def summarize_phase(run_dir, ego_id):
             alone[h].add([src])
             pairs[h].add([e, src])
     table["ego"] = alone[ego_id].metrics()
+    per_frame = {"ego": alone[ego_id].per_frame}
     for h in helpers:
         table[f"H{h}"] = alone[h].metrics()
         table[f"ego+H{h}"] = pairs[h].metrics()
+        per_frame[f"H{h}"] = alone[h].per_frame
+        per_frame[f"ego+H{h}"] = pairs[h].per_frame
     s["table1"] = table
+    s["table1_per_frame"] = per_frame
     s["ego_frames_evaluated"] = len(ego_frames)
     return s
+
+
+def read_failure(run_dir):
+    """run_phase.sh's failure.txt: a daemon that died, when and why."""
+    out = []
+    path = os.path.join(run_dir, "failure.txt")
+    if os.path.exists(path):
+        for line in open(path):
+            p = line.split()
+            if len(p) == 4:
+                rc = int(p[2]) if p[2].lstrip("-").isdigit() else None
+                why = (f"killed by signal {signal_name(rc - 128)}" if rc is not None and rc > 128
+                       else f"exited with {p[2]}")
+                out.append({"when": p[0], "daemon": p[1], "status": p[2], "t_s": p[3], "why": why})
+    return out
+
+
+def signal_name(n):
+    import signal
+    try:
+        return signal.Signals(n).name
+    except ValueError:
+        return str(n)
+
+
+NO_FRAMES = "no frames evaluated"
 
 
 def fmt(v, nd=3):
@@ -215,6 +258,9 @@ def print_phase(name, s, out):
     print(f"\n== {name}  ({s['dir']})", file=out)
     bad = {k: v for k, v in s["exit_status"].items() if v != "0"}
     print(f"daemons: {len(s['exit_status'])} stopped, {'all cleanly' if not bad else 'NOT clean: ' + str(bad)}", file=out)
+    for f in s.get("failure", []):
+        print(f"PHASE INCOMPLETE: {f['daemon']} {f['why']} during {f['when']} at t = {f['t_s']} s "
+              f"(its log: {os.path.join(s['dir'], 'logs', f['daemon'] + '.log')})", file=out)
     print(f"cycles: {c['n']} ({c['helped']} asked for help); decision p50/p99/max "
           f"{fmt(c['decision_us_p50'])}/{fmt(c['decision_us_p99'])}/{fmt(c['decision_us_max'])} us "
           f"vs deadline {fmt(c['deadline_us'])} us; misses {c['misses']}, slips {c['slips']}, "
@@ -236,6 +282,10 @@ def print_phase(name, s, out):
     for h, f in s["frames"].items():
         print(f"  helper {h}: {f['frames']} frames ({f.get('whole', 0)} whole, {f.get('partial', 0)} partial), "
               f"fragment loss {fmt(f['fragment_loss'])}", file=out)
+    if not s["ego_frames_evaluated"]:
+        print("detection: no ego frame was evaluated in this phase (no detections of an ego frame that has "
+              "ground truth): no detection metrics", file=out)
+        return
     print(f"detection (paper's oracle rule, {s['ego_frames_evaluated']} ego frames): source: IoU / recall / F1", file=out)
     for k, m in s["table1"].items():
         print(f"  {k:>10}: {m['mean_iou']:.2f} / {m['recall']:.3f} / {m['f1']:.3f}  (gt {m['n_gt']}, det {m['n_det']})", file=out)
@@ -311,7 +361,9 @@ def main():
     ph = summary["phases"]
     if "perfect" in ph:
         print("\nTable I (perfect channel, paper's oracle rule): IoU / recall / F1", file=out)
-        for k, m in ph["perfect"]["table1"].items():
+        if not ph["perfect"]["ego_frames_evaluated"]:
+            print(f"  {NO_FRAMES} in the perfect-channel phase", file=out)
+        for k, m in ph["perfect"]["table1"].items() if ph["perfect"]["ego_frames_evaluated"] else []:
             print(f"  {k:>10}: {m['mean_iou']:.2f} / {m['recall']:.3f} / {m['f1']:.3f}", file=out)
     cols = [n for n in ("emulated", "random", "nearest", "farthest") if n in ph]
     if cols:
@@ -320,6 +372,9 @@ def main():
         for key in ("mean_iou", "recall", "f1"):
             row = ""
             for c in cols:
+                if not ph[c]["eval"].get("oracle_all", {}).get("frames"):
+                    row += f"{NO_FRAMES:>22}"
+                    continue
                 o = ph[c]["eval"].get("oracle_all", {}).get(key)
                 f = ph[c]["eval"].get("fused", {}).get(key)
                 row += f"{fmt(o):>13} ({fmt(f)})"

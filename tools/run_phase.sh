@@ -3,8 +3,13 @@
 # lcm-logger, cp-chemu, cp-world, one cp-obu per vehicle of the scenario (the
 # ego and its volunteers), cp-detect on the ego. Runs for a stated time with a
 # progress line, stops every daemon with SIGINT (in reverse start order) and
-# reports which ones did not exit cleanly. tools/demo.sh runs it once per
-# phase; the scenario test runs it once.
+# reports which ones did not exit cleanly. A daemon that dies is named on the
+# terminal with its exit status and the last lines of its own log. tools/demo.sh
+# runs it once per phase; the scenario test runs it once.
+#
+# exit status: 0 clean; 1 a daemon did not stop cleanly; 10 a daemon died during
+# start-up (the phase never ran); 11 a daemon died mid-run. DIR/failure.txt
+# names the daemon, when and why; DIR/pids.txt lists each daemon's pid.
 #
 # usage: tools/run_phase.sh --out DIR [--duration S] [--scenario FILE] [--seed N]
 #          [--channel emulated|perfect] [--algo ga|exact|random|nearest|farthest|slowest]
@@ -34,7 +39,7 @@ while [ $# -gt 0 ]; do
     --detect-set) need "$@"; DETECT_SETS+=(--set "$2"); shift 2 ;;
     --quiet) QUIET=1; shift ;;
     --rss-every) need "$@"; RSS_EVERY=$2; shift 2 ;;
-    -h|--help) sed -n '2,13p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -69,15 +74,45 @@ for l in "${OBUS[@]}"; do set -- $l; [ "$2" = ego ] && EGO=$1; done
 [ -n "$EGO" ] || die "scenario $SCENARIO has no vehicle with role ego"
 
 PIDS=() NAMES=()
+declare -A REAPED=()   # pid -> exit status of a daemon that died by itself
 start() { # name cmd...
   local name=$1; shift
   "$@" >"$OUT/logs/$name.log" 2>&1 &
   PIDS+=($!); NAMES+=("$name")
+  echo "$name $!" >>"$OUT/pids.txt"
+}
+why() { # exit status -> words
+  if [ "$1" -gt 128 ]; then echo "killed by signal SIG$(kill -l $(($1 - 128)) 2>/dev/null || echo $(($1 - 128)))"
+  else echo "exited with $1"; fi
+}
+# The daemon's own last words: the last lines of its log, indented.
+log_tail() { # name
+  local f="$OUT/logs/$1.log"
+  if [ -s "$f" ]; then grep -v "^[[:space:]]*$" "$f" | tail -n 8 | sed "s/^/    /"
+  else echo "    (its log $f is empty)"; fi
+}
+# Reap every daemon that is gone; print who, when and why.
+reap_dead() { # phase-word (start-up|mid-run) seconds
+  local found=0
+  for ((i=0; i<${#PIDS[@]}; i++)); do
+    local pid=${PIDS[$i]} name=${NAMES[$i]}
+    [ -n "${REAPED[$pid]:-}" ] && continue
+    kill -0 "$pid" 2>/dev/null && continue
+    wait "$pid"; local rc=$?
+    REAPED[$pid]=$rc; found=1
+    echo "$1 $name $rc $2" >>"$OUT/failure.txt"
+    echo "run_phase.sh: $name $(why $rc) during $1 (t = $2 s); its log ($OUT/logs/$name.log) ends:" >&2
+    log_tail "$name" >&2
+  done
+  return $found
 }
 stop_all() {
   local unclean=0
   for ((i=${#PIDS[@]}-1; i>=0; i--)); do
     local pid=${PIDS[$i]} name=${NAMES[$i]}
+    if [ -n "${REAPED[$pid]:-}" ]; then
+      echo "$name ${REAPED[$pid]}" >>"$OUT/exit_status.txt"; unclean=$((unclean+1)); continue
+    fi
     kill -INT "$pid" 2>/dev/null
     local t=0
     while kill -0 "$pid" 2>/dev/null && [ $t -lt 100 ]; do sleep 0.1; t=$((t+1)); done
@@ -94,7 +129,7 @@ stop_all() {
   return $unclean
 }
 trap 'stop_all; exit 130' INT TERM
-: >"$OUT/exit_status.txt"
+: >"$OUT/exit_status.txt"; : >"$OUT/pids.txt"; rm -f "$OUT/failure.txt"
 
 # Bulk camera frames of non-ego vehicles stay out of the log (they are large
 # and only the helper frames that crossed the air matter); everything else is kept.
@@ -117,6 +152,27 @@ done
 sleep 0.3
 start cp-world "$BIN/cp-world" --scenario "$SCENARIO" --live --seed "$SEED" --duration $((DURATION + 60))
 
+# Start-up: over when every daemon has said its first line (each logs one
+# when it is up, or its error and exits) or died; a loaded machine can take
+# seconds to start cp-world. A daemon that is gone by then never started.
+STARTUP_MAX_S=60
+for ((w=0; w<STARTUP_MAX_S*5; w++)); do
+  waiting=0
+  for ((i=0; i<${#PIDS[@]}; i++)); do
+    [ "${NAMES[$i]}" = lcm-logger ] && continue        # silent until it stops
+    [ -s "$OUT/logs/${NAMES[$i]}.log" ] || ! kill -0 "${PIDS[$i]}" 2>/dev/null || waiting=1
+  done
+  [ $waiting = 0 ] && break
+  sleep 0.2
+done
+sleep 0.5
+if ! reap_dead start-up 0; then
+  echo "run_phase.sh: the run did not start; stopping the other daemons" >&2
+  stop_all >/dev/null 2>&1
+  trap - INT TERM
+  exit 10
+fi
+
 say "run: $((${#OBUS[@]})) OBUs (ego $EGO), channel $CHANNEL, selection $ALGO, ${DURATION} s -> $OUT"
 sample_rss() { # seconds
   for ((i=0; i<${#PIDS[@]}; i++)); do
@@ -126,14 +182,13 @@ sample_rss() { # seconds
 }
 [ "$RSS_EVERY" -gt 0 ] && echo "seconds,daemon,rss_kb" >"$OUT/rss.csv"
 dead=0 t=0 last_rss=0
-START=$SECONDS
+START=$SECONDS      # the run's length counts from the end of start-up
 while [ $((SECONDS - START)) -lt "$DURATION" ]; do
   sleep 1
   t=$((SECONDS - START))
   if [ "$RSS_EVERY" -gt 0 ] && [ $((t - last_rss)) -ge "$RSS_EVERY" ]; then sample_rss "$t"; last_rss=$t; fi
-  for ((i=0; i<${#PIDS[@]}; i++)); do
-    if ! kill -0 "${PIDS[$i]}" 2>/dev/null; then dead=1; fi
-  done
+  reap_dead mid-run "$t" 2>"$OUT/.dead.txt" || { dead=1; [ $QUIET = 1 ] || [ ! -t 1 ] || echo; cat "$OUT/.dead.txt" >&2; }
+  rm -f "$OUT/.dead.txt"
   if [ $QUIET = 0 ]; then
     if [ -t 1 ]; then printf '\r  t = %3d / %d s' "$t" "$DURATION"
     elif [ $((t % 10)) = 0 ]; then echo "  t = $t / $DURATION s"; fi
@@ -141,7 +196,8 @@ while [ $((SECONDS - START)) -lt "$DURATION" ]; do
   [ $dead = 1 ] && break
 done
 [ $QUIET = 1 ] || [ ! -t 1 ] || echo
-if [ $dead = 1 ]; then echo "run_phase.sh: a daemon died early; see $OUT/logs" >&2; fi
+if [ $dead = 1 ]; then echo "run_phase.sh: the run ended early at t = $t of $DURATION s because a daemon died (above)" >&2; fi
 stop_all; unclean=$?
 trap - INT TERM
-[ $dead = 0 ] && [ $unclean = 0 ]
+[ $dead = 1 ] && exit 11
+[ $unclean = 0 ]

@@ -9,6 +9,8 @@ PKGS=(
   libcmocka-dev libopencv-dev libeigen3-dev libcjson-dev libturbojpeg0-dev
   iproute2 util-linux procps                           # netns.sh
   xvfb x11-utils xdotool imagemagick                   # headless lcm-spy checks
+  chromium fonts-dejavu-core                           # the run report's browser test, its fonts
+  socat                                                # foxglove.sh: the WebSocket out of the namespace
   python3 python3-venv python3-dev
 )
 missing=()
