@@ -9,3 +9,6 @@ cp_add_script_test(NAME test_report_unit COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tes
 # A run that cannot start says so; a daemon that dies mid-run is named.
 cp_add_script_test(NAME test_demo_failures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_failures.sh
   LABEL scenario TIMEOUT 300 SERIAL)
+# The live Foxglove view: bridge in the namespace, relay to the host, a client.
+cp_add_script_test(NAME test_foxglove_live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_foxglove_live.sh
+  LABEL scenario TIMEOUT 240 SERIAL)
