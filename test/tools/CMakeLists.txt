@@ -12,3 +12,12 @@ cp_add_script_test(NAME test_demo_failures COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/t
 # The live Foxglove view: bridge in the namespace, relay to the host, a client.
 cp_add_script_test(NAME test_foxglove_live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_foxglove_live.sh
   LABEL scenario TIMEOUT 240 SERIAL)
+# A short demo run; its folder is the fixture of the MCAP and browser checks.
+cp_add_script_test(NAME test_demo_short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_demo_short.sh
+  LABEL scenario TIMEOUT 300 SERIAL)
+cp_add_script_test(NAME test_mcap_demo COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_mcap_demo.sh
+  LABEL scenario TIMEOUT 120)
+cp_add_script_test(NAME test_report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_report_browser.sh
+  LABEL scenario TIMEOUT 120)
+set_tests_properties(test_demo_short PROPERTIES FIXTURES_SETUP demo_short)
+set_tests_properties(test_mcap_demo test_report_browser PROPERTIES FIXTURES_REQUIRED demo_short)

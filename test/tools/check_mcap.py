@@ -63,15 +63,17 @@ def expected_from_log(path):
             topics = ["/scene/fused"]
         elif n == "ego_cycle_t":
             topics = ["/ego/cycle"]
-            seqs["/ego/cycle"].append(m.seq)
+            seqs["/ego/cycle"].append((ev.timestamp, m.seq))
         elif n == "link_stats_t":
             topics = ["/links"]
-            seqs["/links"].append(m.seq)
+            seqs["/links"].append((ev.timestamp, m.seq))
         elif n == "eval_metrics_t":
             topics = ["/ego/eval"]
         for t in topics:
             counts[t] += 1
             times[t].append(ev.timestamp * 1000)
+    # the export is in time order (stable): so are the sequence numbers expected
+    seqs = {t: [q for _, q in sorted(v, key=lambda x: x[0])] for t, v in seqs.items()}
     return counts, times, dims, gt_boxes, seqs
 
 
@@ -154,7 +156,7 @@ def main():
     if boxes != +gt_boxes:
         fail(f"ground-truth boxes per topic {dict(boxes)}, log {dict(gt_boxes)}")
     print(f"ground truth: {sum(boxes.values())} boxes, as in the log")
-    if json_seqs != seqs:
+    if dict(json_seqs) != seqs:
         fail("JSON sequence numbers differ from the log's")
     print(f"plots: /ego/cycle {len(seqs['/ego/cycle'])} and /links {len(seqs['/links'])} messages with the log's seq")
     return 0

@@ -2,9 +2,11 @@
 topics and schemas of the live Foxglove bridge (lcm_foxglove.py).
 
 Two passes over the log: the first notes each frame's capture time (ground
-truth is stamped with it, so Foxglove draws it on its frame), the second
-converts. Messages keep the log's receive time as their MCAP log time, in
-the log's order. Prints per LCM channel what became of its messages."""
+truth is stamped with it, so Foxglove draws it on its frame) and where each
+event is, the second converts. Messages keep the log's receive time as their
+MCAP log time, written in time order (lcm-logger's receive stamps can be a
+fraction of a millisecond out of order; equal stamps keep the log's order).
+Prints per LCM channel what became of its messages."""
 import argparse
 import os
 import sys
@@ -23,16 +25,24 @@ def convert(log_path, mcap_path, quiet=False):
         raise SystemExit(f"lcm2mcap: cannot read {log_path}: {e}")
     ctx = foxglove.Context()
     conv = Converter(ctx)
-    n_events = 0
-    for ev in log:
+    where = []              # (timestamp, file offset) of each event
+    while True:
+        pos = log.tell()
+        ev = log.read_next_event()
+        if ev is None:
+            break
         conv.remember(ev.data)
-        n_events += 1
+        where.append((ev.timestamp, pos))
     log.close()
+    n_events = len(where)
+    where.sort(key=lambda w: w[0])      # stable: equal stamps stay in log order
     tmp = mcap_path + ".part"
     writer = foxglove.open_mcap(tmp, allow_overwrite=True, context=ctx)
     try:
         log = lcm.EventLog(log_path, "r")
-        for ev in log:
+        for _, pos in where:
+            log.seek(pos)
+            ev = log.read_next_event()
             conv.on_lcm(ev.channel, ev.data, ev.timestamp * 1000)
         log.close()
     finally:

@@ -403,7 +403,7 @@ h1{font-size:1.5em} h2{border-bottom:1px solid #ccc;padding-bottom:.2em;margin-t
 table{border-collapse:collapse;margin:.5em 0} td,th{border:1px solid #ccc;padding:2px 7px;text-align:right}
 th{background:#f0f0f0} td:first-child{text-align:left} .small{font-size:.85em} .why{text-align:left;font-size:.9em}
 .ci{color:#777;font-size:.85em} .warn{color:#b00;font-weight:bold} .row{display:flex;flex-wrap:wrap;gap:8px}
-figure{margin:0;width:330px} figure img.frame{width:330px;border:1px solid #999}
+figure{margin:0;width:290px} figure img.frame{width:290px;border:1px solid #999}
 figcaption{font-size:.8em} img.plot{max-width:900px;display:block} .moment{margin-bottom:1em}
 code{background:#f4f4f4;padding:0 3px}
 """
