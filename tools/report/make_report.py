@@ -183,7 +183,8 @@ class PhaseLog:
 
     def moments(self, k=MOMENTS):
         """Ego frames where the chosen helpers' arrived frames show the most
-        visible pedestrians (a partly lost frame counts a little extra)."""
+        visible pedestrians, preferring frames the detector ran on (a partly
+        lost frame counts a little extra)."""
         scored = []
         for t, f in self.ego_frames:
             c = self.selection_at(t)
@@ -195,7 +196,9 @@ class PhaseLog:
                 continue
             peds = sum(len(self.gt.get((h.helper_id, h.frame_id), [])) for _, h in hs)
             partial = sum(1 for _, h in hs if h.n_missing)
-            scored.append((peds + 0.5 * min(partial, 1) + 0.1 * len(hs), t, f, c, hs))
+            # frames the detector ran on show what it found and missed
+            detected = ((self.ego, f.frame_id) in self.dets) + sum((h.helper_id, h.frame_id) in self.dets for _, h in hs)
+            scored.append((peds + 0.5 * min(partial, 1) + 0.1 * len(hs) + 2 * detected, t, f, c, hs))
         scored.sort(key=lambda x: -x[0])
         chosen = []
         for s in scored:
