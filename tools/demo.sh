@@ -39,7 +39,7 @@ while [ $# -gt 0 ]; do
     --phases) need "$@"; PHASES=$2; shift 2 ;;
     --experiment) need "$@"; EXPERIMENT=$2; shift 2 ;;
     --no-build) BUILD=0; shift ;;
-    -h|--help) sed -n '2,29p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,/^[^#]/{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done

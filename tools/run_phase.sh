@@ -39,7 +39,7 @@ while [ $# -gt 0 ]; do
     --detect-set) need "$@"; DETECT_SETS+=(--set "$2"); shift 2 ;;
     --quiet) QUIET=1; shift ;;
     --rss-every) need "$@"; RSS_EVERY=$2; shift 2 ;;
-    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,/^[^#]/{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done

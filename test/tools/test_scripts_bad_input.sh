@@ -23,5 +23,11 @@ check "lcm-echo missing file" "$SRC/tools/lcm-echo" /no/such.lcmlog
 check "lcm-echo bad regex" "$SRC/tools/lcm-echo" -c '(' /dev/null
 [ -x "$SRC/tools/demo.sh" ] && check "demo.sh unknown flag" "$SRC/tools/demo.sh" --bogus
 [ -x "$SRC/tools/demo.sh" ] && check "demo.sh missing scenario" "$SRC/tools/demo.sh" --scenario /no/such.json
+check "demo.sh missing experiment folder" "$SRC/tools/demo.sh" --experiment /no/such/dir
+check "foxglove.sh unknown flag" "$SRC/tools/foxglove.sh" --bogus
+check "foxglove.sh bad port" "$SRC/tools/foxglove.sh" --port 70000
+check "lcm2mcap missing file" "$SRC/tools/lcm2mcap" /no/such.lcmlog
+check "lcm2mcap unknown flag" "$SRC/tools/lcm2mcap" --bogus /dev/null
+check "make_report no summary" "${CPOBU_HOME:-$HOME/.cache/cpobu}/venv/bin/python" "$SRC/tools/report/make_report.py" /no/such/run
 echo "$pass passed, $failc failed"
 [ $failc -eq 0 ]
