@@ -11,6 +11,8 @@ PKGS=(
   clang-14 libfuzzer-14-dev llvm-14                    # fuzz build: libFuzzer, coverage (test/fuzz)
   iproute2 util-linux procps                           # netns.sh
   xvfb x11-utils xdotool imagemagick                   # headless lcm-spy checks
+  chromium fonts-dejavu-core                           # the run report's browser test, its fonts
+  socat                                                # foxglove.sh: the WebSocket out of the namespace
   python3 python3-venv python3-dev
 )
 missing=()
