@@ -5,7 +5,7 @@ set(CP_LCM_TYPES
   camera_model_t vehicle_state_t camera_frame_t beacon_t help_request_t
   grant_t frame_fragment_t ota_packet_t helper_frame_t detection_t
   detections_t fused_object_t fused_objects_t gt_pedestrian_t ground_truth_t
-  link_stat_t link_stats_t ego_cycle_t eval_metrics_t bridge_status_t)
+  link_stat_t link_stats_t ego_cycle_t eval_metrics_t bridge_status_t frame_manifest_t)
 
 set(GEN ${CMAKE_CURRENT_BINARY_DIR})
 set(LCM_FILES)

@@ -2,7 +2,7 @@
 # project's compact certificates, replay windows; cp-sec-tool makes keys and
 # certificates (tools/sec_keys.sh drives it).
 find_package(OpenSSL 3.0 REQUIRED COMPONENTS Crypto)
-add_library(cp_sec STATIC cp_sec.c sec_cert.c sec_crypto.c sec_replay.c sec_wire.c)
+add_library(cp_sec STATIC cp_sec.c sec_cert.c sec_crypto.c sec_manifest.c sec_replay.c sec_wire.c)
 target_include_directories(cp_sec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cp_sec PUBLIC cp_common OpenSSL::Crypto)
 cp_warnings(cp_sec)

@@ -11,6 +11,7 @@
 #include "cp_ego_cycle_t.h"
 #include "cp_eval_metrics_t.h"
 #include "cp_frame_fragment_t.h"
+#include "cp_frame_manifest_t.h"
 #include "cp_fused_object_t.h"
 #include "cp_fused_objects_t.h"
 #include "cp_grant_t.h"
@@ -27,6 +28,7 @@
 #define CP_FIXED_TYPES(X)                                                                \
     X(cp_beacon_t) X(cp_bridge_status_t) X(cp_camera_model_t) X(cp_detection_t)          \
     X(cp_detections_t) X(cp_ego_cycle_t) X(cp_eval_metrics_t) X(cp_frame_fragment_t)     \
+    X(cp_frame_manifest_t)                                                               \
     X(cp_fused_object_t) X(cp_fused_objects_t) X(cp_grant_t) X(cp_ground_truth_t)        \
     X(cp_gt_pedestrian_t) X(cp_help_request_t) X(cp_link_stat_t) X(cp_link_stats_t)      \
     X(cp_ota_packet_t) X(cp_vehicle_state_t)

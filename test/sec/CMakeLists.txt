@@ -3,6 +3,7 @@ target_link_libraries(sec_testpki PUBLIC cp_sec)
 cp_warnings(sec_testpki)
 
 cp_add_test(NAME test_sec SOURCES test_sec.c LIBS sec_testpki LABEL unit TIMEOUT 60)
+cp_add_test(NAME test_sec_manifest SOURCES test_sec_manifest.c LIBS sec_testpki LABEL unit TIMEOUT 60)
 
 add_executable(sec-bench sec_bench.c)
 target_link_libraries(sec-bench PRIVATE sec_testpki)
