@@ -33,10 +33,11 @@ endif()
 # (cp_requires below); cp-obu, cp-chemu and the runtime need only LCM and
 # libturbojpeg. tools/setup.sh installs everything, so the default build has
 # every target. -DCMAKE_DISABLE_FIND_PACKAGE_<name>=ON (OpenCV, Eigen3,
-# CycloneDDS, cJSON) leaves one out on purpose.
+# CycloneDDS, cJSON, OpenSSL) leaves one out on purpose.
 find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs dnn videoio video)
 find_package(Eigen3 3.3 QUIET NO_MODULE)
 find_package(CycloneDDS 0.10 QUIET CONFIG)
+find_package(OpenSSL 3.0 QUIET COMPONENTS Crypto)
 if(NOT CMAKE_DISABLE_FIND_PACKAGE_cJSON)
   pkg_check_modules(CJSON QUIET IMPORTED_TARGET libcjson)
 endif()
@@ -44,11 +45,13 @@ set(CP_HAVE_OpenCV ${OpenCV_FOUND})
 set(CP_HAVE_Eigen3 ${Eigen3_FOUND})
 set(CP_HAVE_CycloneDDS ${CycloneDDS_FOUND})
 set(CP_HAVE_cJSON ${CJSON_FOUND})
+set(CP_HAVE_OpenSSL ${OPENSSL_FOUND})
 set(CP_PACKAGE_HINT_OpenCV "apt-get install libopencv-dev")
 set(CP_PACKAGE_HINT_Eigen3 "apt-get install libeigen3-dev")
 set(CP_PACKAGE_HINT_CycloneDDS "apt-get install cyclonedds-dev cyclonedds-tools")
 set(CP_PACKAGE_HINT_cJSON "apt-get install libcjson-dev")
-foreach(p OpenCV Eigen3 CycloneDDS cJSON)
+set(CP_PACKAGE_HINT_OpenSSL "apt-get install libssl-dev")
+foreach(p OpenCV Eigen3 CycloneDDS cJSON OpenSSL)
   if(NOT CP_HAVE_${p})
     message(STATUS "cpobu: ${p} not found (${CP_PACKAGE_HINT_${p}}); the targets that need it are skipped")
   endif()

@@ -1,7 +1,7 @@
 # cp_sec: signed over-the-air messages (ECDSA P-256 via OpenSSL 3), the
 # project's compact certificates, replay windows; cp-sec-tool makes keys and
 # certificates (tools/sec_keys.sh drives it).
-find_package(OpenSSL 3.0 REQUIRED COMPONENTS Crypto)
+cp_requires("obu/sec/ (cp_sec, cp-sec-tool)" OpenSSL)
 add_library(cp_sec STATIC cp_sec.c sec_cert.c sec_crypto.c sec_manifest.c sec_replay.c sec_wire.c)
 target_include_directories(cp_sec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cp_sec PUBLIC cp_common OpenSSL::Crypto)

@@ -1,3 +1,4 @@
+cp_requires("test/sec/" OpenSSL)
 add_library(sec_testpki STATIC sec_testpki.c)
 target_link_libraries(sec_testpki PUBLIC cp_sec)
 cp_warnings(sec_testpki)
