@@ -1,4 +1,4 @@
-/* cp-bench-detect: the detector's benchmark (issue 5 item 6), run by
+/* cp-bench-detect: the detector's benchmark, run by
  * tools/bench/detector.sh, never by CI. Measures on this machine, in one run:
  *  1. per-stage latency (pre, forward, post) median and p95 at the default
  *     input, one frame per call and batches of 4 frames per forward, next to
@@ -24,7 +24,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "c_runtime.h"
+#include "cp_config.h"
+#include "cp_log.h"
+#include "cp_time.h"
 #include "camera.h"
 #include "camera_lcm.h"
 #include "coco.h"
@@ -36,9 +38,7 @@
 #include "model.h"
 #include "model_resolve.h"
 
-extern "C" {
 #include "cp_rng.h"
-}
 
 using namespace cpd;
 

@@ -9,11 +9,12 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <unistd.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "c_runtime.h"
+#include "cp_err.h"
 #include "model.h"
 #include "model_resolve.h"
 #include "testdata.h"
