@@ -22,7 +22,7 @@ while [ $# -gt 0 ]; do
   case "$1" in
     --port) need "$@"; PORT=$2; shift 2 ;;
     --record) need "$@"; RECORD=$2; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,/^[^#]/{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --) shift; break ;;
     -*) die "unknown option '$1' (see --help)" ;;
     *) break ;;
@@ -30,9 +30,19 @@ while [ $# -gt 0 ]; do
 done
 [[ "$PORT" =~ ^[0-9]+$ ]] && [ "$PORT" -ge 1 ] && [ "$PORT" -le 65535 ] || die "--port must be 1..65535"
 PY=${CPOBU_HOME:-$HOME/.cache/cpobu}/venv/bin/python
+export CPOBU_BUILD_DIR=${CPOBU_BUILD_DIR:-$ROOT/build}
+
+if [ "${CPOBU_NETNS:-}" != 1 ]; then
+  # Set up and build on the host (the namespace has no network for setup).
+  "$ROOT/tools/setup.sh" --quiet || die "setup failed"
+  if [ ! -d "$CPOBU_BUILD_DIR/lcmtypes/python/cp" ]; then
+    echo "foxglove.sh: building (log: $CPOBU_BUILD_DIR.build.log)"
+    { cmake -S "$ROOT" -B "$CPOBU_BUILD_DIR" -G Ninja && cmake --build "$CPOBU_BUILD_DIR" -j 2; } \
+      >"$CPOBU_BUILD_DIR.build.log" 2>&1 || die "build failed (log: $CPOBU_BUILD_DIR.build.log)"
+  fi
+fi
 [ -x "$PY" ] || die "$PY missing: run tools/setup.sh"
 command -v socat >/dev/null || die "socat missing: run tools/setup.sh"
-export CPOBU_BUILD_DIR=${CPOBU_BUILD_DIR:-$ROOT/build}
 [ -d "$CPOBU_BUILD_DIR/lcmtypes/python/cp" ] || die "no LCM Python types in $CPOBU_BUILD_DIR: build first"
 
 if [ "${CPOBU_NETNS:-}" != 1 ]; then
