@@ -60,7 +60,9 @@ if [ $BUILD = 1 ]; then
   "$ROOT/tools/setup.sh" --quiet || { echo "demo.sh: setup failed" >&2; exit 1; }
   echo "demo: building (log: $ROOT/build.build.log)"
   cmake -S "$ROOT" -B "$BLD" -G Ninja >"$ROOT/build.configure.log" 2>&1 || { cat "$ROOT/build.configure.log"; exit 1; }
-  cmake --build "$BLD" -j 2 >"$ROOT/build.build.log" 2>&1 || { tail -40 "$ROOT/build.build.log"; echo "demo.sh: build failed" >&2; exit 1; }
+  # only what a run needs: the daemons and the Python types (tests build with tools/test.sh)
+  cmake --build "$BLD" -j 2 --target cp-world cp-chemu cp-obu cp-detect cp_lcmtypes_py >"$ROOT/build.build.log" 2>&1 \
+    || { tail -40 "$ROOT/build.build.log"; echo "demo.sh: build failed" >&2; exit 1; }
 else
   BLD=${CPOBU_BUILD_DIR:-$ROOT/build}
   [ -x "$BLD/bin/cp-world" ] || die "--no-build: no build in $BLD"

@@ -37,7 +37,7 @@ if [ "${CPOBU_NETNS:-}" != 1 ]; then
   "$ROOT/tools/setup.sh" --quiet || die "setup failed"
   if [ ! -d "$CPOBU_BUILD_DIR/lcmtypes/python/cp" ]; then
     echo "foxglove.sh: building (log: $CPOBU_BUILD_DIR.build.log)"
-    { cmake -S "$ROOT" -B "$CPOBU_BUILD_DIR" -G Ninja && cmake --build "$CPOBU_BUILD_DIR" -j 2; } \
+    { cmake -S "$ROOT" -B "$CPOBU_BUILD_DIR" -G Ninja && cmake --build "$CPOBU_BUILD_DIR" -j 2 --target cp_lcmtypes_py; } \
       >"$CPOBU_BUILD_DIR.build.log" 2>&1 || die "build failed (log: $CPOBU_BUILD_DIR.build.log)"
   fi
 fi
