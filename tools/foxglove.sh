@@ -32,8 +32,8 @@ done
 PY=${CPOBU_HOME:-$HOME/.cache/cpobu}/venv/bin/python
 export CPOBU_BUILD_DIR=${CPOBU_BUILD_DIR:-$ROOT/build}
 
-if [ "${CPOBU_NETNS:-}" != 1 ]; then
-  # Set up and build on the host (the namespace has no network for setup).
+if [ "${CPOBU_NETNS:-}" != 1 ] && [ ! -d "$CPOBU_BUILD_DIR/lcmtypes/python/cp" ]; then
+  # A fresh clone: set up and build on the host (the namespace has no network).
   "$ROOT/tools/setup.sh" --quiet || die "setup failed"
   if [ ! -d "$CPOBU_BUILD_DIR/lcmtypes/python/cp" ]; then
     echo "foxglove.sh: building (log: $CPOBU_BUILD_DIR.build.log)"
