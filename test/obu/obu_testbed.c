@@ -11,7 +11,13 @@
 
 static int64_t fake_clock(void *ctx)
 {
-    return ((testbed_t *)ctx)->mono_ns;
+    testbed_t *tb = ctx;
+    if (tb->clock_ns < tb->mono_ns)
+        tb->clock_ns = tb->mono_ns;
+    int64_t now = tb->clock_ns;
+    tb->clock_ns += tb->read_step_ns;
+    tb->clock_reads++;
+    return now;
 }
 
 static void on_tx(const lcm_recv_buf_t *rb, const char *ch, void *user)
@@ -45,6 +51,8 @@ void tb_init(testbed_t *tb)
     tb->lc = lcm_create("memq://");
     tb->mono_ns = 1000 * CP_NS_PER_S;
     tb->wall_us = 1800000000LL * 1000000LL;
+    tb->clock_ns = tb->mono_ns;
+    tb->read_step_ns = 1000;
     (void)lcm_subscribe(tb->lc, CP_CH_OTA_TX, on_tx, tb);
 }
 
@@ -146,4 +154,27 @@ void tb_run(testbed_t *tb, int dt_ms)
             obu_tick(tb->obus[i]);
         drain(tb);
     }
+}
+
+int tb_expected_image(jpeg_codec_t *c, const stripe_set_t *s, const uint8_t *src, const uint8_t *missing,
+                      uint8_t *out)
+{
+    static uint8_t jpeg[256 * 1024];
+    const size_t row = (size_t)s->width * 3u;
+    memset(out, TB_FILL, row * (size_t)s->height);
+    for (int k = 0; k < s->n; k++) {
+        if (missing && missing[k])
+            continue;
+        int len = jpeg_encode(c, src + (size_t)s->y[k] * row, s->width, (int)row, s->h[k], s->quality[k], jpeg,
+                              (int)sizeof jpeg);
+        if (len < 0)
+            return len;
+        int w = 0, h = 0;
+        int rc = jpeg_decode(c, jpeg, len, 1, out + (size_t)s->y[k] * row, s->width, s->h[k], &w, &h);
+        if (rc != 0)
+            return rc;
+        if (w != s->width || h != s->h[k])
+            return -1;
+    }
+    return 0;
 }

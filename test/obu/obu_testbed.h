@@ -8,7 +8,9 @@
 #include <lcm/lcm.h>
 #include <stdint.h>
 
+#include "jpeg_codec.h"
 #include "obu.h"
+#include "stripes.h"
 
 #define TB_MAX_OBUS 6
 
@@ -18,6 +20,12 @@ typedef int (*tb_drop_fn)(void *ctx, const cp_ota_packet_t *p, int32_t dst);
 typedef struct {
     lcm_t *lc;
     int64_t mono_ns, wall_us;
+    /* The OBUs' duration clock (obu_t.clock): never behind mono_ns and
+     * read_step_ns later on every read, so phase timings inside one step are
+     * real durations (default 1 us a read; a test makes the clock slow to
+     * force a late decision). */
+    int64_t clock_ns, read_step_ns;
+    int64_t clock_reads;
     int n;
     obu_t *obus[TB_MAX_OBUS];
     tb_drop_fn drop;
@@ -37,5 +45,16 @@ void tb_publish_camera(testbed_t *tb, int32_t id, int64_t frame_id, int w, int h
 void tb_run(testbed_t *tb, int dt_ms);
 /* Synthetic RGB image used by tb_publish_camera. */
 void tb_pattern(uint8_t *rgb, int w, int h, int seed);
+
+/* Value of every channel of a row no received stripe covers (reassembly.h:
+ * rows of missing stripes stay mid-grey). */
+#define TB_FILL 128
+/* The image reassembly must produce from the stripe set s cut from src
+ * (s->width x s->height RGB): each stripe not marked in missing (NULL: none
+ * missing) is encoded here as a full JPEG from its source rows at its own
+ * quality and decoded into its rows; every other row is TB_FILL. Independent
+ * of the abbreviated fragments the helper sends. Returns 0 or a cp_err_t. */
+int tb_expected_image(jpeg_codec_t *c, const stripe_set_t *s, const uint8_t *src, const uint8_t *missing,
+                      uint8_t *out);
 
 #endif

@@ -1,6 +1,16 @@
 /* The request / Ack / grant protocol and frame streaming, end to end over
  * memq:// with fake time: an ego and three helpers, a test "air" that can
- * mute a vehicle or drop chosen fragments. */
+ * mute a vehicle or drop chosen fragments. Every test builds its own bench
+ * (bed_up) and reaches the state it needs, so the tests run in any order.
+ *
+ * What is checked against values worked out here, not taken from the code:
+ * the instance the ego built (the published positions); decision timings
+ * against the testbed clock (every read advances it); a late decision is a
+ * miss; reassembled frames equal, pixel for pixel, the image rebuilt from
+ * the helper's stripes (tb_expected_image) re-encoded at the ego's output
+ * quality; a helper's air bits per grant period stay within its slots; a
+ * helper stops at the grant's valid_until and when a newer grant leaves it
+ * out. */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -13,19 +23,41 @@
 #include "cp_channels.h"
 #include "cp_decode_safe.h"
 #include "cp_ego_cycle_t.h"
+#include "cp_grant_t.h"
 #include "cp_log.h"
+#include "cp_time.h"
 #include "jpeg_codec.h"
 #include "obu_testbed.h"
 #include "ota.h"
 
+#define W 320
+#define H 240
+#define MAX_TX 20000
+
 static obu_t ego, h1, h2, h3;
 static testbed_t tb;
+static int bed_is_up;
+static obu_config_t cfg;
 static cp_ego_cycle_t last_cycle;
 static int n_cycles;
 static cp_helper_frame_t last_frame;
 static uint8_t last_jpeg[512 * 1024];
 static int n_frames;
-static int drop_frags_of = -1;   /* helper whose fragments 2 and 5 are dropped */
+static int drop_frags_of;        /* helper whose fragments 2 and 5 are dropped */
+static jpeg_codec_t codec;
+static uint8_t got_rgb[W * H * 3], want_rgb[W * H * 3], want_jpeg[512 * 1024];
+
+/* Every OTA_TX packet, with the bench time it went out at. */
+typedef struct {
+    int64_t t_ns;
+    int32_t src;
+    ota_kind_t kind;
+    int air_bytes;
+    int64_t frame_id;
+} tx_t;
+static tx_t txs[MAX_TX];
+static int n_tx;
+static cp_grant_t last_grant;
 
 static void on_cycle(const lcm_recv_buf_t *rb, const char *ch, void *u)
 {
@@ -49,13 +81,35 @@ static void on_frame(const lcm_recv_buf_t *rb, const char *ch, void *u)
     n_frames++;
 }
 
+static void on_tx(const lcm_recv_buf_t *rb, const char *ch, void *u)
+{
+    (void)ch;
+    (void)u;
+    static cp_ota_packet_t p;
+    if (cp_ota_packet_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0 || n_tx >= MAX_TX)
+        return;
+    tx_t *t = &txs[n_tx++];
+    t->t_ns = tb.mono_ns;
+    t->src = p.src_id;
+    t->kind = ota_kind(p.data, p.len);
+    t->air_bytes = p.air_bytes;
+    t->frame_id = -1;
+    if (t->kind == OTA_FRAGMENT) {
+        static cp_frame_fragment_t f;
+        if (cp_frame_fragment_t_decode(p.data, 0, p.len, &f) > 0)
+            t->frame_id = f.frame_id;
+    } else if (t->kind == OTA_GRANT) {
+        (void)cp_grant_t_decode(p.data, 0, p.len, &last_grant);
+    }
+}
+
 static int drop_fn(void *ctx, const cp_ota_packet_t *p, int32_t dst)
 {
     (void)ctx;
     (void)dst;
     if (p->src_id != drop_frags_of || ota_kind(p->data, p->len) != OTA_FRAGMENT)
         return 0;
-    cp_frame_fragment_t f;
+    static cp_frame_fragment_t f;
     if (cp_frame_fragment_t_decode(p->data, 0, p->len, &f) < 0)
         return 0;
     return f.frag_index == 2 || f.frag_index == 5;
@@ -69,11 +123,8 @@ static void publish_states(void)
     tb_publish_state(&tb, 3, 120.0, 0, 10.0, 0);
 }
 
-static int setup(void **state)
+static void base_config(void)
 {
-    (void)state;
-    cp_log_init("test", CP_LOG_WARN);
-    obu_config_t cfg;
     assert_int_equal(cp_config_defaults(obu_config_table, obu_config_table_len, &cfg), 0);
     cfg.visibility_from_gt = 0;
     cfg.max_helpers = 2;
@@ -81,7 +132,17 @@ static int setup(void **state)
     cfg.ack_window_ms = 200;
     cfg.grant_validity_ms = 1500;
     cfg.silent_ms = 400;
+}
+
+/* The bench with the configuration in cfg: ego 0, helpers 1-3, states sent. */
+static void bed_up(void)
+{
     tb_init(&tb);
+    bed_is_up = 1;
+    n_cycles = n_frames = n_tx = 0;
+    drop_frags_of = -1;
+    memset(&last_cycle, 0, sizeof last_cycle);
+    memset(&last_grant, 0, sizeof last_grant);
     obu_time_t t = {tb.mono_ns, tb.wall_us};
     assert_int_equal(obu_init(&ego, 0, OBU_ROLE_EGO, &cfg, tb.lc, t), 0);
     assert_int_equal(obu_init(&h1, 1, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
@@ -94,130 +155,300 @@ static int setup(void **state)
     tb.drop = drop_fn;
     (void)lcm_subscribe(tb.lc, CP_CH_EGO_CYCLE "0", on_cycle, NULL);
     (void)lcm_subscribe(tb.lc, CP_CH_HELPER_FRAME "0", on_frame, NULL);
+    (void)lcm_subscribe(tb.lc, CP_CH_OTA_TX, on_tx, NULL);
     publish_states();
+}
+
+static int setup(void **state)
+{
+    (void)state;
+    cp_log_init("test", CP_LOG_WARN);
+    assert_int_equal(jpeg_codec_init(&codec), 0);
+    base_config();
     return 0;
 }
 
 static int teardown(void **state)
 {
     (void)state;
-    tb_fini(&tb);
+    if (bed_is_up)
+        tb_fini(&tb);
+    bed_is_up = 0;
+    jpeg_codec_fini(&codec);
     return 0;
 }
 
-static int in_grant(const obu_t *h) { return h->helper.granted; }
+static obu_t *helper_by_id(int id) { return id == 1 ? &h1 : id == 2 ? &h2 : &h3; }
+static obu_t *selected(int k) { return helper_by_id(last_cycle.selected_ids[k]); }
 
-/* Cycle 1 at t = 1 s: request, Acks within the window, a decision within the
- * deadline naming two helpers, and the two named ones hold the grant. */
+/* Runs to the first decision (cycle 1 at t = 1 s, window 200 ms). */
+static void first_decision(void)
+{
+    tb_run(&tb, 1000 + 200 + 20);
+    assert_int_equal(n_cycles, 1);
+    assert_int_equal(last_cycle.n_selected, 2);
+}
+
+/* Time the ego's grant went out (the last one). */
+static int64_t last_grant_time(int32_t ego_id)
+{
+    for (int i = n_tx - 1; i >= 0; i--)
+        if (txs[i].src == ego_id && txs[i].kind == OTA_GRANT)
+            return txs[i].t_ns;
+    fail_msg("no grant sent");
+    return 0;
+}
+
+static int fragments_of(int32_t src, int64_t from_ns, int64_t to_ns)
+{
+    int n = 0;
+    for (int i = 0; i < n_tx; i++)
+        n += txs[i].src == src && txs[i].kind == OTA_FRAGMENT && txs[i].t_ns >= from_ns && txs[i].t_ns < to_ns;
+    return n;
+}
+
+/* Cycle 1: request, Acks within the window, a decision within the deadline
+ * on the instance of what was published, naming two helpers, and the two
+ * named ones hold the grant with its slots. */
 static void test_request_ack_grant(void **state)
 {
     (void)state;
-    tb_run(&tb, 1000 + 200 + 20);
-    assert_int_equal(n_cycles, 1);
+    bed_up();
+    first_decision();
     assert_true(last_cycle.needed_help);
     assert_int_equal(last_cycle.n_candidates, 3);
-    assert_int_equal(last_cycle.n_selected, 2);
     assert_false(last_cycle.missed);
+    /* the timings are real reads of the bench clock (1 us a read) */
+    assert_true(last_cycle.total_us > 0);
+    assert_true(last_cycle.total_us < last_cycle.deadline_us);
+    assert_true(last_cycle.solve_us > 0 && last_cycle.solve_us <= last_cycle.total_us);
+    assert_int_equal(last_cycle.collect_us, 200 * 1000);
     for (int k = 0; k < 2; k++)
         assert_true(last_cycle.slots[k] > 0);
-    int granted = in_grant(&h1) + in_grant(&h2) + in_grant(&h3);
+    assert_true(last_cycle.slots[0] + last_cycle.slots[1] <= cfg.rb_slots);
+    int granted = h1.helper.granted + h2.helper.granted + h3.helper.granted;
     assert_int_equal(granted, 2);
     for (int k = 0; k < 2; k++) {
-        int id = last_cycle.selected_ids[k];
-        const obu_t *h = id == 1 ? &h1 : id == 2 ? &h2 : &h3;
+        const obu_t *h = selected(k);
         assert_true(h->helper.granted);
         assert_int_equal(h->helper.slots, last_cycle.slots[k]);
     }
-    /* the ego's decision is the selector's on the instance it built */
+    /* the instance holds the published vehicles, relative to the ego */
+    const sel_instance_t *in = &ego.ego.inst;
+    assert_int_equal(in->n_vehicles, 3);
+    const double want_x[] = {0, 30.0, 45.0, 120.0};
+    const int want_lane[] = {0, 0, 1, 0};
+    for (int i = 0; i < in->n_vehicles; i++) {
+        const sel_vehicle_t *v = &in->vehicles[i];
+        assert_true(v->id >= 1 && v->id <= 3);
+        assert_true(v->x > want_x[v->id] - 1e-9 && v->x < want_x[v->id] + 1e-9);
+        assert_int_equal(v->lane, want_lane[v->id]);
+        assert_true(v->candidate);
+    }
+    assert_int_equal(in->M, 2);
+    /* the ego's decision is the selector's on that instance */
     sel_result_t r;
     static sel_workspace_t ws;
     sel_params_t p = ego.ego.params;
     p.now_ns = NULL;
-    assert_int_equal(sel_solve(&ego.ego.inst, &p, &ws, &r), 0);
+    assert_int_equal(sel_solve(in, &p, &ws, &r), 0);
     assert_int_equal(r.n_selected, last_cycle.n_selected);
-    for (int k = 0; k < r.n_selected; k++)
+    for (int k = 0; k < r.n_selected; k++) {
         assert_int_equal(r.selected[k], last_cycle.selected_ids[k]);
+        assert_int_equal(r.slots[k], last_cycle.slots[k]);
+    }
 }
 
-static obu_t *selected(int k)
+/* A decision that takes longer than the deadline (the bench clock made slow:
+ * 4 ms a read, so the four phase stamps alone span 12 ms against 10 ms) is
+ * reported and counted as a miss. */
+static void test_late_decision_is_missed(void **state)
 {
-    int id = last_cycle.selected_ids[k];
-    return id == 1 ? &h1 : id == 2 ? &h2 : &h3;
+    (void)state;
+    bed_up();
+    tb_run(&tb, 1000 + 200 - 1);            /* the window closes on the next step */
+    assert_int_equal(n_cycles, 0);
+    tb.read_step_ns = 4 * 1000000LL;
+    tb_run(&tb, 2);
+    tb.read_step_ns = 1000;
+    assert_int_equal(n_cycles, 1);
+    printf("slow clock: decision %d us against %d us\n", last_cycle.total_us, last_cycle.deadline_us);
+    assert_true(last_cycle.total_us >= 12000);
+    assert_true(last_cycle.total_us > last_cycle.deadline_us);
+    assert_true(last_cycle.missed);
+    assert_int_equal(last_cycle.misses, 1);
+    assert_true(last_cycle.max_total_us == last_cycle.total_us);
+    /* the next cycle, on a normal clock, is on time; the count stays */
+    tb_run(&tb, 1000);
+    assert_int_equal(n_cycles, 2);
+    assert_false(last_cycle.missed);
+    assert_int_equal(last_cycle.misses, 1);
 }
 
-/* Granted helpers stream frames; they arrive whole and match the image. */
+/* The frame the ego published equals, pixel for pixel after decoding, the
+ * image rebuilt from helper h's stripes (drop marks the lost ones) and
+ * encoded at the ego's output quality. */
+static void expect_frame_equals_stripes(const obu_t *h, const uint8_t *missing)
+{
+    const stripe_set_t *s = &h->helper.stripes;
+    assert_int_equal(s->width, W);
+    assert_int_equal(s->height, H);
+    assert_int_equal(last_frame.frag_count, s->n);
+    assert_int_equal(tb_expected_image(&codec, s, h->helper.rgb, missing, want_rgb), 0);
+    int len = jpeg_encode(&codec, want_rgb, W, W * 3, H, (int)cfg.out_jpeg_quality, want_jpeg,
+                          (int)sizeof want_jpeg);
+    assert_true(len > 0);
+    int w, hh;
+    assert_int_equal(jpeg_decode(&codec, want_jpeg, len, 1, want_rgb, W, H, &w, &hh), 0);
+    assert_int_equal(jpeg_decode(&codec, last_frame.jpeg, last_frame.jpeg_size, 1, got_rgb, W, H, &w, &hh), 0);
+    assert_int_equal(w, W);
+    assert_int_equal(hh, H);
+    for (int y = 0; y < H; y++)
+        if (memcmp(got_rgb + (size_t)y * W * 3, want_rgb + (size_t)y * W * 3, W * 3) != 0)
+            fail_msg("row %d of the reassembled frame differs from its stripe", y);
+}
+
+/* Granted helpers stream frames; they arrive whole and exact. */
 static void test_frames_stream_whole(void **state)
 {
     (void)state;
+    bed_up();
+    first_decision();
     obu_t *h = selected(0);
-    int before = n_frames;
-    tb_publish_camera(&tb, h->id, 1, 320, 240, 0);
+    tb_publish_camera(&tb, h->id, 1, W, H, 0);
     tb_run(&tb, 300);
-    assert_int_equal(n_frames, before + 1);
+    assert_int_equal(n_frames, 1);
     assert_int_equal(last_frame.helper_id, h->id);
     assert_int_equal(last_frame.frame_id, 1);
     assert_int_equal(last_frame.n_missing, 0);
-    assert_true(last_frame.frag_count >= 15);            /* 240 rows in <= 16-row stripes */
-    assert_true(last_frame.missing_fraction < 1e-6f);
-    assert_int_equal(last_frame.camera.width, 320);
-    static jpeg_codec_t c;
-    static uint8_t rgb[320 * 240 * 3], want[320 * 240 * 3];
-    assert_int_equal(jpeg_codec_init(&c), 0);
-    int w, hh;
-    assert_int_equal(jpeg_decode(&c, last_frame.jpeg, last_frame.jpeg_size, 1, rgb, 320, 240, &w, &hh), 0);
-    tb_pattern(want, 320, 240, 0);
-    long err = 0;
-    for (size_t i = 0; i < sizeof rgb; i++)
-        err += labs((long)rgb[i] - (long)want[i]);
-    double mae = (double)err / (double)sizeof rgb;
-    printf("whole frame: %d fragments, mean abs error %.2f\n", last_frame.frag_count, mae);
-    assert_true(mae < 12.0);
-    jpeg_codec_fini(&c);
+    assert_true(last_frame.frag_count >= H / 16);        /* 240 rows in <= 16-row stripes */
+    assert_true(last_frame.missing_fraction == 0.0f);
+    assert_int_equal(last_frame.camera.width, W);
+    for (int k = 0; k < last_frame.frag_count; k++) {
+        assert_int_equal(last_frame.stripe_y[k], h->helper.stripes.y[k]);
+        assert_int_equal(last_frame.stripe_h[k], h->helper.stripes.h[k]);
+    }
+    expect_frame_equals_stripes(h, NULL);
 }
 
-/* Lost fragments leave holes exactly where their stripes were. */
+/* Lost fragments leave holes exactly where their stripes were: their rows
+ * are the fill value, their geometry is inferred from the neighbours. */
 static void test_lost_fragments_leave_holes(void **state)
 {
     (void)state;
+    bed_up();
+    first_decision();
     obu_t *h = selected(1);
     drop_frags_of = h->id;
-    int before = n_frames;
-    tb_publish_camera(&tb, h->id, 2, 320, 240, 1);
+    tb_publish_camera(&tb, h->id, 2, W, H, 1);
     tb_run(&tb, 1500);                                    /* past the reassembly timeout */
-    drop_frags_of = -1;
-    assert_int_equal(n_frames, before + 1);
+    assert_int_equal(n_frames, 1);
     assert_int_equal(last_frame.helper_id, h->id);
     assert_int_equal(last_frame.n_missing, 2);
-    for (int k = 0; k < last_frame.frag_count; k++)
-        assert_int_equal(last_frame.missing[k], (k == 2 || k == 5) ? 1 : 0);
-    /* the inferred rows of the holes are grey in the image */
-    static jpeg_codec_t c;
-    static uint8_t rgb[320 * 240 * 3];
-    assert_int_equal(jpeg_codec_init(&c), 0);
-    int w, hh;
-    assert_int_equal(jpeg_decode(&c, last_frame.jpeg, last_frame.jpeg_size, 1, rgb, 320, 240, &w, &hh), 0);
-    int y = last_frame.stripe_y[2] + last_frame.stripe_h[2] / 2;
-    assert_true(last_frame.stripe_h[2] > 0);
-    const uint8_t *px = rgb + ((size_t)y * 320 + 100) * 3;
-    assert_true(abs(px[0] - 128) < 6 && abs(px[1] - 128) < 6 && abs(px[2] - 128) < 6);
-    float want = (float)(last_frame.stripe_h[2] + last_frame.stripe_h[5]) / 240.0f;
-    assert_true(last_frame.missing_fraction > want - 0.01f && last_frame.missing_fraction < want + 0.01f);
-    jpeg_codec_fini(&c);
+    uint8_t missing[CP_MAX_FRAGMENTS] = {0};
+    missing[2] = missing[5] = 1;
+    for (int k = 0; k < last_frame.frag_count; k++) {
+        assert_int_equal(last_frame.missing[k], missing[k]);
+        assert_int_equal(last_frame.stripe_y[k], h->helper.stripes.y[k]);
+        assert_int_equal(last_frame.stripe_h[k], h->helper.stripes.h[k]);
+    }
+    float want = (float)(h->helper.stripes.h[2] + h->helper.stripes.h[5]) / (float)H;
+    assert_true(last_frame.missing_fraction > want - 1e-6f && last_frame.missing_fraction < want + 1e-6f);
+    expect_frame_equals_stripes(h, missing);
 }
 
-/* A selected helper that falls silent is replaced at a following cycle. */
-static void test_silent_helper_replaced(void **state)
+/* With few slots a frame takes several grant periods; in no period does the
+ * helper put more bits on the air than its grant (slots x slot_bits), and
+ * the frame still arrives whole. */
+static void test_helper_keeps_slot_budget(void **state)
 {
     (void)state;
-    int gone = last_cycle.selected_ids[0];
-    int kept = last_cycle.selected_ids[1];
-    int idx = gone == 1 ? 1 : gone == 2 ? 2 : 3;          /* tb.obus[idx] */
-    tb.muted[idx] = 1;
-    for (int i = 0; i < 3; i++) {                         /* cycles at 2 s, 3 s, 4 s */
+    cfg.rb_slots = 40;
+    bed_up();
+    first_decision();
+    obu_t *h = selected(0);
+    const int64_t g = last_grant_time(0), period = cfg.grant_period_ms * CP_NS_PER_MS;
+    const int64_t budget = (int64_t)h->helper.slots * h->helper.slot_bits;
+    assert_true(budget > 0);
+    tb_publish_camera(&tb, h->id, 1, W, H, 2);
+    tb_run(&tb, 700);
+    int64_t bits[8] = {0};
+    int periods_used = 0, frags = 0;
+    for (int i = 0; i < n_tx; i++) {
+        if (txs[i].src != h->id || txs[i].kind != OTA_FRAGMENT)
+            continue;
+        int64_t k = (txs[i].t_ns - g) / period;
+        assert_true(k >= 0 && k < 8);
+        if (bits[k] == 0)
+            periods_used++;
+        bits[k] += (int64_t)txs[i].air_bytes * 8;
+        frags++;
+    }
+    for (int k = 0; k < 8; k++) {
+        if (bits[k])
+            printf("period %d: %lld of %lld bits\n", k, (long long)bits[k], (long long)budget);
+        assert_true(bits[k] <= budget);
+    }
+    assert_true(periods_used >= 2);
+    assert_int_equal(n_frames, 1);
+    assert_int_equal(last_frame.n_missing, 0);
+    assert_int_equal(frags, last_frame.frag_count);
+}
+
+/* A helper whose ego falls silent streams until the grant's valid_until and
+ * not a fragment after, though its camera keeps sending frames. */
+static void test_helper_stops_at_valid_until(void **state)
+{
+    (void)state;
+    bed_up();
+    first_decision();
+    obu_t *h = selected(0);
+    const int64_t g = last_grant_time(0);
+    const int64_t until = g + (last_grant.valid_until_utime - last_grant.valid_from_utime) * CP_NS_PER_US;
+    assert_true(until - g == cfg.grant_validity_ms * CP_NS_PER_MS);
+    tb.muted[0] = 1;                                      /* no more requests or grants */
+    for (int f = 1; f <= 25; f++) {                       /* 2.5 s of 10 Hz camera */
+        tb_publish_camera(&tb, h->id, f, W, H, f);
+        tb_run(&tb, 100);
+    }
+    int before = fragments_of(h->id, g, until), after = fragments_of(h->id, until, INT64_MAX);
+    printf("fragments before valid_until %d, after %d\n", before, after);
+    assert_true(before > 0);
+    assert_int_equal(after, 0);
+    assert_false(h->helper.granted);
+}
+
+/* A granted helper that falls silent is left out of the next grant, and
+ * stops streaming on that grant (not at its old grant's valid_until); the
+ * cycles after replace it and keep the other helper. */
+static void test_left_out_helper_stops_and_is_replaced(void **state)
+{
+    (void)state;
+    bed_up();
+    first_decision();
+    const int gone = last_cycle.selected_ids[0], kept = last_cycle.selected_ids[1];
+    obu_t *h = helper_by_id(gone);
+    const int64_t g1 = last_grant_time(0);
+    tb.muted[gone] = 1;                                   /* tb.obus[id] is OBU id */
+    int cam = 1;
+    while (tb.mono_ns < g1 + 1000 * CP_NS_PER_MS + 20 * CP_NS_PER_MS) {   /* past the next grant */
+        if (cam % 5 == 1)
+            publish_states();
+        tb_publish_camera(&tb, gone, cam++, W, H, 4);
+        tb_run(&tb, 100);
+    }
+    const int64_t g2 = last_grant_time(0);
+    assert_true(g2 > g1);
+    for (int k = 0; k < last_grant.n_helpers; k++)
+        assert_int_not_equal(last_grant.helper_ids[k], gone);
+    assert_false(h->helper.granted);
+    int later = fragments_of(gone, g2 + 1, INT64_MAX);
+    assert_true(fragments_of(gone, g1, g2) > 0);
+    assert_int_equal(later, 0);
+    for (int i = 0; i < 2; i++) {                         /* cycles at 3 s, 4 s */
         publish_states();
         tb_run(&tb, 1000);
     }
-    tb.muted[idx] = 0;
     assert_int_equal(last_cycle.n_candidates, 2);
     assert_int_equal(last_cycle.n_selected, 2);
     for (int k = 0; k < 2; k++)
@@ -229,10 +460,13 @@ static void test_silent_helper_replaced(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_request_ack_grant),
-        cmocka_unit_test(test_frames_stream_whole),
-        cmocka_unit_test(test_lost_fragments_leave_holes),
-        cmocka_unit_test(test_silent_helper_replaced),
+        cmocka_unit_test_setup_teardown(test_request_ack_grant, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_late_decision_is_missed, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_frames_stream_whole, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_lost_fragments_leave_holes, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_helper_keeps_slot_budget, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_helper_stops_at_valid_until, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_left_out_helper_stops_and_is_replaced, setup, teardown),
     };
-    return cmocka_run_group_tests_name("obu_protocol", tests, setup, teardown);
+    return cmocka_run_group_tests_name("obu_protocol", tests, NULL, NULL);
 }
