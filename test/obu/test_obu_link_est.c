@@ -36,6 +36,67 @@ static void test_prior_then_convergence(void **state)
     }
 }
 
+/* A link whose loss changes: 0.1 for 3000 beacons, then 0.5. With a memory
+ * of 200 beacons the estimate has left the old loss within 100 beacons and
+ * sits at the new one after 1000 (the old regime then weighs e^-5 of the
+ * total); without forgetting it would still read about 0.23. The reverse
+ * step (0.5 -> 0.05) likewise. */
+static void test_tracks_a_changing_link(void **state)
+{
+    (void)state;
+    static link_est_t le;
+    link_est_init(&le, 10.0, 200.0);
+    cp_rng_t rng;
+    cp_rng_seed(&rng, seed + 1);
+    link_est_entry_t *e = NULL;
+    int seq = 0;
+    for (; seq < 3000; seq++)
+        if (cp_rng_uniform(&rng) >= 0.1)
+            e = link_est_observe(&le, 4, seq, seq);
+    double before = link_est_per(&le, e, 0.3);
+    for (int n = 0; n < 100; n++, seq++)
+        if (cp_rng_uniform(&rng) >= 0.5)
+            e = link_est_observe(&le, 4, seq, seq);
+    double soon = link_est_per(&le, e, 0.3);
+    for (int n = 0; n < 900; n++, seq++)
+        if (cp_rng_uniform(&rng) >= 0.5)
+            e = link_est_observe(&le, 4, seq, seq);
+    double after = link_est_per(&le, e, 0.3);
+    for (int n = 0; n < 1000; n++, seq++)
+        if (cp_rng_uniform(&rng) >= 0.05)
+            e = link_est_observe(&le, 4, seq, seq);
+    double back = link_est_per(&le, e, 0.3);
+    printf("loss 0.10 -> %.3f; 0.50 after 100 beacons %.3f, after 1000 %.3f; 0.05 after 1000 %.3f\n", before,
+           soon, after, back);
+    assert_true(fabs(before - 0.1) < 0.06);
+    assert_true(soon > before + 0.08);
+    assert_true(fabs(after - 0.5) < 0.1);
+    assert_true(fabs(back - 0.05) < 0.04);
+}
+
+/* The forgetting weights, worked out by hand: memory 4 (forget 3/4), every
+ * second beacon lost. Each received beacon after the first spans two
+ * sequence numbers: expected_n = 3/4^2 * expected + 2, received_n =
+ * 9/16 * received + 1, whose fixed points are 32/7 and 16/7, so the
+ * estimate (no prior) tends to 1/2 geometrically; after the first beacon
+ * alone it is 0, after the second (expected 9/16 + 2, received 9/16 + 1)
+ * 1 / (41/16) = 16/41. */
+static void test_forgetting_weights(void **state)
+{
+    (void)state;
+    static link_est_t le;
+    link_est_init(&le, 0.0, 4.0);
+    link_est_entry_t *e = link_est_observe(&le, 2, 0, 0);
+    assert_true(fabs(link_est_per(&le, e, 0.9) - 0.0) < 1e-12);
+    (void)link_est_observe(&le, 2, 2, 1);
+    assert_true(fabs(link_est_per(&le, e, 0.9) - 16.0 / 41.0) < 1e-12);
+    for (int seq = 4; seq < 400; seq += 2)
+        (void)link_est_observe(&le, 2, seq, seq);
+    assert_true(fabs(e->expected_eff - 32.0 / 7.0) < 1e-9);
+    assert_true(fabs(e->received_eff - 16.0 / 7.0) < 1e-9);
+    assert_true(fabs(link_est_per(&le, e, 0.9) - 0.5) < 1e-9);
+}
+
 static void test_reorder_and_duplicates(void **state)
 {
     (void)state;
@@ -73,6 +134,8 @@ int main(void)
     printf("seed %llu (CP_TEST_SEED)\n", (unsigned long long)seed);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_prior_then_convergence),
+        cmocka_unit_test(test_tracks_a_changing_link),
+        cmocka_unit_test(test_forgetting_weights),
         cmocka_unit_test(test_reorder_and_duplicates),
         cmocka_unit_test(test_table_full),
     };
