@@ -277,6 +277,47 @@ static void test_uniform_and_baselines(void **state)
     assert_int_equal(r.slots[0] + r.slots[1] + r.slots[2], 400);
 }
 
+/* Each baseline takes the first M in its own order, not just any M: with
+ * M = 2 of four candidates (x 50, 5, 90, -10; speed 20, 10, 5, 25) nearest
+ * takes the two smallest x >= 0 (4, 9), farthest the two largest (6, 9),
+ * slowest the two slowest (6, 4), and each order's reverse would not. */
+static void test_baselines_take_their_order(void **state)
+{
+    (void)state;
+    add(9, 50.0, 0, 20.0);
+    add(4, 5.0, 1, 10.0);
+    add(6, 90.0, 2, 5.0);
+    add(2, -10.0, 1, 25.0);
+    inst.M = 2;
+    sel_params_t p;
+    sel_params_defaults(&p);
+    p.alloc = SEL_ALLOC_UNIFORM;
+    const struct {
+        sel_algo_t algo;
+        int32_t a, b;           /* the selection, ids ascending */
+    } want[] = {{SEL_ALGO_NEAREST, 4, 9}, {SEL_ALGO_FARTHEST, 6, 9}, {SEL_ALGO_SLOWEST, 4, 6}};
+    for (size_t i = 0; i < sizeof want / sizeof want[0]; i++) {
+        p.algo = want[i].algo;
+        sel_result_t r;
+        assert_int_equal(sel_solve(&inst, &p, &ws, &r), 0);
+        assert_int_equal(r.n_selected, 2);
+        if (r.selected[0] != want[i].a || r.selected[1] != want[i].b)
+            fail_msg("%s selected %d, %d; want %d, %d", sel_algo_name(want[i].algo), r.selected[0],
+                     r.selected[1], want[i].a, want[i].b);
+    }
+    /* M = 1: the single first of each order; ties go to the lower id */
+    inst.M = 1;
+    inst.vehicles[0].x = 5.0;                        /* 9 and 4 now both at 5 m */
+    p.algo = SEL_ALGO_NEAREST;
+    sel_result_t r;
+    assert_int_equal(sel_solve(&inst, &p, &ws, &r), 0);
+    assert_int_equal(r.n_selected, 1);
+    assert_int_equal(r.selected[0], 4);
+    p.algo = SEL_ALGO_FARTHEST;
+    assert_int_equal(sel_solve(&inst, &p, &ws, &r), 0);
+    assert_int_equal(r.selected[0], 6);
+}
+
 static void expect_invalid(const char *field)
 {
     char err[160];
@@ -349,6 +390,7 @@ int main(void)
         cmocka_unit_test_setup(test_demand_cap_and_energy, setup),
         cmocka_unit_test_setup(test_scarce_slots, setup),
         cmocka_unit_test_setup(test_uniform_and_baselines, setup),
+        cmocka_unit_test_setup(test_baselines_take_their_order, setup),
         cmocka_unit_test_setup(test_validate, setup),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

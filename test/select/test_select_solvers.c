@@ -252,6 +252,55 @@ static void test_exact_larger(void **state)
     }
 }
 
+/* GA quality where its budget does not cover the subsets: N = 64, M = 8,
+ * pop 32, stall 100 (the tuned settings of obu/select/README.md, measured
+ * there at a mean F1 ratio of 0.9986 on 1000 instances), on 200 instances
+ * from a fixed seed, each GA run with its own fixed seed, against the exact
+ * optimum. Bounds: mean ratio >= 0.995, worst >= 0.95, equal on >= 60 %. */
+#define GA_BIG_INSTANCES 200
+#define GA_BIG_SEED 640801u
+
+static void test_ga_quality_n64(void **state)
+{
+    (void)state;
+    cp_rng_t rng;
+    cp_rng_seed(&rng, GA_BIG_SEED);
+    sel_gen_cfg_t cfg;
+    sel_gen_defaults(&cfg);
+    cfg.n = 64;
+    cfg.M = 8;
+    cfg.x_max = 400.0;
+    double ratio_sum = 0.0, worst = 1.0;
+    int equal = 0;
+    for (int t = 0; t < GA_BIG_INSTANCES; t++) {
+        sel_gen_instance(&cfg, &rng, &inst);
+        const sel_result_t e = solve(SEL_ALGO_EXACT, SEL_ALLOC_EXACT, 0, 1);
+        assert_true(e.select_optimal);
+        sel_params_t p;
+        sel_params_defaults(&p);
+        p.algo = SEL_ALGO_GA;
+        p.alloc = SEL_ALLOC_EXACT;
+        p.pop = 32;
+        p.stall_generations = 100;
+        p.generations = 1000000;
+        p.seed = 1000u + (uint64_t)t;
+        sel_result_t g;
+        assert_int_equal(sel_solve(&inst, &p, &ws, &g), 0);
+        check_valid(&g);
+        assert_true(g.F1 <= e.F1 + EPS);
+        const double ratio = e.F1 > 0 ? g.F1 / e.F1 : 1.0;
+        ratio_sum += ratio;
+        worst = ratio < worst ? ratio : worst;
+        equal += g.F1 >= e.F1 - EPS;
+    }
+    const double mean = ratio_sum / GA_BIG_INSTANCES;
+    printf("N=64 M=8 GA (pop 32, stall 100), seed %u: mean F1 ratio %.6f, worst %.6f, equal %d/%d\n",
+           GA_BIG_SEED, mean, worst, equal, GA_BIG_INSTANCES);
+    assert_true(mean >= 0.995);
+    assert_true(worst >= 0.95);
+    assert_true(equal >= GA_BIG_INSTANCES * 60 / 100);
+}
+
 int main(void)
 {
     const char *s = getenv("SEL_TEST_SEED");
@@ -262,6 +311,7 @@ int main(void)
         cmocka_unit_test(test_small_instances),
         cmocka_unit_test(test_allocation_bruteforce),
         cmocka_unit_test(test_exact_larger),
+        cmocka_unit_test(test_ga_quality_n64),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
