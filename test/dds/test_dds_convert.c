@@ -1,5 +1,8 @@
 /* Converter tests: every bridged type survives LCM -> DDS -> LCM byte for
- * byte (full content from probe_msgs.c, all array entries filled); counts
+ * byte (full content from probe_msgs.c, all array entries filled); every
+ * named field of all 8 types lands in the field of the same name in each
+ * direction (probe values are distinct random numbers, so a swap of two
+ * fields, which a round trip cannot see, shows); counts
  * beyond capacity, wrong types and truncated bytes are refused in both
  * directions; booleans map to 0/1; the fixed-size types convert without a
  * single malloc (malloc is wrapped in this executable). */
@@ -108,6 +111,134 @@ static void test_fields_land_where_named(void **state)
     assert_int_equal(l.vehicle_id, 9);
     assert_int_equal(l.role, 1);
     assert_true(l.speed_mps == 13.9);
+}
+
+/* Field by field, by name. SAME compares one field of the LCM struct l with
+ * the DDS sample d; the caller sets the type name for messages. */
+static const char *type_name;
+static cpb_lcm_any_t back;
+static long n_compared;
+#define SAME(f)                                                                          \
+    do {                                                                                 \
+        n_compared++;                                                                    \
+        if (!(l->f == d->f))                                                             \
+            fail_msg("%s: field %s differs (%s)", type_name, #f, dir);                   \
+    } while (0)
+#define SAME_BOOL(f)                                                                     \
+    do {                                                                                 \
+        n_compared++;                                                                    \
+        if ((l->f != 0) != (d->f != 0))                                                  \
+            fail_msg("%s: field %s differs (%s)", type_name, #f, dir);                   \
+    } while (0)
+#define SAME_ARRAY(f)                                                                    \
+    for (size_t i_ = 0; i_ < sizeof l->f / sizeof l->f[0]; i_++)                         \
+        SAME(f[i_])
+
+static void same_fused_objects(const cp_fused_objects_t *l, const cpobu_msgs_msg_dds__FusedObjects_ *d, const char *dir)
+{
+    SAME(utime); SAME(seq); SAME(ego_id); SAME(ego_frame_id); SAME(oldest_capture_utime);
+    SAME(n_frames); SAME(n);
+    for (int i = 0; i < CP_FUSED_OBJECTS_T_MAX_OBJECTS; i++) {
+        SAME(objects[i].object_id); SAME(objects[i].x); SAME(objects[i].y);
+        SAME(objects[i].world_x); SAME(objects[i].world_y); SAME(objects[i].confidence);
+        SAME(objects[i].n_sources); SAME_ARRAY(objects[i].source_ids);
+        SAME_BOOL(objects[i].in_ego_image); SAME_ARRAY(objects[i].box);
+    }
+}
+
+static void same_detections(const cp_detections_t *l, const cpobu_msgs_msg_dds__Detections_ *d, const char *dir)
+{
+    SAME(utime); SAME(seq); SAME(ego_id); SAME(source_id); SAME(frame_id); SAME(capture_utime);
+    SAME(missing_fraction); SAME(pre_ms); SAME(forward_ms); SAME(post_ms); SAME(n);
+    for (int i = 0; i < CP_DETECTIONS_T_MAX_DETECTIONS; i++) {
+        SAME(dets[i].x); SAME(dets[i].y); SAME(dets[i].w); SAME(dets[i].h);
+        SAME(dets[i].score); SAME(dets[i].class_id);
+    }
+}
+
+static void same_ego_cycle(const cp_ego_cycle_t *l, const cpobu_msgs_msg_dds__EgoCycle_ *d, const char *dir)
+{
+    SAME(utime); SAME(seq); SAME(ego_id); SAME(request_id); SAME(deadline_us); SAME(collect_us);
+    SAME(estimate_us); SAME(solve_us); SAME(grant_us); SAME(total_us); SAME_BOOL(needed_help);
+    SAME_BOOL(deadline_hit); SAME_BOOL(missed); SAME(misses); SAME(slips); SAME(max_total_us);
+    SAME(evaluations); SAME(F1); SAME(F2); SAME(n_candidates); SAME_ARRAY(candidate_ids);
+    SAME_ARRAY(per_est); SAME(n_selected); SAME_ARRAY(selected_ids); SAME_ARRAY(slots);
+}
+
+static void same_link_stats(const cp_link_stats_t *l, const cpobu_msgs_msg_dds__LinkStats_ *d, const char *dir)
+{
+    SAME(utime); SAME(seq); SAME(period_s); SAME(cbr); SAME(n_background); SAME(rx_malformed);
+    SAME(rx_unknown_sender); SAME(late_p50_us); SAME(late_p99_us); SAME(late_max_us); SAME(n_links);
+    for (int i = 0; i < CP_LINK_STATS_T_MAX_LINKS; i++) {
+        SAME(links[i].tx_id); SAME(links[i].rx_id); SAME(links[i].distance_m); SAME(links[i].sent);
+        SAME(links[i].delivered); SAME(links[i].lost_hd); SAME(links[i].lost_sen);
+        SAME(links[i].lost_pro); SAME(links[i].lost_col);
+    }
+}
+
+static void same_grant(const cp_grant_t *l, const cpobu_msgs_msg_dds__Grant_ *d, const char *dir)
+{
+    SAME(utime); SAME(seq); SAME(ego_id); SAME(request_id); SAME(n_helpers); SAME_ARRAY(helper_ids);
+    SAME_ARRAY(slots); SAME(slot_bits); SAME(period_ms); SAME(valid_from_utime); SAME(valid_until_utime);
+}
+
+static void same_vehicle_state(const cp_vehicle_state_t *l, const cpobu_msgs_msg_dds__VehicleState_ *d,
+                               const char *dir)
+{
+    SAME(utime); SAME(seq); SAME(vehicle_id); SAME(role); SAME(sim_time_s); SAME(x); SAME(y);
+    SAME(heading_rad); SAME(speed_mps); SAME(lane); SAME(length_m); SAME(width_m);
+}
+
+static void same_camera_frame(const cp_camera_frame_t *l, const cpobu_msgs_msg_dds__CameraFrame_ *d,
+                              const char *dir)
+{
+    SAME(utime); SAME(seq); SAME(vehicle_id); SAME(frame_id); SAME(capture_utime); SAME(sim_time_s);
+    SAME(speed_mps); SAME(camera.width); SAME(camera.height); SAME(camera.fx); SAME(camera.fy);
+    SAME(camera.cx); SAME(camera.cy); SAME_ARRAY(camera.position); SAME_ARRAY(camera.rotation);
+    SAME(camera.exposure_s); SAME(camera.pixel_m); SAME(jpeg_size);
+    n_compared++;
+    if (d->jpeg._length != (uint32_t)l->jpeg_size || memcmp(d->jpeg._buffer, l->jpeg, (size_t)l->jpeg_size) != 0)
+        fail_msg("camera_frame: jpeg bytes differ (%s)", dir);
+}
+
+static void same_bridge_status(const cp_bridge_status_t *l, const cpobu_msgs_msg_dds__BridgeStatus_ *d,
+                               const char *dir)
+{
+    SAME(utime); SAME(seq); SAME(n_routes); SAME(lcm_to_dds); SAME(dds_to_lcm); SAME(dropped);
+    SAME(conversion_errors); SAME(deadline_missed); SAME(loops_suppressed);
+}
+
+/* One type both ways: LCM (probe content) -> DDS, named fields equal; then
+ * that DDS sample -> a fresh LCM struct, named fields equal again. */
+#define BOTH_WAYS(NAME)                                                                  \
+    do {                                                                                 \
+        type_name = #NAME;                                                               \
+        probe_fill(cpb_type_find(#NAME), SEED, 9, &msg, jpeg, 333);                      \
+        memset(&sample, 0xa5, sizeof sample);                                            \
+        assert_int_equal(cpb_##NAME##_to_dds(&msg.NAME, &sample.NAME), CP_OK);           \
+        same_##NAME(&msg.NAME, &sample.NAME, "to DDS");                                  \
+        memset(&back, 0x5a, sizeof back);                                                \
+        assert_int_equal(cpb_##NAME##_to_lcm(&sample.NAME, &back.NAME), CP_OK);          \
+        same_##NAME(&back.NAME, &sample.NAME, "to LCM");                                 \
+    } while (0)
+
+static void test_named_fields_every_type(void **state)
+{
+    (void)state;
+    n_compared = 0;
+    BOTH_WAYS(fused_objects);
+    BOTH_WAYS(detections);
+    BOTH_WAYS(ego_cycle);
+    BOTH_WAYS(link_stats);
+    BOTH_WAYS(grant);
+    BOTH_WAYS(vehicle_state);
+    BOTH_WAYS(camera_frame);
+    BOTH_WAYS(bridge_status);
+    /* the probe content has distinct values where a swap could hide */
+    const cp_detections_t *dl = &msg.detections;
+    probe_fill(cpb_type_find("detections"), SEED, 9, &msg, jpeg, 0);
+    assert_true(dl->dets[0].x != dl->dets[0].y && dl->dets[0].w != dl->dets[0].h);
+    printf("%ld named fields compared over 8 types, both directions\n", n_compared);
 }
 
 static void test_counts_beyond_capacity_refused(void **state)
@@ -231,6 +362,7 @@ int main(void)
         cmocka_unit_test(test_round_trip_every_type),
         cmocka_unit_test(test_fixed_types_do_not_allocate),
         cmocka_unit_test(test_fields_land_where_named),
+        cmocka_unit_test(test_named_fields_every_type),
         cmocka_unit_test(test_counts_beyond_capacity_refused),
         cmocka_unit_test(test_wrong_or_truncated_bytes_refused),
         cmocka_unit_test(test_type_table),
