@@ -1,6 +1,9 @@
 /* The message set: every type round-trips at its maximum size, fingerprints
  * match the committed golden list (a change there is a wire-format change),
- * and decoders fed truncated or garbage buffers fail cleanly. */
+ * and decoders fed truncated or garbage buffers return exactly what the
+ * bytes allow, never read past the buffer (a guard page follows it) and
+ * never write past the struct. */
+#define _DEFAULT_SOURCE   /* mmap's MAP_ANONYMOUS */
 #include <stdarg.h>
 #include <stddef.h>
 #include <setjmp.h>
@@ -8,6 +11,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/mman.h>
+#include <unistd.h>
 #include <cmocka.h>
 
 #include "cp_all_types.h"
@@ -89,41 +94,118 @@ CP_FIXED_TYPES(ROUNDTRIP_FIXED)
     }
 CP_JPEG_TYPES(ROUNDTRIP_JPEG)
 
-/* Garbage after a valid fingerprint: decode must not crash; where it
- * succeeds the result must re-encode. Run under the sanitizer leg too. */
+/* Garbage input sits at the very end of a readable mapping, right before a
+ * page that cannot be read (PROT_NONE): a decoder that reads one byte past
+ * the length it was given faults. The decoded struct is followed by a
+ * canary that must survive. */
+typedef struct {
+    uint8_t *map;
+    size_t map_len, data_len;
+} guarded_t;
+
+static void guarded_init(guarded_t *g, size_t cap)
+{
+    const size_t page = (size_t)sysconf(_SC_PAGESIZE);
+    g->data_len = (cap + page - 1) / page * page;
+    g->map_len = g->data_len + page;
+    g->map = mmap(NULL, g->map_len, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    assert_true(g->map != MAP_FAILED);
+    assert_int_equal(mprotect(g->map + g->data_len, page, PROT_NONE), 0);
+}
+
+/* Copies len bytes of src so that they end at the guard page. */
+static const uint8_t *guarded_place(guarded_t *g, const uint8_t *src, int len)
+{
+    assert_true(len >= 0 && (size_t)len <= g->data_len);
+    uint8_t *p = g->map + g->data_len - (size_t)len;
+    memcpy(p, src, (size_t)len);
+    return p;
+}
+
+static void guarded_fini(guarded_t *g) { assert_int_equal(munmap(g->map, g->map_len), 0); }
+
+#define CANARY 0xC7
+static int canary_intact(const uint8_t *c, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (c[i] != CANARY)
+            return 0;
+    return 1;
+}
+
+/* Garbage after a valid fingerprint. Every array of these types is fixed,
+ * so the decoder must take exactly the encoded size: it returns that size
+ * when given at least that many bytes, and an error when given fewer; the
+ * result re-encodes to the same bytes. */
 #define GARBAGE(T)                                                                 \
     static void test_garbage_##T(void **state)                                     \
     {                                                                              \
         (void)state;                                                               \
-        T proto, d;                                                                \
+        static struct {                                                            \
+            T d;                                                                   \
+            uint8_t canary[64];                                                    \
+        } out;                                                                     \
+        T proto;                                                                   \
         memset(&proto, 0, sizeof proto);                                           \
         int size = T##_encoded_size(&proto);                                       \
-        uint8_t *a = malloc((size_t)size + 64);                                    \
+        uint8_t *a = malloc((size_t)size + 64), *b = malloc((size_t)size + 64);    \
         assert_non_null(a);                                                        \
+        assert_non_null(b);                                                        \
+        guarded_t g;                                                               \
+        guarded_init(&g, (size_t)size + 64);                                       \
         assert_int_equal(T##_encode(a, 0, size, &proto), size);                    \
+        int accepted = 0;                                                          \
         for (int trial = 0; trial < 200; trial++) {                                \
             fill_random(a + 8, (size_t)size + 56);                                 \
             int len = (int)cp_rng_range(&rng, 8, size + 64);                       \
-            if (T##_decode(a, 0, len, &d) >= 0)                                    \
-                T##_decode_cleanup(&d);                                            \
+            const uint8_t *in = guarded_place(&g, a, len);                         \
+            memset(out.canary, CANARY, sizeof out.canary);                         \
+            int rc = T##_decode(in, 0, len, &out.d);                               \
+            if (!canary_intact(out.canary, sizeof out.canary))                     \
+                fail_msg(#T ": decode wrote past the struct");                     \
+            if (len < size) {                                                      \
+                if (rc >= 0)                                                       \
+                    fail_msg(#T ": %d of %d bytes decoded as %d", len, size, rc);  \
+                continue;                                                          \
+            }                                                                      \
+            if (rc != size)                                                        \
+                fail_msg(#T ": %d bytes (%d needed) decoded as %d", len, size, rc); \
+            accepted++;                                                            \
+            assert_int_equal(T##_encode(b, 0, size, &out.d), size);                \
+            assert_memory_equal(a, b, (size_t)size);                               \
+            T##_decode_cleanup(&out.d);                                            \
         }                                                                          \
+        assert_true(accepted > 0 && accepted < 200);                               \
+        guarded_fini(&g);                                                          \
         free(a);                                                                   \
+        free(b);                                                                   \
     }
 CP_FIXED_TYPES(GARBAGE)
 
 /* The generated decoder of a variable-length type crashes on a garbage
- * length (seen: SIGSEGV); the safe decoder must reject or decode it. */
+ * length (seen: SIGSEGV); the safe decoder must reject it or decode it,
+ * exactly as the length field says: the fixed part (the encoded size with
+ * no JPEG, whose last 4 bytes are jpeg_size, big-endian) plus jpeg_size
+ * bytes, accepted if and only if 0 <= jpeg_size <= CP_MAX_JPEG_BYTES and
+ * all of it lies within the buffer. A refused message leaves the struct
+ * untouched. */
 #define GARBAGE_SAFE(T)                                                            \
     static void test_garbage_##T(void **state)                                     \
     {                                                                              \
         (void)state;                                                               \
-        T proto, d;                                                                \
+        static struct {                                                            \
+            T d;                                                                   \
+            uint8_t canary[64];                                                    \
+        } out, before;                                                             \
+        T proto;                                                                   \
         memset(&proto, 0, sizeof proto);                                           \
         int size = T##_encoded_size(&proto);                                       \
         uint8_t *a = malloc((size_t)size + 4096);                                  \
         assert_non_null(a);                                                        \
+        guarded_t g;                                                               \
+        guarded_init(&g, (size_t)size + 4096);                                     \
         assert_int_equal(T##_encode(a, 0, size, &proto), size);                    \
-        int accepted = 0;                                                          \
+        int accepted = 0, refused = 0;                                             \
         for (int trial = 0; trial < 300; trial++) {                                \
             fill_random(a + 8, (size_t)size + 4088);                               \
             if (trial % 3 == 0) { /* a plausible small length */                  \
@@ -131,18 +213,41 @@ CP_FIXED_TYPES(GARBAGE)
                 a[size - 2] = (uint8_t)(trial & 0x0f); a[size - 1] = 7;            \
             }                                                                      \
             int len = (int)cp_rng_range(&rng, 8, size + 4096);                     \
-            if (T##_decode_safe(a, len, &d) >= 0) {                                \
-                accepted++;                                                        \
-                assert_true(d.jpeg_size >= 0 && d.jpeg_size <= len);               \
-                T##_decode_cleanup(&d);                                            \
+            const int32_t jlen = (int32_t)((uint32_t)a[size - 4] << 24 | (uint32_t)a[size - 3] << 16 | \
+                                           (uint32_t)a[size - 2] << 8 | a[size - 1]); \
+            const int want = len >= size && jlen >= 0 && jlen <= CP_MAX_JPEG_BYTES && \
+                                     (long)size + jlen <= len                      \
+                                 ? size + jlen                                     \
+                                 : -1;                                             \
+            const uint8_t *in = guarded_place(&g, a, len);                         \
+            memset(&out, 0x3c, sizeof out);                                        \
+            memset(out.canary, CANARY, sizeof out.canary);                         \
+            before = out;                                                          \
+            int rc = T##_decode_safe(in, len, &out.d);                             \
+            if (!canary_intact(out.canary, sizeof out.canary))                     \
+                fail_msg(#T ": decode wrote past the struct");                     \
+            if (want < 0) {                                                        \
+                if (rc >= 0)                                                       \
+                    fail_msg(#T ": jpeg_size %d in %d bytes decoded as %d", jlen, len, rc); \
+                if (memcmp(&out, &before, sizeof out) != 0)                        \
+                    fail_msg(#T ": a refused message changed the struct");         \
+                refused++;                                                         \
+                continue;                                                          \
             }                                                                      \
+            if (rc != want)                                                        \
+                fail_msg(#T ": jpeg_size %d in %d bytes decoded as %d, want %d", jlen, len, rc, want); \
+            assert_int_equal(out.d.jpeg_size, jlen);                               \
+            assert_memory_equal(out.d.jpeg, a + size, (size_t)jlen);               \
+            accepted++;                                                            \
+            T##_decode_cleanup(&out.d);                                            \
         }                                                                          \
-        (void)accepted;                                                            \
+        assert_true(accepted > 0 && refused > 0);                                  \
         /* negative and oversized lengths */                                       \
         a[size - 4] = 0xff; a[size - 3] = 0xff; a[size - 2] = 0xff; a[size - 1] = 0xf0; \
-        assert_true(T##_decode_safe(a, size + 4096, &d) < 0);                      \
+        assert_true(T##_decode_safe(guarded_place(&g, a, size + 4096), size + 4096, &out.d) < 0); \
         a[size - 4] = 0x7f;                                                        \
-        assert_true(T##_decode_safe(a, size + 4096, &d) < 0);                      \
+        assert_true(T##_decode_safe(guarded_place(&g, a, size + 4096), size + 4096, &out.d) < 0); \
+        guarded_fini(&g);                                                          \
         free(a);                                                                   \
     }
 CP_JPEG_TYPES(GARBAGE_SAFE)
