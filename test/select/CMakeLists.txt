@@ -9,7 +9,8 @@ cp_add_script_test(NAME test_cp_select_cli
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cp_select_cli.sh $<TARGET_FILE:cp-select> LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_select_json SOURCES test_select_json.c
   LIBS cp_select_json cp_select LABEL unit TIMEOUT 30)
-# The experiment command end to end on a small run (CSV, PNG, summary).
+# The experiment command end to end on a small run, its CSV, PNG and summary
+# content checked (check_selection_experiment.py).
 cp_add_script_test(NAME test_selection_experiment
-  COMMAND ${CMAKE_SOURCE_DIR}/tools/experiments/selection.sh --quick --out ${CMAKE_BINARY_DIR}/test/selection_quick
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/selection_experiment.sh
   LABEL scenario TIMEOUT 120)
