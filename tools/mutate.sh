@@ -2,8 +2,9 @@
 # mutate.sh: the mutation check. Applies each entry of the mutation list
 # (test/mutations/mutations.txt: a file, an exact snippet, its replacement and
 # the CTests that must catch it) to a scratch copy of the tree, one at a time;
-# rebuilds incrementally (one reused Ninja build there), runs only the named
-# tests, restores the file. Reports per mutation KILLED (a named test failed),
+# rebuilds incrementally only what the named tests need (their executables
+# and the entry's build targets; one reused Ninja build there), runs only
+# those tests, restores the file. Reports per mutation KILLED (a named test failed),
 # SURVIVED (all passed), BROKEN (the snippet no longer matches exactly once)
 # or NO-BUILD (the mutant does not compile; fix the entry), then a summary.
 # The unmutated tree must build and pass the named tests first. Exit 0 only
@@ -60,8 +61,20 @@ LIST=$SCRATCH/mutations.txt
 "$ROOT/tools/setup.sh" --quiet || { echo "mutate.sh: setup failed" >&2; exit 1; }
 cmake -S "$SRC" -B "$BLD" -G Ninja >"$LOGS/configure.log" 2>&1 \
   || { tail -30 "$LOGS/configure.log"; echo "mutate.sh: configure failed" >&2; exit 1; }
-build() { cmake --build "$BLD" -j "$JOBS" >"$1" 2>&1; }
-build "$LOGS/build-pristine.log" \
+build() { # log targets... (none: nothing to build)
+  local log=$1; shift
+  [ $# -gt 0 ] || { : >"$log"; return 0; }
+  cmake --build "$BLD" -j "$JOBS" --target "$@" >"$log" 2>&1
+}
+ninja -C "$BLD" -t targets all 2>/dev/null | sed -n 's/^\([^:]*\): .*/\1/p' | sort -u >"$LOGS/targets.txt"
+targets_of() { # mutation -> the build targets its tests need
+  local t
+  for t in $(mut get "$LIST" "$1" tests); do grep -qx -- "$t" "$LOGS/targets.txt" && echo "$t"; done
+  mut get "$LIST" "$1" build | tr ' ' '\n' | grep .
+}
+all_targets=$(for n in $names; do targets_of "$n"; done | sort -u)
+# shellcheck disable=SC2086
+build "$LOGS/build-pristine.log" $all_targets \
   || { tail -30 "$LOGS/build-pristine.log"; echo "mutate.sh: the unmutated tree does not build" >&2; exit 1; }
 
 # Entries whose snippet does not match once, or whose tests are not registered.
@@ -103,7 +116,8 @@ for n in $names; do
     say "BROKEN    $n: $(cat "$LOGS/$n.apply.log")"
     continue
   fi
-  if ! build "$LOGS/$n.build.log"; then
+  # shellcheck disable=SC2046
+  if ! build "$LOGS/$n.build.log" $(targets_of "$n"); then
     nobuild=$((nobuild + 1))
     say "NO-BUILD  $n: the mutant does not compile ($LOGS/$n.build.log)"
   else
@@ -121,7 +135,8 @@ for n in $names; do
   fi
   cp "$SCRATCH/pristine" "$SRC/$file"   # a new mtime: the next build recompiles it
 done
-build "$LOGS/build-restored.log" || echo "mutate.sh: the restored scratch tree does not build" >&2
+# shellcheck disable=SC2086
+build "$LOGS/build-restored.log" $all_targets || echo "mutate.sh: the restored scratch tree does not build" >&2
 secs=$(( $(date +%s) - t_start ))
 say "mutations: $tried tried, $killed killed, $survived survived, $broken broken pattern, $nobuild not building; ${secs} s"
 [ -n "$OUT" ] && cp "$REPORT" "$OUT"

@@ -10,6 +10,10 @@ An entry is a block of 'key: value' lines, blocks separated by blank lines,
     find+: a further line of it (joined with a newline)
     repl:  its replacement (repl+ likewise; 'repl:' alone deletes the text)
     tests: test_a test_b                   CTest names; any failing kills it
+    build: cp-select                       (optional) build targets the tests
+                                           need besides their own executables
+                                           (a script test's binaries); 'all'
+                                           for the whole tree
     why:   what the mutation breaks, in words
 
 Values keep their inner spacing; one space after the colon is dropped.
@@ -31,7 +35,8 @@ import shutil
 import subprocess
 import sys
 
-KEYS = ("name", "file", "find", "repl", "tests", "why")
+KEYS = ("name", "file", "find", "repl", "tests", "build", "why")
+OPTIONAL = ("build",)
 NAME_RE = re.compile(r"^[a-z0-9][a-z0-9-]*$")
 
 
@@ -76,7 +81,7 @@ def parse(path):
     for e in entries:
         where = f"{path}:{e['line']}"
         for k in KEYS:
-            if k not in e:
+            if k not in e and k not in OPTIONAL:
                 errors.append(f"{where}: entry {e.get('name', '?')} lacks '{k}'")
         name = e.get("name", "")
         if name and not NAME_RE.match(name):
@@ -89,6 +94,7 @@ def parse(path):
         if "find" in e and e.get("find") == e.get("repl"):
             errors.append(f"{where}: {name}: 'repl' equals 'find'")
         e["tests"] = e.get("tests", "").split()
+        e["build"] = e.get("build", "").split()
         if not e["tests"]:
             errors.append(f"{where}: {name}: no tests named")
     if errors:
