@@ -156,6 +156,30 @@ static void test_fusion_weights(void **)
     assert_near(out.v[0].world.x(), (10.0 * w1 + 10.6 * w2) / (w1 + w2), 1e-3);
 }
 
+/* Association is one to one: the helper sees two pedestrians 1 m apart,
+ * both within the 1.5 m gate of the one the ego sees; the nearer joins the
+ * ego's object, the other stays its own (one vehicle never sees the same
+ * pedestrian twice). */
+static void test_fusion_one_to_one(void **)
+{
+    const Camera ego = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, 0);
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 35, 0.5, 1.5, kPi, 0);
+    Detections de, dh;
+    de.push(seen(ego, 16, 0, 0.8f));
+    dh.push(seen(hel, 16, 1.0, 0.7f));
+    dh.push(seen(hel, 16, 0.1, 0.6f));
+    FusionInput in[2] = {{1, &ego, &de}, {7, &hel, &dh}};
+    FusionParams p;
+    FusedList out;
+    assert_int_equal(fuse_ground(in, 2, p, out), 0);
+    assert_int_equal(out.n, 2);
+    assert_int_equal(out.v[0].n_sources, 2);
+    assert_true(out.v[0].world.y() > 0 && out.v[0].world.y() < 0.1);
+    assert_int_equal(out.v[1].n_sources, 1);
+    assert_int_equal(out.v[1].source_ids[0], 7);
+    assert_near(out.v[1].world.y(), 1.0, 1e-3);
+}
+
 static GtBox gb(int id, Box b, bool ignore = false)
 {
     GtBox g;
@@ -254,6 +278,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_camera_geometry),  cmocka_unit_test(test_fusion_two_views),
+        cmocka_unit_test(test_fusion_one_to_one),
         cmocka_unit_test(test_fusion_wrong_pose), cmocka_unit_test(test_fusion_weights),
         cmocka_unit_test(test_oracle_rule),      cmocka_unit_test(test_eval_fused),
     };

@@ -21,8 +21,6 @@ J
 "$BIN" --scenario "$T/bad.json" --export "$T/x" 2>"$T/e"; rc=$?
 [ $rc -eq 2 ] && grep -q "vehicles\[0\].speed_mps: must be >= 0" "$T/e" || { cat "$T/e"; fail "negative speed (rc $rc)"; }
 ok "negative speed exits 2 naming vehicles[0].speed_mps"
-"$BIN" --scenario "$T/bad.json" --realtime-factor fast 2>"$T/e"; [ $? -eq 2 ] || fail "bad number"
-ok "bad --realtime-factor exits 2"
 
 cat > "$T/nocam.json" <<'J'
 {"format": "cpobu-scenario", "version": 1, "vehicles": [{"id": 0, "speed_mps": 2}]}
@@ -37,6 +35,13 @@ cat > "$T/s.json" <<'J'
               {"id": 1, "role": "helper", "lane": 1, "s_m": 10, "speed_mps": 5, "camera": true}],
  "pedestrians": [{"id": 0, "path": [[30, -5]]}]}
 J
+# A valid scenario, so only the flag's value can fail: a word, below 0, above 1000.
+for v in fast -1 1001; do
+  "$BIN" --scenario "$T/s.json" --live --lcm memq:// --duration 0.1 --realtime-factor "$v" 2>"$T/e"; rc=$?
+  [ $rc -eq 2 ] && grep -q -- "--realtime-factor: expected a number in \[0.000000, 1000.000000\], got '$v'" "$T/e" \
+    || { cat "$T/e"; fail "--realtime-factor $v (rc $rc)"; }
+done
+ok "bad --realtime-factor (fast, -1, 1001) exits 2 naming the flag, on a valid scenario"
 "$BIN" --scenario "$T/s.json" --export "$T/ds" --frames 3 --log-level warn || fail "export"
 [ "$(ls "$T/ds/cam_0" | wc -l)" = 3 ] && [ -f "$T/ds/cam_1.json" ] || fail "export layout"
 grep -q '"name":"person"' "$T/ds/cam_0.json" || fail "COCO categories"
@@ -50,7 +55,7 @@ ok "replay publishes 6 frames, 6 truths, 12 states (6 ticks: the two cameras are
 "$BIN" --scenario "$T/s.json" --live --lcm memq:// --duration 600 2>"$T/live" &
 pid=$!
 for _ in $(seq 100); do grep -q "scenario cli" "$T/live" && break; sleep 0.1; done
-sleep 1.5
+sleep 4   # the first ticks come after the renderer is up, slow on a loaded machine
 kill -TERM $pid
 wait $pid; rc=$?
 [ $rc -eq 0 ] || { cat "$T/live"; fail "live exit $rc after SIGTERM"; }
