@@ -13,11 +13,13 @@
 #include <fstream>
 #include <string>
 
+#include <unistd.h>
+
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "c_runtime.h"
 #include "coco.h"
+#include "cp_err.h"
 #include "model.h"
 #include "model_resolve.h"
 #include "testdata.h"

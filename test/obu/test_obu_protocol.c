@@ -143,15 +143,10 @@ static void bed_up(void)
     drop_frags_of = -1;
     memset(&last_cycle, 0, sizeof last_cycle);
     memset(&last_grant, 0, sizeof last_grant);
-    obu_time_t t = {tb.mono_ns, tb.wall_us};
-    assert_int_equal(obu_init(&ego, 0, OBU_ROLE_EGO, &cfg, tb.lc, t), 0);
-    assert_int_equal(obu_init(&h1, 1, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
-    assert_int_equal(obu_init(&h2, 2, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
-    assert_int_equal(obu_init(&h3, 3, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
-    tb_add(&tb, &ego);
-    tb_add(&tb, &h1);
-    tb_add(&tb, &h2);
-    tb_add(&tb, &h3);
+    assert_int_equal(tb_start(&tb, &ego, 0, OBU_ROLE_EGO, &cfg), 0);
+    assert_int_equal(tb_start(&tb, &h1, 1, OBU_ROLE_HELPER, &cfg), 0);
+    assert_int_equal(tb_start(&tb, &h2, 2, OBU_ROLE_HELPER, &cfg), 0);
+    assert_int_equal(tb_start(&tb, &h3, 3, OBU_ROLE_HELPER, &cfg), 0);
     tb.drop = drop_fn;
     (void)lcm_subscribe(tb.lc, CP_CH_EGO_CYCLE "0", on_cycle, NULL);
     (void)lcm_subscribe(tb.lc, CP_CH_HELPER_FRAME "0", on_frame, NULL);
@@ -290,11 +285,11 @@ static void test_late_decision_is_missed(void **state)
  * encoded at the ego's output quality. */
 static void expect_frame_equals_stripes(const obu_t *h, const uint8_t *missing)
 {
-    const stripe_set_t *s = &h->helper.stripes;
+    const stripe_set_t *s = &h->helper.fr->stripes;
     assert_int_equal(s->width, W);
     assert_int_equal(s->height, H);
     assert_int_equal(last_frame.frag_count, s->n);
-    assert_int_equal(tb_expected_image(&codec, s, h->helper.rgb, missing, want_rgb), 0);
+    assert_int_equal(tb_expected_image(&codec, s, h->helper.fr->rgb, missing, want_rgb), 0);
     int len = jpeg_encode(&codec, want_rgb, W, W * 3, H, (int)cfg.out_jpeg_quality, want_jpeg,
                           (int)sizeof want_jpeg);
     assert_true(len > 0);
@@ -315,18 +310,18 @@ static void test_frames_stream_whole(void **state)
     bed_up();
     first_decision();
     obu_t *h = selected(0);
-    tb_publish_camera(&tb, h->id, 1, W, H, 0);
+    tb_publish_camera(&tb, h->ctx.id, 1, W, H, 0);
     tb_run(&tb, 300);
     assert_int_equal(n_frames, 1);
-    assert_int_equal(last_frame.helper_id, h->id);
+    assert_int_equal(last_frame.helper_id, h->ctx.id);
     assert_int_equal(last_frame.frame_id, 1);
     assert_int_equal(last_frame.n_missing, 0);
     assert_true(last_frame.frag_count >= H / 16);        /* 240 rows in <= 16-row stripes */
     assert_true(last_frame.missing_fraction == 0.0f);
     assert_int_equal(last_frame.camera.width, W);
     for (int k = 0; k < last_frame.frag_count; k++) {
-        assert_int_equal(last_frame.stripe_y[k], h->helper.stripes.y[k]);
-        assert_int_equal(last_frame.stripe_h[k], h->helper.stripes.h[k]);
+        assert_int_equal(last_frame.stripe_y[k], h->helper.fr->stripes.y[k]);
+        assert_int_equal(last_frame.stripe_h[k], h->helper.fr->stripes.h[k]);
     }
     expect_frame_equals_stripes(h, NULL);
 }
@@ -339,20 +334,20 @@ static void test_lost_fragments_leave_holes(void **state)
     bed_up();
     first_decision();
     obu_t *h = selected(1);
-    drop_frags_of = h->id;
-    tb_publish_camera(&tb, h->id, 2, W, H, 1);
+    drop_frags_of = h->ctx.id;
+    tb_publish_camera(&tb, h->ctx.id, 2, W, H, 1);
     tb_run(&tb, 1500);                                    /* past the reassembly timeout */
     assert_int_equal(n_frames, 1);
-    assert_int_equal(last_frame.helper_id, h->id);
+    assert_int_equal(last_frame.helper_id, h->ctx.id);
     assert_int_equal(last_frame.n_missing, 2);
     uint8_t missing[CP_MAX_FRAGMENTS] = {0};
     missing[2] = missing[5] = 1;
     for (int k = 0; k < last_frame.frag_count; k++) {
         assert_int_equal(last_frame.missing[k], missing[k]);
-        assert_int_equal(last_frame.stripe_y[k], h->helper.stripes.y[k]);
-        assert_int_equal(last_frame.stripe_h[k], h->helper.stripes.h[k]);
+        assert_int_equal(last_frame.stripe_y[k], h->helper.fr->stripes.y[k]);
+        assert_int_equal(last_frame.stripe_h[k], h->helper.fr->stripes.h[k]);
     }
-    float want = (float)(h->helper.stripes.h[2] + h->helper.stripes.h[5]) / (float)H;
+    float want = (float)(h->helper.fr->stripes.h[2] + h->helper.fr->stripes.h[5]) / (float)H;
     assert_true(last_frame.missing_fraction > want - 1e-6f && last_frame.missing_fraction < want + 1e-6f);
     expect_frame_equals_stripes(h, missing);
 }
@@ -370,12 +365,12 @@ static void test_helper_keeps_slot_budget(void **state)
     const int64_t g = last_grant_time(0), period = cfg.grant_period_ms * CP_NS_PER_MS;
     const int64_t budget = (int64_t)h->helper.slots * h->helper.slot_bits;
     assert_true(budget > 0);
-    tb_publish_camera(&tb, h->id, 1, W, H, 2);
+    tb_publish_camera(&tb, h->ctx.id, 1, W, H, 2);
     tb_run(&tb, 700);
     int64_t bits[8] = {0};
     int periods_used = 0, frags = 0;
     for (int i = 0; i < n_tx; i++) {
-        if (txs[i].src != h->id || txs[i].kind != OTA_FRAGMENT)
+        if (txs[i].src != h->ctx.id || txs[i].kind != OTA_FRAGMENT)
             continue;
         int64_t k = (txs[i].t_ns - g) / period;
         assert_true(k >= 0 && k < 8);
@@ -408,10 +403,10 @@ static void test_helper_stops_at_valid_until(void **state)
     assert_true(until - g == cfg.grant_validity_ms * CP_NS_PER_MS);
     tb.muted[0] = 1;                                      /* no more requests or grants */
     for (int f = 1; f <= 25; f++) {                       /* 2.5 s of 10 Hz camera */
-        tb_publish_camera(&tb, h->id, f, W, H, f);
+        tb_publish_camera(&tb, h->ctx.id, f, W, H, f);
         tb_run(&tb, 100);
     }
-    int before = fragments_of(h->id, g, until), after = fragments_of(h->id, until, INT64_MAX);
+    int before = fragments_of(h->ctx.id, g, until), after = fragments_of(h->ctx.id, until, INT64_MAX);
     printf("fragments before valid_until %d, after %d\n", before, after);
     assert_true(before > 0);
     assert_int_equal(after, 0);
@@ -457,8 +452,12 @@ static void test_left_out_helper_stops_and_is_replaced(void **state)
     assert_int_equal(last_cycle.misses, 0);
 }
 
-int main(void)
+/* An argument runs only the tests it matches (cmocka's filter), so any one
+ * test can be run alone: each builds its own bench. */
+int main(int argc, char **argv)
 {
+    if (argc > 1)
+        cmocka_set_test_filter(argv[1]);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test_setup_teardown(test_request_ack_grant, setup, teardown),
         cmocka_unit_test_setup_teardown(test_late_decision_is_missed, setup, teardown),
