@@ -20,6 +20,17 @@ check() { # description expected-rc stderr-regex cmd...
     echo "FAIL: $what: want rc=$want_rc and stderr /$want/; got rc=$rc, stderr: $err"
   fi
 }
+check_argparse() { # description last-line-regex cmd...: Python argparse's usage line, then its error, exit 2
+  local what=$1 want=$2; shift 2
+  local err; err=$("$@" 2>&1 >/dev/null </dev/null); local rc=$?
+  if [ $rc -eq 2 ] && [ "$(printf '%s\n' "$err" | grep -c .)" -eq 2 ] && printf '%s\n' "$err" | head -1 | grep -q '^usage: ' \
+     && printf '%s\n' "$err" | tail -1 | grep -Eqx -- "$want"; then
+    pass=$((pass+1))
+  else
+    failc=$((failc+1))
+    echo "FAIL: $what: want rc=2, a usage line and /$want/; got rc=$rc, stderr: $err"
+  fi
+}
 check "setup.sh unknown flag" 2 "setup\.sh: unknown option '--bogus' \(see --help\)" "$SRC/tools/setup.sh" --bogus
 check "test.sh unknown flag" 2 "test\.sh: unknown option '--bogus' \(see --help\)" "$SRC/tools/test.sh" --bogus
 check "test.sh bad leg" 2 "test\.sh: --leg must be all, main or sanitize" "$SRC/tools/test.sh" --leg nope
@@ -44,5 +55,13 @@ check "mutate.sh scratch inside the tree" 2 "mutate\.sh: the scratch folder must
 check "demo.sh unknown flag" 2 "demo\.sh: unknown option '--bogus' \(see --help\)" "$SRC/tools/demo.sh" --bogus
 check "demo.sh missing scenario" 2 "demo\.sh: no such scenario file: /no/such\.json" \
   "$SRC/tools/demo.sh" --scenario /no/such.json
+check "demo.sh missing experiment folder" 2 "demo\.sh: --experiment: no such folder: /no/such/dir" \
+  "$SRC/tools/demo.sh" --experiment /no/such/dir
+check "foxglove.sh unknown flag" 2 "foxglove\.sh: unknown option '--bogus' \(see --help\)" "$SRC/tools/foxglove.sh" --bogus
+check "foxglove.sh bad port" 2 "foxglove\.sh: --port must be 1\.\.65535" "$SRC/tools/foxglove.sh" --port 70000
+check "lcm2mcap missing file" 1 "lcm2mcap: no such log file: /no/such\.lcmlog" "$SRC/tools/lcm2mcap" /no/such.lcmlog
+check_argparse "lcm2mcap unknown flag" "lcm2mcap: error: unrecognized arguments: --bogus" "$SRC/tools/lcm2mcap" --bogus /dev/null
+check "make_report no summary" 1 "make_report: cannot read /no/such/run/summary\.json .*; run tools/demo_summary\.py first" \
+  "${CPOBU_HOME:-$HOME/.cache/cpobu}/venv/bin/python" "$SRC/tools/report/make_report.py" /no/such/run
 echo "$pass passed, $failc failed"
 [ $failc -eq 0 ]
