@@ -17,7 +17,13 @@ Floors:
                      share that reached the ego reassembled (default 0.5:
                      a helper that streams part of the time fails)
   --min-recall-gain  fused recall minus the ego's own (default 0.1; the
-                     demo's 30 s run measured 0.276 vs 0.0)"""
+                     demo's 30 s run measured 0.276 vs 0.0)
+Two 40 s runs of test_live_scenario while the 2-core machine ran at load
+average ~20 (cp-world rendering at a fraction of its rate): 0.34 and 0.64
+frames per granted helper-second, shares 1.04 and 0.98 (a frame offered just
+before a grant can still arrive), fused recall 0.000 and 0.050 against the
+ego's 0.000: those runs fail the recall margin (and the older hole and loss
+checks) for want of CPU, not for a wrong line."""
 import argparse
 import json
 import math
