@@ -31,7 +31,7 @@ while [ $# -gt 0 ]; do
     -j) JOBS=${2:-}; shift 2 ;;
     --out) OUT=${2:-}; shift 2 ;;
     --no-baseline) BASELINE=0; shift ;;
-    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) echo "mutate.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
