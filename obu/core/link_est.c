@@ -3,6 +3,14 @@
 #include <math.h>
 #include <stddef.h>
 
+/* a - b for a >= b, exact in uint64_t and saturated to INT64_MAX, so
+ * sequence numbers anywhere in int64 cannot overflow a signed subtraction. */
+static int64_t seq_distance(int64_t a, int64_t b)
+{
+    uint64_t d = (uint64_t)a - (uint64_t)b;
+    return d > (uint64_t)INT64_MAX ? INT64_MAX : (int64_t)d;
+}
+
 void link_est_init(link_est_t *le, double prior_weight, double memory)
 {
     le->forget = memory > 1.0 ? 1.0 - 1.0 / memory : 0.0;
@@ -25,7 +33,7 @@ void link_est_observe(const link_est_t *le, link_est_link_t *l, int64_t seq, int
 {
     l->last_rx_ns = now_ns;
     if (seq > l->last_seq) {
-        int64_t shift = seq - l->last_seq;
+        int64_t shift = seq_distance(seq, l->last_seq);
         l->window = shift >= OBU_SEQ_WINDOW ? 1u : (l->window << shift) | 1u;
         l->last_seq = seq;
         l->received++;
@@ -34,7 +42,7 @@ void link_est_observe(const link_est_t *le, link_est_link_t *l, int64_t seq, int
         l->expected_eff = f * l->expected_eff + (double)shift;
         l->received_eff = f * l->received_eff + 1.0;
     } else {
-        int64_t back = l->last_seq - seq;
+        int64_t back = seq_distance(l->last_seq, seq);
         uint64_t bit = back < OBU_SEQ_WINDOW ? (uint64_t)1 << back : 0;
         if (bit && !(l->window & bit)) {   /* late, out of order: still a delivery */
             l->window |= bit;
@@ -48,8 +56,8 @@ void link_est_observe(const link_est_t *le, link_est_link_t *l, int64_t seq, int
 
 void link_est_counts(const link_est_link_t *l, int *expected, int *received)
 {
-    int64_t span = l->last_seq - l->first_seq + 1;
-    int exp_n = span < OBU_SEQ_WINDOW ? (int)span : OBU_SEQ_WINDOW;
+    int64_t span = seq_distance(l->last_seq, l->first_seq);   /* + 1, below */
+    int exp_n = span < OBU_SEQ_WINDOW ? (int)span + 1 : OBU_SEQ_WINDOW;
     uint64_t w = exp_n == 64 ? l->window : l->window & (((uint64_t)1 << exp_n) - 1u);
     *expected = exp_n;
     *received = __builtin_popcountll(w);
