@@ -26,10 +26,28 @@ KEY_FIELDS = {
     "fused_objects_t": ["ego_id", "seq", "n_frames", "n"],
     "ground_truth_t": ["vehicle_id", "frame_id", "n", "visibility_m"],
     "link_stats_t": ["seq", "cbr", "n_links", "late_p99_us"],
-    "ego_cycle_t": ["seq", "n_candidates", "n_selected", "selected_ids", "total_us", "missed", "misses"],
+    "ego_cycle_t": ["seq", "n_candidates", "n_selected", "selected_ids", "total_us", "missed", "misses",
+                    "sec_accepted", "sec_rejected"],
+    "frame_manifest_t": ["src_id", "dst_id", "frame_id", "frag_count", "first_index", "n_hashes"],
     "eval_metrics_t": ["source_id", "n_frames", "n_gt", "recall", "precision"],
     "bridge_status_t": ["lcm_to_dds", "dds_to_lcm", "dropped", "conversion_errors"],
 }
+
+# Security trailer after a signed inner message (docs/security.md): its last
+# byte is this magic, the two before it the trailer's length; the byte that
+# starts the trailer says whether it carries the certificate's digest (1) or
+# the whole certificate (2).
+SEC_MAGIC, SEC_TRAILER = 0xC5, {92: "digest", 203: "cert"}
+
+
+def sec_trailer(data):
+    """'digest' or 'cert' when data ends in a well-formed security trailer, else None."""
+    if len(data) < 3 or data[-1] != SEC_MAGIC:
+        return None
+    n = data[-3] << 8 | data[-2]
+    kind = SEC_TRAILER.get(n)
+    return kind if kind and n <= len(data) and data[-n] == (1 if kind == "digest" else 2) else None
+
 
 # Arrays with a count field: show only the valid entries.
 COUNTED = {"helper_ids": "n_helpers", "slots": "n_helpers", "selected_ids": "n_selected"}
@@ -87,8 +105,11 @@ class Echo:
         parts = []
         for n in names:
             if n == "inner":
-                icls, imsg = self.describe(msg.data[: msg.len])
+                inner = bytes(msg.data[: msg.len])
+                icls, imsg = self.describe(inner)
                 parts.append(f"inner={icls.__name__ if icls else '?'}" + ("" if imsg or not icls else "(malformed)"))
+                signed = sec_trailer(inner)
+                parts.append(f"signed={signed}" if signed else "signed=no")
                 continue
             v = getattr(msg, n)
             if n in COUNTED and hasattr(msg, COUNTED[n]):

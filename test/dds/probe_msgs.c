@@ -57,6 +57,10 @@ static void fill_ego_cycle(cp_rng_t *r, cp_ego_cycle_t *m)
         m->selected_ids[i] = i32(r);
         m->slots[i] = i32(r);
     }
+    m->sec_on = b01(r);
+    m->sec_accepted = i64(r);
+    for (int i = 0; i < CP_EGO_CYCLE_T_SEC_CAUSES; i++)
+        m->sec_rejected[i] = i64(r);
 }
 
 static void fill_link_stats(cp_rng_t *r, cp_link_stats_t *m)

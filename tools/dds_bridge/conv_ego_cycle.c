@@ -8,6 +8,7 @@ typedef cpobu_msgs_msg_dds__EgoCycle_ dds_cycle_t;
 
 _Static_assert(CP_EGO_CYCLE_T_MAX_CANDIDATES == cpobu_msgs_msg_MAX_CANDIDATES, "MAX_CANDIDATES");
 _Static_assert(CP_EGO_CYCLE_T_MAX_HELPERS == cpobu_msgs_msg_MAX_HELPERS, "MAX_HELPERS");
+_Static_assert(CP_EGO_CYCLE_T_SEC_CAUSES == cpobu_msgs_msg_SEC_CAUSES, "SEC_CAUSES");
 
 #define EGO_CYCLE()                                                           \
     do {                                                                      \
@@ -19,6 +20,7 @@ _Static_assert(CP_EGO_CYCLE_T_MAX_HELPERS == cpobu_msgs_msg_MAX_HELPERS, "MAX_HE
         CPB_COPY(F2); CPB_COPY(n_candidates); CPB_COPY_ARRAY(candidate_ids);  \
         CPB_COPY_ARRAY(per_est); CPB_COPY(n_selected);                        \
         CPB_COPY_ARRAY(selected_ids); CPB_COPY_ARRAY(slots);                  \
+        CPB_COPY(sec_accepted); CPB_COPY_ARRAY(sec_rejected);                 \
     } while (0)
 
 static int check(long n_candidates, long n_selected)
@@ -37,6 +39,7 @@ int cpb_ego_cycle_to_dds(const cp_ego_cycle_t *in, dds_cycle_t *out)
     out->deadline_hit = in->deadline_hit != 0;
     out->needed_help = in->needed_help != 0;
     out->missed = in->missed != 0;
+    out->sec_on = in->sec_on != 0;
     return CP_OK;
 }
 
@@ -48,5 +51,6 @@ int cpb_ego_cycle_to_lcm(const dds_cycle_t *in, cp_ego_cycle_t *out)
     out->deadline_hit = in->deadline_hit ? 1 : 0;
     out->needed_help = in->needed_help ? 1 : 0;
     out->missed = in->missed ? 1 : 0;
+    out->sec_on = in->sec_on ? 1 : 0;
     return CP_OK;
 }

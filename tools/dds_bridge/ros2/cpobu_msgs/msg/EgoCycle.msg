@@ -25,3 +25,6 @@ float32[64] per_est  # estimated PER (0..1)
 int16 n_selected  # valid entries in selected_ids / slots (count)
 int32[16] selected_ids  # helpers granted (unitless)
 int32[16] slots  # slots per helper (count)
+bool sec_on  # the over-the-air security layer checks
+int64 sec_accepted  # signed messages and fragments accepted, cumulative (count)
+int64[5] sec_rejected  # dropped by cause: unsigned, bad signature, unknown signer, stale, replayed (count)
