@@ -261,6 +261,10 @@ static void publish_report(ego_t *e)
     e->report.misses = e->misses;
     e->report.slips = e->slips;
     e->report.max_total_us = e->max_total_us;
+    e->report.sec_on = (int8_t)o->sec.on;
+    e->report.sec_accepted = o->sec.ctx.cnt.accepted;
+    for (int k = 0; k < SEC_N_CAUSES; k++)     /* SEC_REJ_UNSIGNED .. SEC_REJ_REPLAYED */
+        e->report.sec_rejected[k] = o->sec.ctx.cnt.rejected[SEC_REJ_UNSIGNED + k];
     (void)CP_PUBLISH(o->lc, cp_channel(ch, CP_CH_EGO_CYCLE, o->id), cp_ego_cycle_t, &e->report,
                      e->report_buf, sizeof e->report_buf);
 }

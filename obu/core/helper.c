@@ -147,6 +147,7 @@ void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
         return;
     }
     h->have_frame = 1;
+    h->manifest_due = 1;
     h->frame_start_ns = o->now.mono_ns;
     h->next_stripe = 0;
     h->frame_id = frame_id;
@@ -191,7 +192,38 @@ static int64_t fragment_cost_bits(const helper_t *h, int air_bytes)
     return (slots + S - 1) / S * S * h->slot_bits;
 }
 
-/* Sends the fragments that fit this period's budget. */
+/* Fragment k of the frame in flight, as it goes on the air (ctx: the helper;
+ * also what the frame's manifest digests, obu_sec.h). */
+static void fill_fragment(void *ctx, int k, cp_frame_fragment_t *f)
+{
+    helper_t *h = ctx;
+    const obu_ctx_t *o = h->o;
+    const stripe_set_t *st = &h->fr->stripes;
+    memset(f, 0, offsetof(cp_frame_fragment_t, payload));
+    f->utime = o->now.wall_us;
+    f->src_id = o->id;
+    f->dst_id = h->ego_id;
+    f->grant_seq = h->grant_seq;
+    f->frame_id = h->frame_id;
+    f->capture_utime = h->capture_utime;
+    f->camera = h->camera;
+    f->frag_index = (int16_t)k;
+    f->frag_count = (int16_t)st->n;
+    f->width = (int16_t)st->width;
+    f->height = (int16_t)st->height;
+    f->stripe_y = st->y[k];
+    f->stripe_h = st->h[k];
+    f->jpeg_quality = st->quality[k];
+    f->payload_len = st->len[k];
+    memcpy(f->payload, st->data[k], (size_t)st->len[k]);
+    /* The fixed array goes on the air whole: no bytes of an earlier stripe
+     * behind this one (and a digest the manifest can predict). */
+    memset(f->payload + st->len[k], 0, sizeof f->payload - (size_t)st->len[k]);
+}
+
+/* Sends the fragments that fit this period's budget; with security on, the
+ * frame's signed manifest first, once per frame and again each period the
+ * frame is still in flight (it costs budget like a fragment). */
 static void send_period(helper_t *h)
 {
     obu_ctx_t *o = h->o;
@@ -199,28 +231,18 @@ static void send_period(helper_t *h)
     int64_t budget_bits = h->budget_bits;
     int hdr = h->frag_header_bytes;
     cp_frame_fragment_t *f = &h->tx_frag;
+    if (h->have_frame && h->manifest_due && o->sec.on && budget_bits > 0) {
+        int air = obu_sec_send_manifest(o, st->n, fill_fragment, h, f);
+        if (air > 0)
+            budget_bits -= fragment_cost_bits(h, air);
+        h->manifest_due = 0;
+    }
     while (h->have_frame && h->next_stripe < st->n) {
         int k = h->next_stripe;
         int air = hdr + st->len[k];
         if (fragment_cost_bits(h, air) > budget_bits)
             break;
-        memset(f, 0, offsetof(cp_frame_fragment_t, payload));
-        f->utime = o->now.wall_us;
-        f->src_id = o->id;
-        f->dst_id = h->ego_id;
-        f->grant_seq = h->grant_seq;
-        f->frame_id = h->frame_id;
-        f->capture_utime = h->capture_utime;
-        f->camera = h->camera;
-        f->frag_index = (int16_t)k;
-        f->frag_count = (int16_t)st->n;
-        f->width = (int16_t)st->width;
-        f->height = (int16_t)st->height;
-        f->stripe_y = st->y[k];
-        f->stripe_h = st->h[k];
-        f->jpeg_quality = st->quality[k];
-        f->payload_len = st->len[k];
-        memcpy(f->payload, st->data[k], (size_t)st->len[k]);
+        fill_fragment(h, k, f);
         int len = cp_frame_fragment_t_encode(o->tx.inner, 0, (int)sizeof o->tx.inner, f);
         if (len < 0 || obu_tx_send(o, h->ego_id, o->tx.inner, len, air) != CP_OK)
             break;
@@ -250,6 +272,7 @@ void helper_tick(helper_t *h)
     }
     if (o->now.mono_ns >= h->next_period_ns) {
         h->budget_bits = (int64_t)h->slots * h->slot_bits;
+        h->manifest_due = h->have_frame;
         send_period(h);
         h->next_period_ns += h->period_ns;
         if (h->next_period_ns <= o->now.mono_ns)

@@ -36,6 +36,7 @@ typedef struct {
     int quality;                /* current JPEG quality (rate control) */
     int frag_header_bytes;      /* air bytes of a fragment besides its payload */
     int have_frame;             /* stripes holds a frame not yet fully sent */
+    int manifest_due;           /* security on: its manifest goes before the next fragment */
     int next_stripe;
     int64_t frame_id, capture_utime;
     int64_t frame_start_ns;     /* when the frame in flight was taken */

@@ -10,6 +10,7 @@
 #include "cp_frame_fragment_t.h"
 #include "cp_grant_t.h"
 #include "cp_ground_truth_t.h"
+#include "cp_frame_manifest_t.h"
 #include "cp_help_request_t.h"
 #include "cp_lcm.h"
 #include "cp_log.h"
@@ -24,14 +25,25 @@ const nbr_entry_t *obu_neighbour(const obu_t *o, int32_t id)
 
 /* ---- receive path ------------------------------------------------------ */
 
+/* A fragment the security layer let through (at once, or from the queue
+ * of fragments that waited for their manifest). */
+static void deliver_fragment(void *ctx, const cp_frame_fragment_t *f)
+{
+    obu_t *o = ctx;
+    ego_on_fragment(&o->ego, f);
+}
+
 static void on_ota(obu_t *o, const cp_ota_packet_t *p)
 {
     obu_ctx_t *c = &o->ctx;
     ota_kind_t kind = ota_kind(p->data, p->len);
+    int len;   /* the inner message without its security trailer */
+    if (!obu_sec_open(c, p, &len))
+        return;
     switch (kind) {
     case OTA_BEACON: {
         cp_beacon_t b;
-        if (cp_beacon_t_decode(p->data, 0, p->len, &b) < 0)
+        if (cp_beacon_t_decode(p->data, 0, len, &b) < 0)
             break;
         if (b.vehicle_id != p->src_id) {
             c->cnt.rx_bad_sender++;
@@ -48,7 +60,7 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
     }
     case OTA_HELP_REQUEST: {
         cp_help_request_t r;
-        if (cp_help_request_t_decode(p->data, 0, p->len, &r) < 0)
+        if (cp_help_request_t_decode(p->data, 0, len, &r) < 0)
             break;
         if (r.ego_id != p->src_id) {
             c->cnt.rx_bad_sender++;
@@ -60,7 +72,7 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
     }
     case OTA_GRANT: {
         cp_grant_t g;
-        if (cp_grant_t_decode(p->data, 0, p->len, &g) < 0)
+        if (cp_grant_t_decode(p->data, 0, len, &g) < 0)
             break;
         if (g.ego_id != p->src_id) {
             c->cnt.rx_bad_sender++;
@@ -72,7 +84,7 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
     }
     case OTA_FRAGMENT: {
         cp_frame_fragment_t *f = &o->rx_frag;
-        if (cp_frame_fragment_t_decode(p->data, 0, p->len, f) < 0)
+        if (cp_frame_fragment_t_decode(p->data, 0, len, f) < 0)
             break;
         if (f->src_id != p->src_id) {
             c->cnt.rx_bad_sender++;
@@ -82,7 +94,23 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
             c->cnt.rx_not_for_me++;
             return;
         }
-        ego_on_fragment(&o->ego, f);
+        if (obu_sec_fragment(c, f))
+            ego_on_fragment(&o->ego, f);
+        return;
+    }
+    case OTA_MANIFEST: {
+        cp_frame_manifest_t *m = &c->sec.manifest;
+        if (cp_frame_manifest_t_decode(p->data, 0, len, m) < 0)
+            break;
+        if (m->src_id != p->src_id) {
+            c->cnt.rx_bad_sender++;
+            return;
+        }
+        if (m->dst_id != c->id || c->role != OBU_ROLE_EGO || !c->sec.on) {
+            c->cnt.rx_not_for_me++;
+            return;
+        }
+        obu_sec_manifest(c, m, deliver_fragment, o);
         return;
     }
     case OTA_UNKNOWN:
@@ -219,6 +247,8 @@ int obu_init(obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg, lcm
     rc = jpeg_codec_init(&c->codec);
     if (rc != CP_OK)
         return rc;
+    if ((rc = obu_sec_init(c)) != CP_OK)
+        return rc;
     obu_tx_init(c);
     if ((rc = subscribe(o, CP_CH_OTA_RX, on_ota_raw)) != CP_OK ||
         (rc = subscribe(o, CP_CH_VEH_STATE, on_state_raw)) != CP_OK)
@@ -245,6 +275,7 @@ void obu_fini(obu_t *o)
         (void)lcm_unsubscribe(o->ctx.lc, o->subs[i]);
     o->n_subs = 0;
     jpeg_codec_fini(&o->ctx.codec);
+    obu_sec_fini(&o->ctx);
 }
 
 void obu_set_time(obu_t *o, obu_time_t now) { o->ctx.now = now; }
@@ -260,10 +291,12 @@ void obu_tick(obu_t *o)
     obu_ctx_t *c = &o->ctx;
     if (obu_tx_beacon_due(c) && c->have_self)
         (void)obu_tx_beacon(c, c->role == OBU_ROLE_HELPER ? helper_demand_bits(&o->helper) : 0);
-    if (c->role == OBU_ROLE_HELPER)
+    if (c->role == OBU_ROLE_HELPER) {
         helper_tick(&o->helper);
-    else
+    } else {
+        obu_sec_poll(c);
         ego_tick(&o->ego);
+    }
 }
 
 int64_t obu_next_wakeup(const obu_t *o)

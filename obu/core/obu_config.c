@@ -55,6 +55,10 @@ const cp_cfg_entry_t obu_config_table[] = {
     {"sl_density", CP_CFG_DOUBLE, F(sl_density), 0.001, 1, "0.1", "prior: vehicles per metre"},
     {"sl_rate_hz", CP_CFG_DOUBLE, F(sl_rate_hz), 1, 100, "10", "prior: packets per second per vehicle"},
     {"sl_subchannels", CP_CFG_INT, F(sl_subchannels), 2, 4, "4", "prior: sub-channels (2 or 4)"},
+    {"sec_enable", CP_CFG_BOOL, F(sec_enable), 0, 0, "false", "sign every beacon, Ack, request, grant and manifest; accept only verified ones (docs/security.md)"},
+    {"sec_dir", CP_CFG_STRING, F(sec_dir), 0, 0, "", "security: folder with ca.cert, <id>.key.pem, <id>.cert (tools/sec_keys.sh)"},
+    {"sec_freshness_ms", CP_CFG_INT, F(sec_freshness_ms), 1, 200, "200", "security: a message generated further from now is stale"},
+    {"sec_cert_period_ms", CP_CFG_INT, F(sec_cert_period_ms), 0, 10000, "1000", "security: send the whole certificate at least this often (0 = always)"},
 };
 const size_t obu_config_table_len = sizeof obu_config_table / sizeof obu_config_table[0];
 
@@ -111,6 +115,10 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
     }
     if (c->sl_subchannels != 2 && c->sl_subchannels != 4) {
         (void)snprintf(err, errlen, "sl_subchannels: %lld is not 2 or 4", c->sl_subchannels);
+        return CP_ERR_RANGE;
+    }
+    if (c->sec_enable && c->sec_dir[0] == '\0') {
+        (void)snprintf(err, errlen, "sec_enable: needs sec_dir (tools/sec_keys.sh makes the keys)");
         return CP_ERR_RANGE;
     }
     if (c->solver_budget_us > c->deadline_us) {

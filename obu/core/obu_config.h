@@ -62,6 +62,11 @@ typedef struct {
     double sl_density;           /* vehicles per metre */
     double sl_rate_hz;
     long long sl_subchannels;
+    /* over-the-air security (obu_sec.h, docs/security.md) */
+    int sec_enable;
+    char sec_dir[CP_CFG_STRING_MAX];     /* ca.cert, <id>.key.pem, <id>.cert */
+    long long sec_freshness_ms;
+    long long sec_cert_period_ms;
 } obu_config_t;
 
 extern const cp_cfg_entry_t obu_config_table[];

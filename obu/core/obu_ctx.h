@@ -15,6 +15,7 @@
 #include "neighbours.h"
 #include "obu_config.h"
 #include "obu_limits.h"
+#include "obu_sec.h"
 
 typedef struct {
     int64_t mono_ns;    /* CLOCK_MONOTONIC, deadlines and periods */
@@ -43,7 +44,7 @@ typedef struct {
     uint8_t buf[CP_OTA_MAX_BYTES + 256];    /* encoded envelope */
 } obu_tx_t;
 
-typedef struct {
+typedef struct obu_ctx {
     int32_t id;
     obu_role_t role;
     obu_config_t cfg;
@@ -62,6 +63,7 @@ typedef struct {
     nbr_table_t nb;
     obu_tx_t tx;
     obu_counters_t cnt;
+    obu_sec_t sec;              /* signatures and manifests (obu_sec.h) */
 } obu_ctx_t;
 
 /* The OBU's own visual range estimate (m). */

@@ -22,10 +22,13 @@ enum {
     OBU_EV_ENCODE_FAIL,
     OBU_EV_FRAME_DONE = 140,    /* ego closed a helper frame */
     OBU_EV_FRAGMENT_BAD,
-    OBU_EV_SELECT_FAIL
+    OBU_EV_SELECT_FAIL,
+    OBU_EV_SEC_START = 150,     /* security layer up (or why not) */
+    OBU_EV_SEC_REJECT           /* a message or fragment failed a security check */
 };
 
 CP_EV_IN_RANGE(OBU_EV_START, CP_EV_OBU_FIRST);
 CP_EV_IN_RANGE(OBU_EV_SELECT_FAIL, CP_EV_OBU_FIRST);
+CP_EV_IN_RANGE(OBU_EV_SEC_REJECT, CP_EV_OBU_FIRST);
 
 #endif

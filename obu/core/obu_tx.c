@@ -24,13 +24,22 @@ void obu_tx_reservation(const obu_ctx_t *c, int *rsv_slots, int *rri_ms)
 
 void obu_tx_set_stream_slots(obu_ctx_t *c, int slots) { c->tx.stream_slots = slots > 0 ? slots : 0; }
 
-int obu_tx_send(obu_ctx_t *c, int32_t dst, const void *inner, int len, int air_bytes)
+/* Signs (obu_sec.h: not fragments, not with security off), wraps, publishes.
+ * The signature's bytes are air bytes too. */
+static int send_sealed(obu_ctx_t *c, int32_t dst, const void *inner, int len, int air_bytes, int with_cert)
 {
     obu_tx_t *t = &c->tx;
     int rsv_slots, rri_ms;
+    const uint8_t *out;
+    int out_len;
+    int rc = obu_sec_seal(c, dst, inner, len, with_cert, &out, &out_len);
+    if (rc != CP_OK) {
+        c->cnt.tx_errors++;
+        return rc;
+    }
+    air_bytes += out_len - len;
     obu_tx_reservation(c, &rsv_slots, &rri_ms);
-    int rc = ota_wrap(&t->ota, c->id, dst, t->ota_seq, inner, len, air_bytes, rsv_slots, rri_ms,
-                      c->now.wall_us);
+    rc = ota_wrap(&t->ota, c->id, dst, t->ota_seq, out, out_len, air_bytes, rsv_slots, rri_ms, c->now.wall_us);
     if (rc == CP_OK)
         rc = CP_PUBLISH(c->lc, CP_CH_OTA_TX, cp_ota_packet_t, &t->ota, t->buf, sizeof t->buf);
     if (rc != CP_OK) {
@@ -43,6 +52,11 @@ int obu_tx_send(obu_ctx_t *c, int32_t dst, const void *inner, int len, int air_b
     return CP_OK;
 }
 
+int obu_tx_send(obu_ctx_t *c, int32_t dst, const void *inner, int len, int air_bytes)
+{
+    return send_sealed(c, dst, inner, len, air_bytes, 0);
+}
+
 /* The skip rule, for every control message sent. */
 static void took_beacon_place(obu_ctx_t *c)
 {
@@ -50,15 +64,17 @@ static void took_beacon_place(obu_ctx_t *c)
         c->tx.skip_beacons++;
 }
 
+/* Control messages carry the whole certificate: a receiver must not miss a
+ * request or a grant for want of it. */
 int obu_tx_control(obu_ctx_t *c, const void *inner, int len)
 {
-    int rc = obu_tx_send(c, CP_OTA_PACKET_T_BROADCAST, inner, len, len);
+    int rc = send_sealed(c, CP_OTA_PACKET_T_BROADCAST, inner, len, len, 1);
     if (rc == CP_OK)
         took_beacon_place(c);
     return rc;
 }
 
-static int send_beacon(obu_ctx_t *c, int64_t request_id, int32_t ego_id, int64_t demand_bits)
+static int send_beacon(obu_ctx_t *c, int64_t request_id, int32_t ego_id, int64_t demand_bits, int with_cert)
 {
     beacon_info_t info = {
         .vehicle_id = c->id,
@@ -81,17 +97,17 @@ static int send_beacon(obu_ctx_t *c, int64_t request_id, int32_t ego_id, int64_t
     int len = cp_beacon_t_encode(c->tx.inner, 0, (int)sizeof c->tx.inner, &b);
     if (len < 0)
         return CP_ERR_FULL;
-    int rc = obu_tx_send(c, CP_OTA_PACKET_T_BROADCAST, c->tx.inner, len, len);
+    int rc = send_sealed(c, CP_OTA_PACKET_T_BROADCAST, c->tx.inner, len, len, with_cert);
     if (rc == CP_OK)
         c->tx.beacon_seq++;
     return rc;
 }
 
-int obu_tx_beacon(obu_ctx_t *c, int64_t demand_bits) { return send_beacon(c, -1, -1, demand_bits); }
+int obu_tx_beacon(obu_ctx_t *c, int64_t demand_bits) { return send_beacon(c, -1, -1, demand_bits, 0); }
 
 int obu_tx_ack(obu_ctx_t *c, int64_t request_id, int32_t ego_id, int64_t demand_bits)
 {
-    int rc = send_beacon(c, request_id, ego_id, demand_bits);
+    int rc = send_beacon(c, request_id, ego_id, demand_bits, 1);
     if (rc == CP_OK)
         took_beacon_place(c);
     return rc;

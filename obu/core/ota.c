@@ -5,10 +5,11 @@
 #include "cp_beacon_t.h"
 #include "cp_err.h"
 #include "cp_frame_fragment_t.h"
+#include "cp_frame_manifest_t.h"
 #include "cp_grant_t.h"
 #include "cp_help_request_t.h"
 
-static uint8_t fp[5][8];
+static uint8_t fp[OTA_MANIFEST + 1][8];
 
 static void put_be64(uint8_t *b, int64_t v)
 {
@@ -22,13 +23,14 @@ void ota_init(void)
     put_be64(fp[OTA_HELP_REQUEST], __cp_help_request_t_get_hash());
     put_be64(fp[OTA_GRANT], __cp_grant_t_get_hash());
     put_be64(fp[OTA_FRAGMENT], __cp_frame_fragment_t_get_hash());
+    put_be64(fp[OTA_MANIFEST], __cp_frame_manifest_t_get_hash());
 }
 
 ota_kind_t ota_kind(const uint8_t *data, int len)
 {
     if (!data || len < 8)
         return OTA_UNKNOWN;
-    for (int k = OTA_BEACON; k <= OTA_FRAGMENT; k++)
+    for (int k = OTA_BEACON; k <= OTA_MANIFEST; k++)
         if (memcmp(data, fp[k], 8) == 0)
             return (ota_kind_t)k;
     return OTA_UNKNOWN;
@@ -36,8 +38,8 @@ ota_kind_t ota_kind(const uint8_t *data, int len)
 
 const char *ota_kind_name(ota_kind_t k)
 {
-    static const char *const names[] = {"unknown", "beacon", "help_request", "grant", "fragment"};
-    return (k >= OTA_UNKNOWN && k <= OTA_FRAGMENT) ? names[k] : "unknown";
+    static const char *const names[] = {"unknown", "beacon", "help_request", "grant", "fragment", "manifest"};
+    return (k >= OTA_UNKNOWN && k <= OTA_MANIFEST) ? names[k] : "unknown";
 }
 
 int ota_wrap(cp_ota_packet_t *pkt, int32_t src, int32_t dst, int64_t seq, const void *inner,

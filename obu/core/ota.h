@@ -13,7 +13,8 @@ typedef enum {
     OTA_BEACON,
     OTA_HELP_REQUEST,
     OTA_GRANT,
-    OTA_FRAGMENT
+    OTA_FRAGMENT,
+    OTA_MANIFEST          /* frame_manifest_t (security on, obu_sec.h) */
 } ota_kind_t;
 
 /* Fingerprint bytes are computed once (ota_init) so classification is a

@@ -277,12 +277,14 @@ static sec_verdict_t judge(sec_ctx_t *s, int32_t src_id, int32_t dst_id, const u
     if (!slot || slot->cert.subject_id != src_id || !sec_cert_valid_at(&slot->cert, now_us / US_PER_S))
         return SEC_REJ_UNKNOWN_SIGNER;
     slot->last_used_us = now_us;
-    if (r == SEC_REPLAYED_MSG)
-        return SEC_REJ_REPLAYED;
+    /* The signature before the window: a forgery that reuses a counter is a
+     * bad signature, and "replayed" means a genuine message seen before. */
     uint8_t d[SEC_DIGEST_BYTES];
     if (message_digest(s, buf, w.signed_len, src_id, dst_id, d) != CP_OK ||
         sec_verify_digest(slot->key, d, w.signature) != 1)
         return SEC_REJ_BAD_SIGNATURE;
+    if (r == SEC_REPLAYED_MSG)
+        return SEC_REJ_REPLAYED;
     sec_replay_commit(&s->replay, src_id, w.boot_epoch, w.seq, w.gen_time_us, now_us);
     *payload_len = (int)w.payload_len;
     return SEC_OK;

@@ -6,8 +6,8 @@
  * the envelope's sender and receiver ids. A receiver accepts a message only
  * if the trailer parses, the generation time is within the freshness window,
  * the signer's certificate was issued by the project CA, is valid now and
- * names the envelope's sender, the (epoch, sequence) pair was not seen
- * before, and the signature verifies; otherwise it names one cause.
+ * names the envelope's sender, the signature verifies, and the (epoch,
+ * sequence) pair was not seen before; otherwise it names one cause.
  *
  * Keys and certificates come from files (tools/sec_keys.sh makes them);
  * certificates of other vehicles are learnt from the air (a sender includes
