@@ -30,8 +30,9 @@ endif()
 
 # Optional: each daemon builds with just what it needs. A folder whose
 # targets need a package that is missing skips them with one message
-# (cp_requires below); cp-obu, cp-chemu and the runtime need only LCM and
-# libturbojpeg. tools/setup.sh installs everything, so the default build has
+# (cp_requires below); cp-chemu and the runtime need only LCM, cp-obu also
+# libturbojpeg and OpenSSL (its over-the-air messages are signed, obu/sec).
+# tools/setup.sh installs everything, so the default build has
 # every target. -DCMAKE_DISABLE_FIND_PACKAGE_<name>=ON (OpenCV, Eigen3,
 # CycloneDDS, cJSON, OpenSSL) leaves one out on purpose.
 find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs dnn videoio video)

@@ -1,5 +1,6 @@
 # The OBU core (protocol, fragmentation, reassembly, link estimation) and the
 # cp-obu daemon, a thin main over it.
+cp_requires("obu/core (cp_obu, cp-obu: its messages are signed with obu/sec)" OpenSSL)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 add_library(cp_obu STATIC
   beacon.c ego.c helper.c instance_dump.c jpeg_abbrev.c jpeg_codec.c link_est.c neighbours.c obu.c

@@ -1,3 +1,4 @@
+cp_requires("test/obu/ (needs cp_obu)" OpenSSL)
 add_library(obu_testbed STATIC obu_testbed.c)
 target_link_libraries(obu_testbed PUBLIC cp_obu)
 
