@@ -56,6 +56,8 @@ def receive(a):
             op, data = ws.recv_data()
         except websocket.WebSocketTimeoutException:
             continue
+        except websocket.WebSocketConnectionClosedException:
+            fail(f"the bridge closed the connection (the run ended?); advertised: {sorted(channels)}")
         if op == websocket.ABNF.OPCODE_TEXT:
             m = json.loads(data)
             if m.get("op") == "serverInfo":

@@ -23,9 +23,14 @@ echo "log: $n_state vehicle states, $n_ota OTA packets with an inner beacon"
 [ "$n_state" = 20 ] && [ "$n_ota" = 20 ] || { cat "$T/echo.txt"; fail "log decode"; }
 grep -q 'seq=19 .*x=190 ' "$T/echo.txt" || fail "content of the last state"
 
-"$SRC/tools/lcm-echo" -c 'VEH_STATE_.*' -t 6 -n 20 > "$T/live.txt" 2>/dev/null & ECHO=$!
-sleep 1.0
-"$SRC/tools/replay.sh" "$T/run.lcmlog" --speed 4 >/dev/null 2>&1
+"$SRC/tools/lcm-echo" -c 'VEH_STATE_.*' -t 30 -n 20 > "$T/live.txt" 2>/dev/null & ECHO=$!
+# lcm-echo says nothing when it is ready (Python starts slowly on a loaded
+# machine): replay until it has its 20 messages and stops, at most 10 times.
+for _ in $(seq 10); do
+  sleep 1.0
+  kill -0 $ECHO 2>/dev/null || break
+  "$SRC/tools/replay.sh" "$T/run.lcmlog" --speed 4 >/dev/null 2>&1
+done
 wait $ECHO || true
 n_live=$(grep -c ' VEH_STATE_7 vehicle_state_t ' "$T/live.txt" || true)
 echo "replay: $n_live vehicle states received live"
