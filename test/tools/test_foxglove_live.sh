@@ -15,7 +15,7 @@ trap '[ -n "$FG" ] && kill -INT $FG 2>/dev/null; wait 2>/dev/null; rm -rf "$T"' 
 fail() { echo "FAIL: $*"; exit 1; }
 PORT=$("$PY" -c 'import socket; s=socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
 
-"$SRC/tools/foxglove.sh" --port "$PORT" "$SRC/tools/run_phase.sh" --out "$T/run" --duration 12 --no-detect \
+"$SRC/tools/foxglove.sh" --port "$PORT" "$SRC/tools/run_phase.sh" --out "$T/run" --duration 20 --no-detect \
   --scenario "$SRC/tools/scenarios/demo_foggy_n10.json" --quiet >"$T/fg.txt" 2>&1 &
 FG=$!
 "$PY" "$SRC/test/tools/foxglove_client.py" receive --port "$PORT" --out "$T/received.json" --timeout 45 \
