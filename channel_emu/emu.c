@@ -32,6 +32,8 @@ const cp_cfg_entry_t sl_emu_cfg_table[] = {
     F("bg_packet_bytes", CP_CFG_INT, bg_packet_bytes, 1, 1400, "190", "background packet size"),
     F("bg_speed_mps", CP_CFG_DOUBLE, bg_speed_mps, 0, 60, "30", "background mean speed"),
     F("proc_delay_ms", CP_CFG_DOUBLE, proc_delay_ms, 0, 100, "0", "added after the last subframe of a packet"),
+    F("obu_pdb_ms", CP_CFG_INT, obu_pdb_ms, 0, 100, "0",
+      "OBU packet delay budget: T2 of their SPS windows, reselection at packet arrival (0 = T2 100, reselect any time)"),
     F("perfect", CP_CFG_BOOL, perfect, 0, 1, "false", "deliver every packet, same timing, no losses"),
     F("seed", CP_CFG_INT, seed, 0, 9.2e18, "1", "PRNG seed (logged)"),
     F("stats_period_s", CP_CFG_DOUBLE, stats_period_s, 0.1, 60, "1", "LINK_STATS period"),
@@ -75,6 +77,8 @@ int sl_emu_cfg_check(const sl_emu_cfg_t *c, const char **why)
         w = "bg_rate_hz must be 10, 20 or 50";
     else if (c->bg_density * c->bg_road_m > SL_EMU_MAX_BG)
         w = "bg_density * bg_road_m exceeds the background capacity (2048 vehicles)";
+    else if (c->obu_pdb_ms != 0 && c->obu_pdb_ms < 20)
+        w = "obu_pdb_ms must be 0 (none) or 20..100 (36.213's T2 range)";
     if (why)
         *why = w;
     return w ? CP_ERR_RANGE : CP_OK;
@@ -97,6 +101,9 @@ int sl_emu_init(sl_emu_t *e, const sl_emu_cfg_t *cfg, int64_t t0_ns, int64_t t0_
         return CP_ERR_FULL;
     sl_sps_cfg_default(&e->sps, &e->grid, cfg->sensing_dbm);
     e->sps.prob_keep = cfg->prob_keep;
+    e->sps_obu = e->sps;
+    if (cfg->obu_pdb_ms > 0)
+        e->sps_obu.t2_max = (int)cfg->obu_pdb_ms;
     sl_pathloss_table_init(&e->pl);
     cp_rng_seed(&e->rng, (uint64_t)cfg->seed);
     e->t0_ns = t0_ns;
@@ -283,11 +290,20 @@ static void obu_grants(sl_emu_t *e, int i, const sl_emu_qent_t *h, int64_t sf)
         granted += m->has_grant && !m->reselect;
     }
     const int revive = !ride || granted == 0;
+    /* With a delay budget a (re)selection is triggered by new data: the
+     * newest queued packet arrived in this subframe (or nothing is granted);
+     * the selections it starts go on, SL_EMU_SEL_PER_TICK per subframe. */
+    if (e->cfg.obu_pdb_ms > 0 && granted > 0) {
+        if (o->q[(o->q_head + o->q_len - 1) % SL_EMU_QUEUE_CAP].arrival_sf == sf)
+            o->select_open = 1;
+        if (!o->select_open)
+            return;
+    }
     const int l = o->l_subch;
     rri = o->rri_ms;
     int ns = -1;
     int64_t avoid[SL_EMU_MAX_RES];
-    const sl_reselect_ctx_t rc = {.sps = &e->sps, .own = e->own, .work = &e->work};
+    const sl_reselect_ctx_t rc = {.sps = &e->sps_obu, .own = e->own, .work = &e->work};
     int done = 0;
     for (int r = 0; r < o->n_res && done < SL_EMU_SEL_PER_TICK; r++) {
         sl_sps_mac_t *m = &o->res[r];
@@ -308,6 +324,7 @@ static void obu_grants(sl_emu_t *e, int i, const sl_emu_qent_t *h, int64_t sf)
         note_pick(e, &pick);
         o->unused[r] = 0;
     }
+    o->select_open = done == SL_EMU_SEL_PER_TICK;   /* more may be waiting */
 }
 
 static void bg_step(sl_emu_t *e, int64_t sf)

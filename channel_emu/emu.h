@@ -19,6 +19,13 @@
  *   consecutive reserved occurrences, and it survives at a receiver only if
  *   every part does. Unused occurrences (reselect_after in a row) release a
  *   resource.
+ * - With obu_pdb_ms set (the packet delay budget of the OBUs' traffic) an
+ *   OBU's selection window ends obu_pdb_ms after the trigger (T2 >= 20 as
+ *   36.213 allows), and a resource whose counter ran out is reselected when
+ *   the sender's next packet arrives (36.321: resource reselection on new
+ *   data), not in the middle of a queue. A sender that puts a burst on the
+ *   air right after a periodic event (a camera frame) keeps its reservations
+ *   within the budget after that event.
  * - Simulated background vehicles (bg_density veh/m on a straight road
  *   through the first OBU) send periodic packets with their own SPS, so the
  *   channel is loaded; they are UEs in the same sensing and interference.
@@ -78,6 +85,8 @@ typedef struct {
     long long bg_packet_bytes;
     double bg_speed_mps;
     double proc_delay_ms;     /* added to the end of the last subframe   */
+    long long obu_pdb_ms;     /* OBU packet delay budget, 0 = none: T2 of
+                                 their selections, taken when a packet arrives */
     int perfect;              /* deliver everything, same timing         */
     long long seed;
     double stats_period_s;
@@ -109,6 +118,8 @@ typedef struct {
     int n_res, l_subch, rri_ms, rsv_slots;
     sl_sps_mac_t res[SL_EMU_MAX_RES];
     int unused[SL_EMU_MAX_RES];
+    int select_open;           /* with a delay budget: selections triggered by
+                                  a packet's arrival still running          */
     /* queue */
     sl_emu_qent_t q[SL_EMU_QUEUE_CAP];
     int q_head, q_len;
@@ -134,6 +145,7 @@ typedef struct {
     sl_emu_cfg_t cfg;
     sl_grid_t grid;
     sl_sps_cfg_t sps;
+    sl_sps_cfg_t sps_obu;     /* the OBUs': T2 = obu_pdb_ms when set */
     sl_pl_table_t pl;
     cp_rng_t rng;
     int64_t t0_ns;               /* monotonic time of subframe 0 */

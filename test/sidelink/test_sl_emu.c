@@ -91,15 +91,18 @@ static void run(cap_t *c, int64_t from, int64_t to, const double *x, int n_obu, 
     }
 }
 
-static void init(int perfect, double bg_density, uint64_t seed)
+static void init_pdb(int perfect, double bg_density, uint64_t seed, int pdb_ms)
 {
     sl_emu_cfg_t cfg;
     sl_emu_cfg_default(&cfg);
+    cfg.obu_pdb_ms = pdb_ms;
     cfg.perfect = perfect;
     cfg.bg_density = bg_density;
     cfg.seed = (long long)seed;
     assert_int_equal(sl_emu_init(&emu, &cfg, T0_NS, T0_US), 0);
 }
+
+static void init(int perfect, double bg_density, uint64_t seed) { init_pdb(perfect, bg_density, seed, 0); }
 
 static void test_perfect_broadcast(void **state_)
 {
@@ -245,6 +248,65 @@ static void test_background_and_determinism(void **state_)
     assert_true(cbr > 0.1f && cbr < 0.4f);
 }
 
+/* A burst of n packets of two slots from OBU 2 to OBU 1 in subframe sf,
+ * reserving rsv slots per 100 ms. */
+static void burst(int n, int rsv, int64_t sf)
+{
+    static cp_ota_packet_t p;
+    static uint8_t buf[2048];
+    for (int k = 0; k < n; k++) {
+        memset(&p, 0, sizeof p);
+        p.utime = T0_US + sf * 1000;
+        p.src_id = 2;
+        p.dst_id = 1;
+        p.priority = 4;
+        p.air_bytes = 380;
+        p.rsv_slots = (int16_t)rsv;
+        p.rri_ms = 100;
+        p.len = 10;
+        int len = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
+        assert_int_equal(sl_emu_on_ota_tx(&emu, buf, len), 0);
+    }
+}
+
+/* Latest delivery of a burst sent at phase 30 of every 100 ms, over 40 s
+ * (each resource reselected about 40 times): 20 two-slot packets filling
+ * all 10 resources of 4 sub-channels it reserves. */
+static int64_t worst_burst_latency_us(int pdb_ms)
+{
+    init_pdb(1, 0.0, 11, pdb_ms);
+    cap_t c = {.min_latency_us = INT64_MAX};
+    for (int64_t sf = 0; sf < 40000; sf++) {
+        int64_t now = T0_NS + sf * 1000000 + 20000;
+        if (sf % 100 == 0) {
+            state(1, CP_VEHICLE_STATE_T_ROLE_EGO, 0, now);
+            state(2, CP_VEHICLE_STATE_T_ROLE_HELPER, 30, now);
+        }
+        if (sf % 100 == 30 && sf >= 1000)
+            burst(20, 40, sf);
+        if (sf == 2000)
+            c.max_latency_us = 0;   /* the first reservations settle */
+        sl_emu_tick(&emu, sf, now, capture, &c);
+    }
+    assert_true(c.rx[1] > 7000);
+    return c.max_latency_us;
+}
+
+/* With a delay budget the reservations stay within it after the burst's
+ * arrival however often they are reselected; without one a resource is
+ * reselected mid-queue, anywhere in the 100 ms window. */
+static void test_delay_budget_keeps_bursts(void **state_)
+{
+    (void)state_;
+    int64_t with = worst_burst_latency_us(20), without = worst_burst_latency_us(0);
+    print_message("worst burst latency: %lld us with a 20 ms budget, %lld us without\n", (long long)with,
+                  (long long)without);
+    /* arrival one subframe after sending, window to pdb after the arrival,
+     * delivery at the end of that subframe */
+    assert_true(with <= 22000);
+    assert_true(without > 40000);
+}
+
 int main(void)
 {
     cp_log_init("test_sl_emu", CP_LOG_ERROR);
@@ -254,6 +316,7 @@ int main(void)
         cmocka_unit_test(test_losses_by_distance),
         cmocka_unit_test(test_bad_input_counted),
         cmocka_unit_test(test_background_and_determinism),
+        cmocka_unit_test(test_delay_budget_keeps_bursts),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
