@@ -19,6 +19,8 @@ static int fragment_header_bytes(helper_t *h)
 
 static int64_t fragment_cost_bits(const helper_t *h, int air_bytes);
 static void send_period(helper_t *h);
+static int helper_streaming(const helper_t *h);
+static void send_ack(helper_t *h, int64_t request_id);
 
 /* The transmit path reserves for the stream while the grant holds. */
 static void set_granted(helper_t *h, int granted)
@@ -57,6 +59,21 @@ int64_t helper_demand_bits(const helper_t *h)
     return (int64_t)per_period;
 }
 
+/* Granted and the camera running: frames set the transmit rhythm. */
+static int helper_streaming(const helper_t *h)
+{
+    return h->granted && h->last_camera_ns > 0 &&
+           h->o->now.mono_ns - h->last_camera_ns < 2 * h->period_ns;
+}
+
+static void send_ack(helper_t *h, int64_t request_id)
+{
+    obu_ctx_t *o = h->o;
+    h->ack_pending = 0;
+    if (obu_tx_ack(o, request_id, h->ego_id, helper_demand_bits(h)) == CP_OK)
+        h->requests_answered++;
+}
+
 void helper_on_request(helper_t *h, const cp_help_request_t *req)
 {
     obu_ctx_t *o = h->o;
@@ -64,8 +81,16 @@ void helper_on_request(helper_t *h, const cp_help_request_t *req)
         return;
     h->last_request_id = req->request_id;
     h->ego_id = req->ego_id;
-    if (obu_tx_ack(o, req->request_id, h->ego_id, helper_demand_bits(h)) == CP_OK)
-        h->requests_answered++;
+    /* While streaming, the Ack waits for the next frame (at most a period):
+     * a packet between bursts would have the sidelink reselect a resource
+     * there, outside the frame's burst window. */
+    if (helper_streaming(h)) {
+        h->ack_pending = 1;
+        h->ack_request_id = req->request_id;
+        h->ack_due_ns = o->now.mono_ns + h->period_ns;
+        return;
+    }
+    send_ack(h, req->request_id);
 }
 
 void helper_on_grant(helper_t *h, const cp_grant_t *g)
@@ -123,6 +148,12 @@ void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
     h->last_camera_ns = o->now.mono_ns;
     if (!h->granted)
         return;
+    /* The frame rhythm drives the transmissions: a deferred Ack and the
+     * beacon go with the frame, so everything this OBU sends falls in the
+     * burst after its capture. */
+    if (h->ack_pending)
+        send_ack(h, h->ack_request_id);
+    obu_tx_align_beacon(o, OBU_BEACON_ALIGN_NS);
     /* A frame in flight is finished first: a whole older frame is worth more
      * than two halves. Only when it has been in flight too long does the new
      * one replace it. */
@@ -163,7 +194,15 @@ void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
     h->camera.pixel_m /= s;
     int64_t bits = (int64_t)(st->total_bytes + st->n * h->frag_header_bytes) * 8;
     h->last_frame_bits = bits;
-    send_period(h);   /* what this period's budget still carries goes now */
+    /* The grant period starts at the capture (when no frame is left over),
+     * so the whole frame goes out in one burst on reservations the sidelink
+     * placed right after the captures. */
+    if (h->period_ns > 0 && h->next_period_ns - o->now.mono_ns < h->period_ns - OBU_BEACON_ALIGN_NS) {
+        h->budget_bits = (int64_t)h->slots * h->slot_bits;
+        h->next_period_ns = o->now.mono_ns + h->period_ns;
+        h->periods_at_capture++;
+    }
+    send_period(h);   /* what this period's budget carries goes now */
     /* Rate control: a frame should fit the budget of the periods until the
      * next frame; step the quality toward that. */
     if (h->camera_hz > 0.0 && h->period_ns > 0) {
@@ -183,13 +222,13 @@ void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
     }
 }
 
-/* What a fragment takes from the budget: the sidelink carries a packet on
- * whole resources of S sub-channel slots, so its slots round up to those. */
+/* What a fragment takes from the budget: its whole sub-channel slots. The
+ * sidelink packs the queue into each reserved occurrence (the rest of one
+ * packet, then the next), so a fragment does not round up to a resource. */
 static int64_t fragment_cost_bits(const helper_t *h, int air_bytes)
 {
-    int64_t S = h->o->cfg.sl_subchannels, bits = (int64_t)air_bytes * 8;
-    int64_t slots = (bits + h->slot_bits - 1) / h->slot_bits;
-    return (slots + S - 1) / S * S * h->slot_bits;
+    int64_t bits = (int64_t)air_bytes * 8;
+    return (bits + h->slot_bits - 1) / h->slot_bits * h->slot_bits;
 }
 
 /* Fragment k of the frame in flight, as it goes on the air (ctx: the helper;
@@ -262,6 +301,8 @@ static void send_period(helper_t *h)
 void helper_tick(helper_t *h)
 {
     const obu_ctx_t *o = h->o;
+    if (h->ack_pending && (o->now.mono_ns >= h->ack_due_ns || !h->granted))
+        send_ack(h, h->ack_request_id);   /* no frame came within a period */
     if (!h->granted)
         return;
     if (o->now.mono_ns >= h->valid_until_ns) {
@@ -282,16 +323,20 @@ void helper_tick(helper_t *h)
 
 int64_t helper_next_wakeup(const helper_t *h)
 {
+    int64_t t = h->ack_pending ? h->ack_due_ns : INT64_MAX;
     if (!h->granted)
-        return INT64_MAX;
-    return h->next_period_ns < h->valid_until_ns ? h->next_period_ns : h->valid_until_ns;
+        return t;
+    int64_t g = h->next_period_ns < h->valid_until_ns ? h->next_period_ns : h->valid_until_ns;
+    return g < t ? g : t;
 }
 
 void helper_log_counters(const helper_t *h)
 {
     CP_INFO(OBU_EV_STOP, "helper: %lld requests answered, %lld grants, %lld frames sent, %lld dropped, "
-            "%lld skipped while sending, %lld fragments, %lld encode failures, quality %d",
+            "%lld skipped while sending, %lld fragments, %lld encode failures, quality %d, "
+            "%lld periods begun at a capture, %lld ended with fragments left",
             (long long)h->requests_answered, (long long)h->grants, (long long)h->frames_sent,
             (long long)h->frames_dropped, (long long)h->frames_skipped, (long long)h->fragments_sent,
-            (long long)h->encode_failures, h->quality);
+            (long long)h->encode_failures, h->quality, (long long)h->periods_at_capture,
+            (long long)h->budget_exhausted);
 }

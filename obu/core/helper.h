@@ -1,5 +1,9 @@
 /* Helper role: answers help requests, and while granted streams its camera
- * frames as stripe fragments within the granted slots per period. */
+ * frames as stripe fragments within the granted slots per period. While it
+ * streams, its camera frames set the rhythm: a grant period starts at each
+ * capture, the beacon and any Ack go with the frame, so all it sends falls
+ * in one burst after the capture and the sidelink's reservations (placed
+ * when new data arrives, within the delay budget) stay there. */
 #ifndef OBU_HELPER_H
 #define OBU_HELPER_H
 
@@ -32,6 +36,9 @@ typedef struct {
     int64_t next_period_ns;
     int64_t budget_bits;        /* what this grant period can still carry */
     int64_t last_request_id;
+    int ack_pending;            /* an Ack waits for the next frame (streaming) */
+    int64_t ack_request_id;
+    int64_t ack_due_ns;         /* sent by then whether a frame came or not */
     /* stream */
     int quality;                /* current JPEG quality (rate control) */
     int frag_header_bytes;      /* air bytes of a fragment besides its payload */
@@ -49,6 +56,7 @@ typedef struct {
     int64_t grants, frames_sent, frames_dropped, frames_skipped, fragments_sent, encode_failures,
         requests_answered;
     int64_t budget_exhausted;   /* periods that ended with fragments left */
+    int64_t periods_at_capture; /* grant periods begun at a camera frame */
     cp_frame_fragment_t tx_frag; /* encode scratch (kilobytes: kept off the stack) */
 } helper_t;
 

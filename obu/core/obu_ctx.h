@@ -38,6 +38,7 @@ typedef struct {
     int64_t beacon_seq;
     int64_t next_beacon_ns;
     int skip_beacons;           /* periodic beacons replaced by control messages */
+    int64_t beacons_aligned;    /* beacons moved to go with a frame */
     int stream_slots;           /* granted stream slots per period, 0 when not streaming */
     cp_ota_packet_t ota;                    /* envelope being sent */
     uint8_t inner[CP_OTA_MAX_BYTES];        /* encoded inner message (any role's scratch) */

@@ -113,6 +113,17 @@ int obu_tx_ack(obu_ctx_t *c, int64_t request_id, int32_t ego_id, int64_t demand_
     return rc;
 }
 
+void obu_tx_align_beacon(obu_ctx_t *c, int64_t tol_ns)
+{
+    obu_tx_t *t = &c->tx;
+    int64_t period = c->cfg.beacon_period_ms * CP_NS_PER_MS;
+    int64_t ahead = t->next_beacon_ns - c->now.mono_ns;
+    if (ahead <= tol_ns || ahead >= period - tol_ns)
+        return;   /* due about now, or one just went */
+    t->next_beacon_ns = c->now.mono_ns;
+    t->beacons_aligned++;
+}
+
 int obu_tx_beacon_due(obu_ctx_t *c)
 {
     obu_tx_t *t = &c->tx;

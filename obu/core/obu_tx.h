@@ -33,6 +33,12 @@ int obu_tx_beacon(obu_ctx_t *c, int64_t demand_bits);
 /* An Ack: a beacon answering request_id of ego_id (with the fraction of the
  * ego's beacons received), sent as a control message. */
 int obu_tx_ack(obu_ctx_t *c, int64_t request_id, int32_t ego_id, int64_t demand_bits);
+/* A beacon due more than tol_ns after now moves to now (one shorter
+ * interval, then the period from there), unless one went within tol_ns: a
+ * streaming helper's beacons go with its frames. */
+void obu_tx_align_beacon(obu_ctx_t *c, int64_t tol_ns);
+/* How far a beacon may sit from the frame it goes with (ns). */
+#define OBU_BEACON_ALIGN_NS (3 * 1000000LL)
 /* Runs the beacon timer at c->now: returns 1 when a periodic beacon is due
  * now, 0 when none is or a control message took its place. */
 int obu_tx_beacon_due(obu_ctx_t *c);

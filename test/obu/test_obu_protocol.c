@@ -20,6 +20,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "cp_beacon_t.h"
 #include "cp_channels.h"
 #include "cp_decode_safe.h"
 #include "cp_ego_cycle_t.h"
@@ -28,6 +29,7 @@
 #include "cp_time.h"
 #include "jpeg_codec.h"
 #include "obu_testbed.h"
+#include "obu_tx.h"
 #include "ota.h"
 
 #define W 320
@@ -54,6 +56,7 @@ typedef struct {
     ota_kind_t kind;
     int air_bytes;
     int64_t frame_id;
+    int64_t request_id;      /* a beacon that is an Ack: the request it answers, else -1 */
 } tx_t;
 static tx_t txs[MAX_TX];
 static int n_tx;
@@ -94,7 +97,12 @@ static void on_tx(const lcm_recv_buf_t *rb, const char *ch, void *u)
     t->kind = ota_kind(p.data, p.len);
     t->air_bytes = p.air_bytes;
     t->frame_id = -1;
-    if (t->kind == OTA_FRAGMENT) {
+    t->request_id = -1;
+    if (t->kind == OTA_BEACON) {
+        cp_beacon_t b;
+        if (cp_beacon_t_decode(p.data, 0, p.len, &b) > 0)
+            t->request_id = b.request_id;
+    } else if (t->kind == OTA_FRAGMENT) {
         static cp_frame_fragment_t f;
         if (cp_frame_fragment_t_decode(p.data, 0, p.len, &f) > 0)
             t->frame_id = f.frame_id;
@@ -452,6 +460,72 @@ static void test_left_out_helper_stops_and_is_replaced(void **state)
     assert_int_equal(last_cycle.misses, 0);
 }
 
+/* While streaming, a helper's frames set its rhythm: every fragment of a
+ * frame goes out in the step its camera frame arrives (a grant period
+ * begins there), its beacons go with its frames (within
+ * OBU_BEACON_ALIGN_NS of an arrival, after the first frame moved them
+ * there), and the Ack to a request heard between frames waits for the next
+ * frame, still in time for the ego's window. */
+static void test_streaming_goes_in_bursts(void **state)
+{
+    (void)state;
+    bed_up();
+    first_decision();
+    obu_t *h = selected(0);
+    const int id = h->ctx.id;
+    int64_t cam_ns[40];
+    int n_cam = 0;
+    /* the camera at 10 Hz, 37 ms off the ego's request phase; past the next cycle's window */
+    tb_run(&tb, 37);
+    const int64_t first = tb.mono_ns;
+    while (tb.mono_ns < first + 1500 * CP_NS_PER_MS && n_cam < 40) {
+        if (n_cam % 5 == 0)
+            publish_states();
+        cam_ns[n_cam] = tb.mono_ns;
+        tb_publish_camera(&tb, id, n_cam + 1, W, H, n_cam);
+        n_cam++;
+        tb_run(&tb, 100);
+    }
+    assert_true(h->helper.granted);
+    int frags = 0, beacons = 0, acks = 0;
+    for (int i = 0; i < n_tx; i++) {
+        const tx_t *t = &txs[i];
+        if (t->src != id || t->t_ns < first)
+            continue;
+        if (t->kind == OTA_FRAGMENT) {
+            assert_true(t->frame_id >= 1 && t->frame_id <= n_cam);
+            int64_t at = cam_ns[t->frame_id - 1];
+            if (t->t_ns < at || t->t_ns > at + CP_NS_PER_MS)
+                fail_msg("fragment of frame %lld sent %lld us after its frame arrived", (long long)t->frame_id,
+                         (long long)((t->t_ns - at) / 1000));
+            frags++;
+            continue;
+        }
+        if (t->kind != OTA_BEACON || t->t_ns < cam_ns[0] + 2 * CP_NS_PER_MS ||
+            t->t_ns > cam_ns[n_cam - 1] + 50 * CP_NS_PER_MS)
+            continue;   /* the first beacon moves at the first frame; the camera stops at the last */
+        int64_t best = INT64_MAX;
+        for (int f = 0; f < n_cam; f++) {
+            int64_t d = t->t_ns - cam_ns[f];
+            d = d < 0 ? -d : d;
+            best = d < best ? d : best;
+        }
+        if (best > OBU_BEACON_ALIGN_NS + CP_NS_PER_MS)
+            fail_msg("%s %lld us from the nearest frame", t->request_id >= 0 ? "Ack" : "beacon",
+                     (long long)(best / 1000));
+        beacons++;
+        acks += t->request_id >= 0;
+    }
+    printf("streaming: %d fragments, %d beacons (%d Acks), all with their frames\n", frags, beacons, acks);
+    assert_int_equal(frags, n_cam * (int)h->helper.fr->stripes.n);
+    assert_true(beacons >= n_cam - 3);
+    assert_int_equal(h->helper.ack_pending, 0);
+    assert_true(acks >= 1);   /* the second cycle's request, heard between two frames */
+    assert_true(n_cycles >= 2);
+    assert_int_equal(last_cycle.n_candidates, 3);   /* the deferred Ack made the window */
+    assert_int_equal(n_frames, n_cam);
+}
+
 /* An argument runs only the tests it matches (cmocka's filter), so any one
  * test can be run alone: each builds its own bench. */
 int main(int argc, char **argv)
@@ -466,6 +540,7 @@ int main(int argc, char **argv)
         cmocka_unit_test_setup_teardown(test_helper_keeps_slot_budget, setup, teardown),
         cmocka_unit_test_setup_teardown(test_helper_stops_at_valid_until, setup, teardown),
         cmocka_unit_test_setup_teardown(test_left_out_helper_stops_and_is_replaced, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_streaming_goes_in_bursts, setup, teardown),
     };
     return cmocka_run_group_tests_name("obu_protocol", tests, NULL, NULL);
 }
