@@ -14,7 +14,7 @@
 # usage: tools/run_phase.sh --out DIR [--duration S] [--scenario FILE] [--seed N]
 #          [--channel emulated|perfect] [--algo ga|exact|random|nearest|farthest|slowest]
 #          [--no-detect] [--obu-set KEY=VALUE]... [--chemu-set KEY=VALUE]...
-#          [--detect-set KEY=VALUE]... [--rss-every S] [--quiet]
+#          [--detect-set KEY=VALUE]... [--world-set KEY=VALUE]... [--rss-every S] [--quiet]
 #   --rss-every  sample every daemon's resident memory each S seconds into
 #                DIR/rss.csv (seconds, daemon, VmRSS kB)
 set -uo pipefail
@@ -22,7 +22,7 @@ ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${CPOBU_BUILD_DIR:-$ROOT/build}/bin
 OUT="" DURATION=30 SCENARIO=$ROOT/tools/scenarios/paper_foggy.json SEED=1 CHANNEL=emulated ALGO=ga
 DETECT=1 QUIET=0 RSS_EVERY=0
-OBU_SETS=() CHEMU_SETS=() DETECT_SETS=()
+OBU_SETS=() CHEMU_SETS=() DETECT_SETS=() WORLD_SETS=()
 die() { echo "run_phase.sh: $*" >&2; exit 2; }
 need() { [ $# -ge 2 ] || die "$1 needs a value"; }
 while [ $# -gt 0 ]; do
@@ -37,6 +37,7 @@ while [ $# -gt 0 ]; do
     --obu-set) need "$@"; OBU_SETS+=(--set "$2"); shift 2 ;;
     --chemu-set) need "$@"; CHEMU_SETS+=(--set "$2"); shift 2 ;;
     --detect-set) need "$@"; DETECT_SETS+=(--set "$2"); shift 2 ;;
+    --world-set) need "$@"; WORLD_SETS+=(--set "$2"); shift 2 ;;
     --quiet) QUIET=1; shift ;;
     --rss-every) need "$@"; RSS_EVERY=$2; shift 2 ;;
     -h|--help) sed -n '2,/^[^#]/{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
@@ -138,7 +139,11 @@ start lcm-logger lcm-logger -f -q -c "^(?!CAM_(?!${EGO}\$)).*" "$OUT/run.lcmlog"
 # machine normal scheduling slipped 26 % of its subframes (10-minute run),
 # priority 20 slipped 0.5 %. It sleeps between subframes, so it does not
 # starve the others. A --chemu-set later on the line overrides it.
-CHEMU_ARGS=(--seed "$SEED" --set rt_priority=20 "${CHEMU_SETS[@]}")
+# The OBUs' packet delay budget: their SPS windows end 25 ms after new data
+# and resources are reselected when new data arrives, so a helper's frame,
+# sent as a burst at its capture, finds its reservations right after it
+# (channel_emu/README.md).
+CHEMU_ARGS=(--seed "$SEED" --set rt_priority=20 --set obu_pdb_ms=25 "${CHEMU_SETS[@]}")
 [ "$CHANNEL" = perfect ] && CHEMU_ARGS+=(--perfect)
 start cp-chemu "$BIN/cp-chemu" "${CHEMU_ARGS[@]}"
 [ $DETECT = 1 ] && start cp-detect "$BIN/cp-detect" --ego-id "$EGO" "${DETECT_SETS[@]}"
@@ -150,7 +155,10 @@ for l in "${OBUS[@]}"; do
   start "cp-obu.$1" "$BIN/cp-obu" --id "$1" --role "$2" --set "seed=$SEED" "${OBU_SETS[@]}" "${extra[@]}"
 done
 sleep 0.3
-start cp-world "$BIN/cp-world" --scenario "$SCENARIO" --live --seed "$SEED" --duration $((DURATION + 60))
+# The cameras that matter (the ego's and its granted helpers') at the
+# scenario's camera rate, the others at 1 Hz (cp-world logs which).
+start cp-world "$BIN/cp-world" --scenario "$SCENARIO" --live --seed "$SEED" --duration $((DURATION + 60)) \
+  --set low_camera_hz=1 "${WORLD_SETS[@]}"
 
 # Start-up: over when every daemon has said its first line (each logs one
 # when it is up, or its error and exits) or died; a loaded machine can take

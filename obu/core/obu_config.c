@@ -23,7 +23,7 @@ const cp_cfg_entry_t obu_config_table[] = {
     {"stripe_rows", CP_CFG_INT, F(stripe_rows), 8, 64, "16", "helper: rows per fragment stripe"},
     {"base_delay_ms", CP_CFG_DOUBLE, F(base_delay_ms), 0, 1000, "20", "helper: delay estimate floor in Acks"},
     {"max_frame_age_ms", CP_CFG_INT, F(max_frame_age_ms), 10, 60000, "1500", "helper: a frame in flight longer is replaced by a newer one"},
-    {"stream_latency_ms", CP_CFG_INT, F(stream_latency_ms), 10, 60000, "200", "helper: ask for the slots that put a frame on the air within this"},
+    {"stream_latency_ms", CP_CFG_INT, F(stream_latency_ms), 10, 60000, "100", "helper: ask for the slots that put a frame on the air within this"},
     {"demand_bits", CP_CFG_INT, F(demand_bits), 1000, 10000000, "80000", "helper: bits per period before a frame is measured"},
     {"cycle_ms", CP_CFG_INT, F(cycle_ms), 200, 60000, "1000", "ego: selection cycle"},
     {"ack_window_ms", CP_CFG_INT, F(ack_window_ms), 10, 5000, "350", "ego: Ack collection window"},

@@ -1,6 +1,6 @@
 # cp-world tests and the render benchmark (label bench).
 cp_requires("test/world/" OpenCV Eigen3 cJSON)
-foreach(t camera fog blur night scenario occlusion replay)
+foreach(t camera fog blur night scenario occlusion replay focus)
   cp_add_test(NAME test_world_${t} SOURCES test_world_${t}.cpp LIBS cp_world LABEL unit TIMEOUT 120)
 endforeach()
 

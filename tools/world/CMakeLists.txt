@@ -5,7 +5,7 @@ cp_requires("tools/world/ (cp-world)" OpenCV Eigen3 cJSON)
 add_library(cp_world STATIC
   scenario.cpp road.cpp kinematics.cpp vehicle_camera.cpp road_texture.cpp render.cpp
   pedestrian_sprites.cpp fog.cpp blur.cpp night.cpp ground_truth.cpp
-  simulation.cpp export.cpp replay.cpp publish.cpp live.cpp world_config.cpp)
+  simulation.cpp export.cpp replay.cpp publish.cpp live.cpp camera_focus.cpp world_config.cpp)
 target_include_directories(cp_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cp_world PUBLIC cp_camera cp_common cp_lcmtypes PkgConfig::LCM PkgConfig::CJSON
   Eigen3::Eigen opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio)

@@ -22,11 +22,16 @@ namespace cpw {
 struct RunOptions {
     double duration_s = 0;       /* scenario seconds; 0 = the scenario's / dataset's own */
     double realtime_factor = 1;  /* <= 0: unpaced */
+    /* Live: > 0 renders at camera_hz only the ego's camera and the helpers
+     * its cycle reports (EGO_CYCLE_*) name, phased apart, and the others
+     * at this rate (camera_focus.h); 0 keeps the scenario's schedule. */
+    double low_camera_hz = 0;
 };
 
 struct RunStats {
     long ticks = 0;
     long camera_ticks = 0;
+    long focus_changes = 0;      /* live focus: granted-helper sets seen */
     int64_t slips = 0;
     int64_t max_late_ns = 0;
     double render_ms_max = 0;

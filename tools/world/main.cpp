@@ -79,6 +79,7 @@ int main(int argc, char **argv)
     cpw::RunOptions opt;
     opt.duration_s = cfg.duration_s;
     opt.realtime_factor = cfg.realtime_factor;
+    opt.low_camera_hz = cfg.low_camera_hz;
     if (cp_signal_install() != 0) {
         std::fprintf(stderr, "cp-world: cannot install signal handlers\n");
         return 1;

@@ -78,9 +78,17 @@ void Simulation::states(std::vector<StateRecord> &out) const
 
 void Simulation::render_cameras(std::vector<FrameRecord> &frames)
 {
-    due_.clear();
+    mask_.assign(cams_.size(), 0);
     for (size_t i = 0; i < cams_.size(); ++i)
-        if (camera_due(i))
+        mask_[i] = camera_due(i) ? 1 : 0;
+    render_cameras(frames, mask_);
+}
+
+void Simulation::render_cameras(std::vector<FrameRecord> &frames, const std::vector<char> &due)
+{
+    due_.clear();
+    for (size_t i = 0; i < cams_.size() && i < due.size(); ++i)
+        if (due[i])
             due_.push_back(i);
     frames.resize(due_.size());
     cv::parallel_for_(cv::Range(0, (int)due_.size()), [&](const cv::Range &r) {

@@ -54,6 +54,9 @@ public:
     /* Renders every camera due at the current tick into frames (one entry
      * per due camera, reused between calls); advances those frame_ids. */
     void render_cameras(std::vector<FrameRecord> &frames);
+    /* The same for the cameras whose entry in due is non-zero (one entry
+     * per camera, cameras() order): a live schedule of its own. */
+    void render_cameras(std::vector<FrameRecord> &frames, const std::vector<char> &due);
     /* Advances one tick (1 / rate_hz). */
     void step();
     const World &world() const { return world_; }
@@ -71,6 +74,7 @@ private:
     std::vector<int64_t> next_frame_;
     std::vector<long> phase_;                     /* tick offset per camera */
     std::vector<size_t> due_;
+    std::vector<char> mask_;                      /* the scenario schedule's due cameras */
 };
 
 /* Deterministic per-frame noise seed from the run seed, camera and frame. */

@@ -15,6 +15,9 @@ static const cp_cfg_entry_t kTable[] = {
      "scenario seconds to run (0: the scenario's / dataset's)"},
     {"realtime_factor", CP_CFG_DOUBLE, F(realtime_factor), 0, 1000, "1",
      "wall speed vs scenario time, 0 = as fast as possible"},
+    {"low_camera_hz", CP_CFG_DOUBLE, F(low_camera_hz), 0, 100, "0",
+     "live: > 0 renders the ego's and its granted helpers' cameras (EGO_CYCLE_*) at camera_hz, phased apart, "
+     "the others at this rate; 0 = the scenario's schedule for all"},
     {"sprites", CP_CFG_STRING, F(sprites), 0, 0, "", "pedestrian sprites folder (\"\": $CPOBU_HOME/world/sprites)"},
     {"lcm_url", CP_CFG_STRING, F(lcm_url), 0, 0, "", "LCM URL (\"\": LCM_DEFAULT_URL or udpm)"},
     {"log_level", CP_CFG_STRING, F(log_level), 0, 0, "info", "error, warn, info or debug"},

@@ -20,6 +20,7 @@ struct WorldConfig {
     long long seed;              /* -1 = the scenario's */
     double duration_s;           /* 0 = the scenario's / dataset's */
     double realtime_factor;      /* 0 = unpaced */
+    double low_camera_hz;        /* live focus: cameras out of focus at this rate, 0 = off */
     char sprites[CP_CFG_STRING_MAX];  /* "" = default_sprite_dir() */
     char lcm_url[CP_CFG_STRING_MAX];
     char log_level[CP_CFG_STRING_MAX];

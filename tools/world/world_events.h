@@ -13,11 +13,13 @@ enum WorldEvent {
     EV_REPLAY_DONE = 602,    /* replay statistics */
     EV_SCENARIO = 603,       /* scenario loaded */
     EV_EXPORTED = 604,       /* dataset written */
-    EV_LIVE_DONE = 605       /* live run statistics */
+    EV_LIVE_DONE = 605,      /* live run statistics */
+    EV_CAMERA_FOCUS = 606,   /* live camera rates: which cameras at the full rate */
+    EV_BAD_CYCLE = 607       /* an undecodable EGO_CYCLE report (ignored) */
 };
 
 CP_EV_IN_RANGE(EV_REPLAY_START, CP_EV_WORLD_FIRST);
-CP_EV_IN_RANGE(EV_LIVE_DONE, CP_EV_WORLD_FIRST);
+CP_EV_IN_RANGE(EV_BAD_CYCLE, CP_EV_WORLD_FIRST);
 
 } // namespace cpw
 
