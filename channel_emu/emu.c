@@ -13,6 +13,7 @@
 #include "cp_err.h"
 #include "cp_log.h"
 #include "reselect.h"
+#include "rri.h"
 #include "sl_events.h"
 
 #define F(name, type, field, lo, hi, def, help) \
@@ -56,11 +57,6 @@ int64_t sl_emu_subframe_ns(const sl_emu_t *e, int64_t sf)
 static int rri_of_rate(double hz)
 {
     return (int)lround(1000.0 / hz);
-}
-
-static int rri_allowed(int rri)
-{
-    return rri == 20 || rri == 50 || (rri >= 100 && rri <= 1000 && rri % 100 == 0);
 }
 
 int sl_emu_cfg_check(const sl_emu_cfg_t *c, const char **why)
@@ -193,7 +189,7 @@ int sl_emu_on_ota_tx(sl_emu_t *e, const void *buf, int len)
     const cp_ota_packet_t p = *pp;
     if (p.len < 0 ||
         p.len > CP_OTA_PACKET_T_MAX_BYTES || p.air_bytes <= 0 || p.rsv_slots < 0 ||
-        p.rsv_slots > e->grid.n_subch * SL_EMU_MAX_RES || (p.rri_ms != 0 && !rri_allowed(p.rri_ms)) ||
+        p.rsv_slots > e->grid.n_subch * SL_EMU_MAX_RES || (p.rri_ms != 0 && !sl_rri_allowed(p.rri_ms)) ||
         p.priority < 0 || p.priority > 8) {
         e->rx_malformed++;
         CP_WARN(EV_MALFORMED, "malformed OTA_TX message (%d bytes), %lld so far", len,

@@ -82,7 +82,7 @@ static int parse_args(int argc, char **argv, sl_emu_cfg_t *cfg)
         {"--perfect", "perfect", NULL, "the same as --set perfect=true"},
     };
     sl_emu_cfg_default(cfg);
-    cp_cli_t cli = {.prog = "cp-chemu", .synopsis = "[options]\n       cp-chemu --simulate [flags]   (offline; --simulate --help lists them)",
+    cp_cli_t cli = {.prog = "cp-chemu", .synopsis = "[options]   (the offline highway is cp-slsim)",
                     .about = "Live LTE-V2X Mode 4 sidelink emulator: OTA_TX -> OTA_RX_<id>, LINK_STATS.",
                     .table = sl_emu_cfg_table, .n_table = sl_emu_cfg_table_n, .cfg = cfg, .opts = opts,
                     .n_opts = sizeof opts / sizeof opts[0], .check = check, .ctx = cfg};

@@ -5,6 +5,7 @@
 
 #include "cp_err.h"
 #include "cp_log.h"
+#include "rri.h"
 #include "select.h"
 
 #define F(field) offsetof(obu_config_t, field)
@@ -100,7 +101,7 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
         return CP_ERR_RANGE;
     }
     long long bp = c->beacon_period_ms;
-    if (!(bp == 20 || bp == 50 || (bp % 100 == 0 && bp <= 1000))) {
+    if (!sl_rri_allowed(bp)) {
         (void)snprintf(err, errlen, "beacon_period_ms: %lld is not an SPS reservation interval (20, 50, 100, 200, ... 1000)", bp);
         return CP_ERR_RANGE;
     }

@@ -13,5 +13,5 @@ cp_add_test(NAME bench_sl_live SOURCES bench_sl_live.c LIBS cp_sidelink LABEL be
 cp_add_script_test(NAME test_sl_cli COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/test_sl_cli.sh LABEL unit TIMEOUT 60)
 # Offline speed (vehicle-seconds per wall second): one 500-vehicle run; the
 # 100/500/1000 series is tools/bench/sidelink.sh.
-cp_add_script_test(NAME bench_sl_offline COMMAND ${CMAKE_BINARY_DIR}/bin/cp-chemu --simulate
+cp_add_script_test(NAME bench_sl_offline COMMAND ${CMAKE_BINARY_DIR}/bin/cp-slsim
   --density 0.1 --road-m 5000 --lanes 3 --duration-s 20 --warmup-s 2 --seed 1 LABEL bench TIMEOUT 300)

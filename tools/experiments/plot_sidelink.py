@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """PDR and error types versus distance: simulated (solid) over analytical
 (dashed), from two CSVs with the header distance_m,pdr,p_hd,p_sen,p_pro,p_col
-written by `cp-chemu --simulate` (docs/sidelink.md layout)."""
+written by `cp-slsim` (docs/sidelink.md layout)."""
 import argparse
 import csv
 import sys
