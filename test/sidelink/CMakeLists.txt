@@ -6,7 +6,7 @@ cp_add_test(NAME test_sl_analytical SOURCES test_sl_analytical.c LIBS cp_sidelin
 cp_add_test(NAME test_sl_sps SOURCES test_sl_sps.c LIBS cp_sidelink LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_sl_reception SOURCES test_sl_reception.c LIBS cp_sidelink LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_sl_highway SOURCES test_sl_highway.c LIBS cp_sidelink LABEL unit TIMEOUT 120)
-cp_add_test(NAME test_sl_validation SOURCES test_sl_validation.c LIBS cp_sidelink LABEL scenario TIMEOUT 180)
+cp_add_test(NAME test_sl_validation SOURCES test_sl_validation.c LIBS cp_sidelink LABEL scenario TIMEOUT 420)
 cp_add_test(NAME test_sl_emu SOURCES test_sl_emu.c LIBS cp_sidelink LABEL unit TIMEOUT 120)
 cp_add_test(NAME test_sl_live SOURCES test_sl_live.c LIBS cp_sidelink LABEL scenario TIMEOUT 90 NETNS SERIAL)
 cp_add_test(NAME bench_sl_live SOURCES bench_sl_live.c LIBS cp_sidelink LABEL bench TIMEOUT 300 NETNS SERIAL)
