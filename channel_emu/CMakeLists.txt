@@ -18,6 +18,11 @@ cp_warnings(cp_slmodel)
 # the live emulator library.
 add_library(cp_sidelink STATIC
   emu.c
+  emu_bg.c
+  emu_config.c
+  emu_rx.c
+  emu_stats.c
+  emu_tx.c
   highway_rx.c
   highway_sim.c
   reception.c
