@@ -35,7 +35,7 @@ void sl_hw_cfg_default(sl_hw_cfg_t *c)
     c->speed_mps = 30.0;
     c->speed_sd_mps = 3.0;
     c->harq = 0;
-    c->interf_cut_db = 20.0;   /* docs/sidelink.md: error bound of the cut */
+    c->interf_cut_db = 33.0;   /* docs/sidelink.md: error bound of the cut */
     c->threads = 1;
     c->rssi_floor_dbm = (double)NAN;
 }

@@ -53,7 +53,7 @@ static const cp_cfg_entry_t sim_table[] = {
     F("speed_mps", CP_CFG_DOUBLE, speed_mps, 0, 60, "30", "mean speed"),
     F("speed_sd_mps", CP_CFG_DOUBLE, speed_sd_mps, 0, 20, "3", "speed standard deviation"),
     F("harq", CP_CFG_BOOL, harq, 0, 1, "false", "one blind retransmission per packet"),
-    F("interf_cut_db", CP_CFG_DOUBLE, interf_cut_db, 0, 100, "20", "ignore interferers this far below the noise (0: none)"),
+    F("interf_cut_db", CP_CFG_DOUBLE, interf_cut_db, 0, 100, "33", "ignore interferers this far below the noise (0: none)"),
     F("threads", CP_CFG_INT, threads, 1, 2, "1", "2: reception on a second thread (same result)"),
     F("rssi_floor_dbm", CP_CFG_DOUBLE, rssi_floor_dbm, -150, -50, "-90.5", "weakest signal in the sensed S-RSSI"),
     F("csv", CP_CFG_STRING, csv, 0, 0, "", "write distance_m,pdr,p_hd,p_sen,p_pro,p_col here"),

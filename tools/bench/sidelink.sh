@@ -40,13 +40,12 @@ one() {  # label vehicles road threads
   for n in 500 1000 2000 5000; do
     one fixed0.1 "$n" "$((n * 10))" 1
   done
-  # the cut: 0.3 veh/m, 20 km, 20 dB (default) against none
-  for cut in 20 0; do
-    "$sim" --density 0.3 --subchannels 2 --road-m 20000 --duration-s "$sim_s" --warmup-s 2 \
+  for cut in 33 0; do   # the cut (default 33 dB) against none, 0.3 veh/m, S = 2, 14 km
+    "$sim" --density 0.3 --subchannels 2 --road-m 14000 --duration-s "$sim_s" --warmup-s 2 \
       --seed 1 --set interf_cut_db=$cut --csv "$tmp/cut$cut.csv" > "$tmp/cut$cut.log"
     echo "cut_db=$cut $(grep '^speed' "$tmp/cut$cut.log" | cut -d' ' -f2-) $(grep -o 'interf_cut_m=[0-9]*' "$tmp/cut$cut.log")"
   done
-  paste -d, "$tmp/cut20.csv" "$tmp/cut0.csv" | awk -F, 'NR > 1 { d = ($2 - $8) * 100; s += (d < 0 ? -d : d); if ((d < 0 ? -d : d) > m) m = (d < 0 ? -d : d); n++ }
+  paste -d, "$tmp/cut33.csv" "$tmp/cut0.csv" | awk -F, 'NR > 1 { d = ($2 - $8) * 100; s += (d < 0 ? -d : d); if ((d < 0 ? -d : d) > m) m = (d < 0 ? -d : d); n++ }
     END { printf "cut effect on PDR: mean |diff| %.3f points, max %.3f points over %d bins\n", s / n, m, n }'
   if [ "${LIVE:-1}" = 1 ]; then
     for rt in 0 20; do
