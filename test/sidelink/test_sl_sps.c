@@ -230,6 +230,49 @@ static void test_half_duplex(void **state)
     assert_int_equal(sl_sps_select(&cfg, &q, NULL, 0, NULL, 0, &work, &r, &p), CP_ERR_FULL);
 }
 
+static void test_retransmission_resource(void **state)
+{
+    (void)state;
+    /* The blind retransmission: 1..15 subframes after the chosen resource,
+     * inside the window, from S_B while it has one there; none asked, none
+     * given. A strong reservation on every subframe after n + 20 leaves
+     * the retransmission of an early pick inside the free stretch. */
+    cp_rng_t r;
+    cp_rng_seed(&r, 9);
+    sl_sps_req_t q = req100();
+    sl_sps_pick_t p;
+    int with = 0;
+    for (int i = 0; i < 400; i++) {
+        q.retx = 1;
+        assert_int_equal(sl_sps_select(&cfg, &q, NULL, 0, NULL, 0, &work, &r, &p), 0);
+        if (p.subframe < N0 + 100) {
+            assert_true(p.retx_gap >= 1 && p.retx_gap <= SL_SPS_RETX_MAX_GAP);
+            assert_true(p.subframe + p.retx_gap <= N0 + 100);
+            assert_true(p.retx_subch >= 0 && p.retx_subch <= 3);
+            with++;
+        }
+        q.retx = 0;
+        assert_int_equal(sl_sps_select(&cfg, &q, NULL, 0, NULL, 0, &work, &r, &p), 0);
+        assert_int_equal(p.retx_gap, 0);
+    }
+    assert_true(with > 390);
+    /* reserved, strong: every subframe n+21 .. n+99 on all sub-channels */
+    int nh = 0;
+    for (int64_t sf = N0 - 79; sf <= N0; sf++)
+        for (int x = 0; x < 4; x++)
+            if (sf < N0)
+                hist[nh++] = entry(sf, x, -60.0f, 100, 1);
+    q = req100();
+    q.retx = 1;
+    for (int i = 0; i < 200; i++) {
+        assert_int_equal(sl_sps_select(&cfg, &q, hist, nh, NULL, 0, &work, &r, &p), 0);
+        /* free: n+1 .. n+20, and n+100, whose SCI (at n) is not sensed yet */
+        assert_true(p.subframe <= N0 + 20 || p.subframe == N0 + 100);
+        if (p.subframe <= N0 + 20 && p.retx_gap > 0)
+            assert_true(p.subframe + p.retx_gap <= N0 + 20);   /* never on a reserved one */
+    }
+}
+
 static void test_bad_requests(void **state)
 {
     (void)state;
@@ -308,7 +351,7 @@ int main(void)
         cmocka_unit_test(test_empty_history),  cmocka_unit_test(test_rsrp_exclusion),
         cmocka_unit_test(test_threshold_raise), cmocka_unit_test(test_lowest_rssi),
         cmocka_unit_test(test_half_duplex),    cmocka_unit_test(test_bad_requests),
-        cmocka_unit_test(test_counter_and_keep),
+        cmocka_unit_test(test_counter_and_keep), cmocka_unit_test(test_retransmission_resource),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }
