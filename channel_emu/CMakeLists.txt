@@ -1,6 +1,6 @@
 # The sidelink: LTE-V2X Mode 4 library (cp_sidelink, pure and seedable: no
 # clock reads, explicit cp_rng_t state) and the cp-chemu daemon over it.
-# specs/sidelink.md is the reference for every file.
+# docs/sidelink.md is the reference for every file.
 # The sidelink model (cp_slmodel): path loss, shadowing, BLER, TBS, the
 # resource grid, the reservation-interval rule and the analytical model.
 # Both the emulator and the OBU's link estimator link it.

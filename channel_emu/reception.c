@@ -1,4 +1,4 @@
-/* Error attribution HD -> SEN -> PRO -> COL, specs/sidelink.md 1.4, with the
+/* Error attribution HD -> SEN -> PRO -> COL, docs/sidelink.md section 3, with the
  * BLER curves of section 2.1 and summed interference. */
 #include "reception.h"
 

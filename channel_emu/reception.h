@@ -1,5 +1,5 @@
 /* Reception of one packet at one receiver with the error attribution of
- * specs/sidelink.md section 1.4 (mutually exclusive, eq. 6 order):
+ * docs/sidelink.md section 3 (mutually exclusive, eq. 6 order):
  * HD (the receiver transmits in that subframe) -> SEN (P_r = P_t - PL - X,
  * X ~ N(0, sigma^2), below P_sen) -> PRO (fails at BLER(SNR)) -> COL (fails
  * at BLER(SINR) with the interference of every other transmission in the

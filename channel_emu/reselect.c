@@ -1,4 +1,4 @@
-/* A UE's resource (re)selection; specs/sidelink.md 1.2 steps 1-6, 1.3. */
+/* A UE's resource (re)selection; docs/sidelink.md sections 2.1 and 2.2. */
 #include "reselect.h"
 
 int sl_reselect(const sl_reselect_ctx_t *c, const sl_txlog_t *own_log, const sl_sense_t *sense,

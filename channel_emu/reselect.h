@@ -1,6 +1,6 @@
 /* One UE's (re)selection: its own transmitted subframes from its log, a
  * fresh counter (36.321 5.14.1.1), the 36.213 procedure over what it sensed
- * (sps.c), and the grant; specs/sidelink.md 1.2 and 1.3. Shared by the
+ * (sps.c), and the grant; docs/sidelink.md sections 2.1 and 2.2. Shared by the
  * offline highway and the live emulator. */
 #ifndef SL_RESELECT_H
 #define SL_RESELECT_H

@@ -1,4 +1,4 @@
-/* Sensing history rebuilt from transmission logs; specs/sidelink.md 1.3. */
+/* Sensing history rebuilt from transmission logs; docs/sidelink.md section 2.1. */
 #include "sensing.h"
 
 #include <math.h>

@@ -1,5 +1,5 @@
 /* What one UE sensed in its last 1000 subframes, rebuilt on demand from the
- * other UEs' transmission logs (specs/sidelink.md 1.3 step 2): every logged
+ * other UEs' transmission logs (docs/sidelink.md section 2.1 step 2): every logged
  * transmission in the window gives a received power with a fresh shadowing
  * draw (independent per link and packet, section 2.1); its SCI counts as
  * decoded at or above P_sen. Building it only when a UE (re)selects keeps the

@@ -1,5 +1,5 @@
 /* Mode 4 SPS: TS 36.213 14.1.1.6 candidate selection and the 36.321
- * 5.14.1.1 counter/keep logic; specs/sidelink.md sections 1.2 and 1.3. */
+ * 5.14.1.1 counter/keep logic; docs/sidelink.md sections 2.1 and 2.2. */
 #include "sps.h"
 
 #include <math.h>

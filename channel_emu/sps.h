@@ -1,5 +1,5 @@
 /* LTE-V2X Mode 4 sensing-based semi-persistent scheduling.
- * PHY: the candidate-set procedure of TS 36.213 14.1.1.6 (specs/sidelink.md
+ * PHY: the candidate-set procedure of TS 36.213 14.1.1.6 (docs/sidelink.md
  * section 1.3: candidates in [n+T1, n+T2], 1000-subframe sensing window,
  * half-duplex exclusion, RSRP exclusion with 3 dB raises until 20 % of the
  * candidates remain, the lowest-RSSI 20 % as S_B, uniform final pick).

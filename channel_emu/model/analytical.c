@@ -1,5 +1,5 @@
 /* Analytical model of LTE-V2X Mode 4 (Gonzalez-Martin et al., TVT 2019),
- * following specs/sidelink.md section 2.2 equation by equation; the
+ * following docs/sidelink.md section 4 equation by equation; the
  * reference numbers are those of section 3.
  *
  * Numerics (where this file differs from [A] on purpose):
@@ -9,7 +9,7 @@
  *   E_I[G(10 log10(10^(P_I/10) + 10^(N/10)))] with
  *   G(y) = E[BLER(P_R - y) | P_R >= P_sen] tabulated per distance.
  * - delta_PRO (eq. 13) uses the exact noise N, not [A]'s virtual -180 dBm
- *   interferer (spec section 2.2, "Numerical artefact"), so it is up to
+ *   interferer (docs/sidelink.md section 4, "Numerical artefact"), so it is up to
  *   3.5e-4 lower than the published curve at 400-450 m for S = 4. */
 #include "sl_analytical.h"
 

@@ -1,4 +1,4 @@
-/* BLER curves of specs/sidelink.md section 2.1 (points every 2 dB from -2 to
+/* BLER curves of docs/sidelink.md section 1 (points every 2 dB from -2 to
  * 20 dB). */
 #include "bler.h"
 

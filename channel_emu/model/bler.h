@@ -1,5 +1,5 @@
 /* BLER versus SNR/SINR of 190-byte transport blocks over the V2V channel
- * (3GPP R1-160284 via [A] get_BLER.m); specs/sidelink.md section 2.1, the
+ * (3GPP R1-160284 via [A] get_BLER.m); docs/sidelink.md section 1, the
  * "BLER vs SNR/SINR" table. Linear interpolation in the linear-BLER domain,
  * 1 below -2 dB, 1e-4 above 20 dB. */
 #ifndef SL_BLER_H

@@ -1,4 +1,4 @@
-/* Resource grid presets; specs/sidelink.md sections 1.1 and 2.1. */
+/* Resource grid presets; docs/sidelink.md section 1. */
 #include "grid.h"
 
 #include <math.h>

@@ -1,5 +1,5 @@
 /* The sidelink resource grid: bandwidth, sub-channels, subframes, the TBS of
- * one sub-channel slot and the noise over its data RBs; specs/sidelink.md
+ * one sub-channel slot and the noise over its data RBs; docs/sidelink.md
  * sections 1.1 and 2.1 ("S = 4", "S = 2", "20 MHz"). */
 #ifndef SL_GRID_H
 #define SL_GRID_H

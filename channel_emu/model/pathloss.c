@@ -1,10 +1,10 @@
 /* WINNER+ B1 LOS path loss (environment height 0) with a free-space floor;
- * specs/sidelink.md section 2.1. */
+ * docs/sidelink.md section 1. */
 #include "pathloss.h"
 
 #include <math.h>
 
-#define SPEED_OF_LIGHT 3e8   /* as in [A]: d_BP = 177.3 m (spec 2.1) */
+#define SPEED_OF_LIGHT 3e8   /* as in [A]: d_BP = 177.3 m (docs/sidelink.md section 1) */
 
 double sl_pathloss_breakpoint_m(void)
 {

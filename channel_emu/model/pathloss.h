@@ -1,5 +1,5 @@
 /* WINNER+ B1 line-of-sight path loss with the free-space floor at 5.91 GHz,
- * and log-normal shadowing; specs/sidelink.md section 2.1 ("Path loss",
+ * and log-normal shadowing; docs/sidelink.md section 1 ("Path loss",
  * "Shadowing"), as in [A] get_PL_SH.m and [O] computeAnalyticalPathloss. */
 #ifndef SL_PATHLOSS_H
 #define SL_PATHLOSS_H

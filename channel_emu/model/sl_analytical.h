@@ -1,5 +1,5 @@
 /* Analytical PDR model of LTE-V2X Mode 4 (Gonzalez-Martin et al., IEEE TVT
- * 68(2), 2019), as implemented in the authors' code; specs/sidelink.md
+ * 68(2), 2019), as implemented in the authors' code; docs/sidelink.md
  * section 2 (equations 6-35) with the reference numbers of section 3.
  *
  * Pure: no clock, no heap, no global state. sl_analytical_eval() gives the

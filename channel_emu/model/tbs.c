@@ -1,4 +1,4 @@
-/* Transport block sizes of the PSSCH; specs/sidelink.md section 1.1 ("PSSCH
+/* Transport block sizes of the PSSCH; docs/sidelink.md section 1 ("PSSCH
  * size", "TBS and modulation"): 3GPP TS 36.213 Table 8.6.1-1 (I_MCS -> I_TBS,
  * Q'm = min(4, Qm)) and Table 7.1.7.2.1-1 (TBS for I_TBS and N_PRB), the
  * latter for N_PRB 1..SL_TBS_MAX_PRB (every sub-channel size of 10 MHz and

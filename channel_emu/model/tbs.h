@@ -1,5 +1,5 @@
 /* PSSCH transport block sizes (TS 36.213 Tables 8.6.1-1 and 7.1.7.2.1-1) and
- * the PSSCH RB count rule of 36.213 14.1.1.4C; specs/sidelink.md 1.1. */
+ * the PSSCH RB count rule of 36.213 14.1.1.4C; docs/sidelink.md section 1. */
 #ifndef SL_TBS_H
 #define SL_TBS_H
 

@@ -131,7 +131,7 @@ static void test_cbr_and_density(void **state)
     sl_analytical_cfg_default(&c);
     double cbr = 0, beta = 0;
     assert_int_equal(sl_analytical_cbr(&c, &cbr), 0);
-    assert_near(cbr, 0.229, 5e-4);   /* spec section 3 */
+    assert_near(cbr, 0.229, 5e-4);   /* docs/sidelink.md section 6 */
     /* the inverse recovers the density of each of the model's grid */
     const double b[3] = {0.1, 0.2, 0.3};
     for (int i = 0; i < 3; i++) {
