@@ -17,6 +17,7 @@
 #include "cp_err.h"
 #include "cp_lcm.h"
 #include "cp_log.h"
+#include "cp_service.h"
 #include "cp_signal.h"
 #include "cp_time.h"
 #include "emu.h"
@@ -89,6 +90,10 @@ static int parse_args(int argc, char **argv, sl_emu_cfg_t *cfg)
     return cp_cli_parse(&cli, argc, argv);
 }
 
+/* A subframe handled this late means the clock has fallen behind: the
+ * service watchdog is not fed until it catches up. */
+#define SL_WATCHDOG_LAG_NS (100 * CP_NS_PER_MS)
+
 /* Handles LCM traffic until the absolute monotonic deadline, then sleeps to
  * it exactly. */
 static int wait_until(lcm_t *lc, int64_t deadline)
@@ -156,6 +161,9 @@ int sl_daemon_main(int argc, char **argv)
             emu.grid.n_subch, emu.grid.slot_bits, cfg.bg_density, cfg.perfect, cfg.tx_power_dbm,
             cfg.rt_priority);
     pub_ctx_t pc = {.lc = lc, .pub_fail = 0};
+    static cp_service_t svc;
+    cp_service_init(&svc, cp_mono_now());
+    (void)cp_service_ready(&svc, "subframe clock running");
     int64_t sf = 0, slips = 0, last_logged = 0, tick_max = 0;
     while (!cp_stop_signal) {
         int64_t due = sl_emu_subframe_ns(&emu, sf);
@@ -169,6 +177,8 @@ int sl_daemon_main(int argc, char **argv)
         if (t - due > CP_NS_PER_MS)
             slips++;
         sl_emu_tick(&emu, sf, t, publish, &pc);
+        /* Healthy while the subframe clock keeps up (within SL_WATCHDOG_LAG). */
+        cp_service_kick(&svc, t, t - due < SL_WATCHDOG_LAG_NS);
         int64_t work = cp_mono_now() - t;
         if (work > tick_max)
             tick_max = work;
@@ -188,6 +198,7 @@ int sl_daemon_main(int argc, char **argv)
         }
         sf++;
     }
+    cp_service_stopping(&svc);
     CP_INFO(EV_STOP, "stop (signal %d) after %lld subframes: sent=%lld delivered=%lld slips=%lld",
             (int)cp_stop_signal, (long long)sf, (long long)emu.sent_total,
             (long long)emu.delivered_total, (long long)slips);

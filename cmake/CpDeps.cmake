@@ -73,6 +73,16 @@ macro(cp_requires what)
   endif()
 endmacro()
 
+# libsystemd: sd_notify readiness and watchdog (obu/common/cp_service.c);
+# without it the daemons run the same, only unsupervised.
+if(NOT CMAKE_DISABLE_FIND_PACKAGE_systemd)
+  pkg_check_modules(SYSTEMD QUIET IMPORTED_TARGET libsystemd)
+endif()
+set(CP_HAVE_systemd ${SYSTEMD_FOUND})
+if(NOT CP_HAVE_systemd)
+  message(STATUS "cpobu: libsystemd not found (apt-get install libsystemd-dev); no sd_notify watchdog")
+endif()
+
 find_package(Java COMPONENTS Development)
 find_package(Python3 COMPONENTS Interpreter)
 find_package(Threads REQUIRED)

@@ -16,6 +16,7 @@
 #include "cp_err.h"
 #include "cp_lcm.h"
 #include "cp_log.h"
+#include "cp_service.h"
 #include "cp_signal.h"
 #include "cp_time.h"
 #include "detect_config.h"
@@ -71,7 +72,7 @@ void log_stats(const cpd::DetectStats &s, const char *when)
 }
 
 /* Until a signal: returns 0, or 1 when LCM receiving failed. */
-int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg)
+int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg, cp_service_t &svc)
 {
     const cp_mono_ns_t stats_period = static_cast<cp_mono_ns_t>(cfg.stats_every_s) * CP_NS_PER_S;
     cp_mono_ns_t next_stats = cp_mono_now() + stats_period;
@@ -91,6 +92,7 @@ int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg)
             break;
         }
         (void)node.step(cp_mono_now());
+        cp_service_kick(&svc, cp_mono_now(), 1);   /* the loop came round: healthy */
         if (stats_period > 0 && cp_mono_now() >= next_stats) {
             log_stats(node.stats(), "stats");
             next_stats += stats_period;
@@ -145,7 +147,11 @@ int main(int argc, char **argv)
     }
     CP_INFO(cpd::EV_START, "ego %ld: detecting CAM_%ld and HELPER_FRAME_%ld", ego, ego, ego);
 
-    const int rc = run(node, lc, cfg);
+    cp_service_t svc;
+    cp_service_init(&svc, cp_mono_now());
+    (void)cp_service_ready(&svc, "detecting");
+    const int rc = run(node, lc, cfg, svc);
+    cp_service_stopping(&svc);
     log_stats(node.stats(), "final");
     CP_INFO(cpd::EV_STOP, "stopped (signal %d)", static_cast<int>(cp_stop_signal));
     lcm_destroy(lc);

@@ -4,6 +4,7 @@
 
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 int cp_log_level = CP_LOG_INFO;
@@ -12,11 +13,18 @@ uint64_t cp_log_count[4];
 int cp_log_last_event;
 
 static const char *const level_names[4] = {"ERROR", "WARN", "INFO", "DEBUG"};
+/* syslog priorities (err, warning, info, debug) as journald's "<N>" prefix. */
+static const char *const journal_prefix[4] = {"<3>", "<4>", "<6>", "<7>"};
+static int to_journal;
 
 void cp_log_init(const char *component, int level)
 {
     cp_log_component = component;
     cp_log_level = level;
+    /* systemd sets JOURNAL_STREAM when stderr is the journal: prefix each line
+     * with its priority so journalctl -p filters by level. */
+    const char *js = getenv("JOURNAL_STREAM");
+    to_journal = js && *js;
 }
 
 int cp_log_parse_level(const char *s)
@@ -44,6 +52,6 @@ void cp_log_emit(int level, int event, const char *fmt, ...)
     (void)vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
     double t = (double)cp_mono_now() / 1e9;
-    (void)fprintf(stderr, "%.6f %s %s[%d] %s\n", t, level_names[level], cp_log_component, event,
-                  line);
+    (void)fprintf(stderr, "%s%.6f %s %s[%d] %s\n", to_journal ? journal_prefix[level] : "", t,
+                  level_names[level], cp_log_component, event, line);
 }

@@ -12,6 +12,7 @@
 #include "cp_cli.h"
 #include "cp_err.h"
 #include "cp_log.h"
+#include "cp_service.h"
 #include "cp_signal.h"
 #include "cp_time.h"
 #include "obu.h"
@@ -82,24 +83,32 @@ static obu_time_t now_pair(void)
     return t;
 }
 
+/* A loop whose LCM socket failed this many passes in a row is not healthy:
+ * the service watchdog stops being fed and the manager restarts it. */
+#define OBU_MAX_ERROR_STREAK 50
+
 /* Until a signal: returns the LCM errors seen. */
-static int64_t run(lcm_t *lc)
+static int64_t run(lcm_t *lc, cp_service_t *svc)
 {
     struct pollfd pfd = {.fd = lcm_get_fileno(lc), .events = POLLIN, .revents = 0};
     int64_t lcm_errors = 0;
+    int streak = 0;
+    const int64_t max_wait = cp_service_max_wait_ns(svc);
     while (!cp_stop_signal) {
         int64_t wake = obu_next_wakeup(&obu), now = cp_mono_now();
+        if (max_wait > 0 && wake > now + max_wait)
+            wake = now + max_wait;
         int timeout_ms = wake <= now ? 0 : (int)((wake - now + CP_NS_PER_MS - 1) / CP_NS_PER_MS);
         if (timeout_ms > 1000)
             timeout_ms = 1000;
         int n = poll(&pfd, 1, timeout_ms);
         obu_set_time(&obu, now_pair());
-        if (n > 0 && lcm_handle(lc) != 0)
-            lcm_errors++;
-        else if (n < 0 && errno != EINTR)
-            lcm_errors++;
+        int failed = (n > 0 && lcm_handle(lc) != 0) || (n < 0 && errno != EINTR);
+        lcm_errors += failed;
+        streak = failed ? streak + 1 : 0;
         obu_set_time(&obu, now_pair());
         obu_tick(&obu);
+        cp_service_kick(svc, cp_mono_now(), streak < OBU_MAX_ERROR_STREAK);
     }
     return lcm_errors;
 }
@@ -129,7 +138,11 @@ int main(int argc, char **argv)
         lcm_destroy(lc);
         return 1;
     }
-    int64_t lcm_errors = run(lc);
+    static cp_service_t svc;
+    cp_service_init(&svc, cp_mono_now());
+    (void)cp_service_ready(&svc, a.role == OBU_ROLE_EGO ? "ego" : "helper");
+    int64_t lcm_errors = run(lc, &svc);
+    cp_service_stopping(&svc);
     obu_log_counters(&obu, (int)cp_stop_signal, lcm_errors);
     obu_fini(&obu);
     lcm_destroy(lc);

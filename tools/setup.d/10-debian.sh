@@ -8,6 +8,7 @@ PKGS=(
   cyclonedds-dev cyclonedds-tools                      # DDS bridge, idlc
   libcmocka-dev libopencv-dev libeigen3-dev libcjson-dev libturbojpeg0-dev
   libssl-dev                                           # OpenSSL 3: ECDSA P-256 (obu/sec)
+  libsystemd-dev                                       # sd_notify readiness + watchdog (obu/common/cp_service.c)
   clang-14 libfuzzer-14-dev llvm-14                    # fuzz build: libFuzzer, coverage (test/fuzz)
   iproute2 util-linux procps                           # netns.sh
   xvfb x11-utils xdotool imagemagick                   # headless lcm-spy checks

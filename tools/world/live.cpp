@@ -58,6 +58,8 @@ int run_live(Simulation &sim, lcm_t *lc, const RunOptions &opt, const volatile s
         }
         sim.step();
         ++st->ticks;
+        if (opt.service)   /* the tick came round: healthy */
+            cp_service_kick(opt.service, cp_mono_now(), 1);
         if (paced && k + 1 < ticks && cp_period_wait(&period, stop) != 0) {
             st->stopped = true;
             break;

@@ -12,6 +12,7 @@
 
 #include <lcm/lcm.h>
 
+#include "cp_service.h"
 #include "cp_time.h"
 
 #include <csignal>
@@ -22,6 +23,7 @@ namespace cpw {
 struct RunOptions {
     double duration_s = 0;       /* scenario seconds; 0 = the scenario's / dataset's own */
     double realtime_factor = 1;  /* <= 0: unpaced */
+    cp_service_t *service = nullptr;  /* fed once per tick when set (cp_service.h) */
 };
 
 struct RunStats {

@@ -79,6 +79,9 @@ int main(int argc, char **argv)
     cpw::RunOptions opt;
     opt.duration_s = cfg.duration_s;
     opt.realtime_factor = cfg.realtime_factor;
+    cp_service_t svc;
+    cp_service_init(&svc, cp_mono_now());
+    opt.service = &svc;
     if (cp_signal_install() != 0) {
         std::fprintf(stderr, "cp-world: cannot install signal handlers\n");
         return 1;
@@ -93,7 +96,9 @@ int main(int argc, char **argv)
             }
             CP_INFO(cpw::EV_REPLAY_START, "replay %s: %ld ticks at %g Hz", replay_dir.c_str(), ds.ticks, ds.rate_hz);
             cpw::RunStats st;
+            (void)cp_service_ready(&svc, "replaying");
             int rc = cpw::run_replay(ds, lc, opt, &cp_stop_signal, &st);
+            cp_service_stopping(&svc);
             CP_INFO(cpw::EV_REPLAY_DONE, "replay done: ticks %ld camera_ticks %ld frames %llu truths %llu states %llu slips %lld "
                          "max_late_ms %.3f errors %llu%s",
                     st.ticks, st.camera_ticks, (unsigned long long)st.pub.frames,
@@ -130,7 +135,9 @@ int main(int argc, char **argv)
             return 1;
         }
         cpw::RunStats st;
+        (void)cp_service_ready(&svc, "live");
         int rc = cpw::run_live(sim, lc, opt, &cp_stop_signal, &st);
+        cp_service_stopping(&svc);
         CP_INFO(cpw::EV_LIVE_DONE, "live done: ticks %ld camera_ticks %ld frames %llu truths %llu states %llu slips %lld "
                      "max_late_ms %.3f render_ms_mean %.1f render_ms_max %.1f errors %llu%s",
                 st.ticks, st.camera_ticks, (unsigned long long)st.pub.frames, (unsigned long long)st.pub.truths,

@@ -259,6 +259,8 @@ int run_replay(const Dataset &ds, lcm_t *lc, const RunOptions &opt, const volati
         if (!fr.empty())
             ++st->camera_ticks;
         ++st->ticks;
+        if (opt.service)
+            cp_service_kick(opt.service, cp_mono_now(), 1);
         if (paced && k + 1 < ticks && cp_period_wait(&period, stop) != 0) {
             st->stopped = true;
             break;
