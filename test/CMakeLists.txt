@@ -1,5 +1,17 @@
 # Tests, one folder per component; each registers its tests with
-# cp_add_test / cp_add_script_test (cmake/CpTesting.cmake).
-foreach(dir lcmtypes common tools select sidelink detector world obu dds sec mutations)
+# cp_add_test / cp_add_script_test (cmake/CpTesting.cmake). One folder a
+# line, in alphabetical order.
+foreach(dir
+    common
+    dds
+    detector
+    lcmtypes
+    mutations
+    obu
+    sec
+    select
+    sidelink
+    tools
+    world)
   add_subdirectory(${dir})
 endforeach()
