@@ -37,3 +37,7 @@ add_subdirectory(channel_emu)
 add_subdirectory(detector)
 add_subdirectory(tools)
 add_subdirectory(test)
+
+# Install rules and the Debian package (docs/deploy.md).
+include(CpInstall)
+include(CpPackage)
