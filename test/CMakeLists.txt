@@ -5,6 +5,7 @@ foreach(dir
     common
     dds
     detector
+    install
     lcmtypes
     mutations
     obu
