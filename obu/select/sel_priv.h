@@ -24,6 +24,7 @@ typedef struct {
 
 /* instance.c: writes a one-line message to err (if non-NULL), returns code. */
 int sel_fail(char *err, size_t errlen, int code, const char *fmt, ...) __attribute__((format(printf, 4, 5)));
+int sel_validate_need(const sel_instance_t *inst, char *err, size_t errlen);
 
 /* objective.c */
 void sel_prepare(const sel_instance_t *inst, sel_workspace_t *ws);
@@ -50,6 +51,37 @@ double sel_ga_alloc(sel_ctx_t *c, uint64_t bits, int32_t *w);
 /* exact.c: *optimal is 1 when the result is proven optimal. */
 int sel_exact(sel_ctx_t *c, uint64_t *best, int *optimal);
 int sel_enumerate(sel_ctx_t *c, uint64_t *best, int *optimal);
+
+/* need.c: one camera of the sensor model (the ego's when self == -1). */
+typedef struct {
+    double x, y, c, s, hl, hw;   /* footprint centre, heading cos/sin, half length/width */
+} sel_occ_t;
+
+typedef struct {
+    int self;                    /* vehicle index, -1 = the ego */
+    double cx, cy, ux, uy;       /* camera position and heading unit vector */
+    double cos_half;             /* cos(hfov / 2) */
+    double visibility_m, range_m;/* fog, and the distance beyond which reach is 0 */
+    double blur;                 /* blur factor of its relative speed */
+    int n_occ;
+    sel_occ_t occ[SEL_MAX_VEHICLES + 1];
+} sel_cam_t;
+
+/* Occluders within the camera's range (every_occluder: all of them). */
+void sel_cam_setup(const sel_instance_t *inst, int i, sel_cam_t *cam, int every_occluder);
+void sel_cam_init(const sel_instance_t *inst, int i, sel_cam_t *cam);
+double sel_cam_prob(const sel_cam_t *cam, double x, double y);
+int sel_cam_hidden(const sel_cam_t *cam, double x, double y);
+/* calibration.c */
+double sel_reach_max_m(double visibility_m);
+/* need.c: the grid (sel_prepare calls it in need mode) and G. */
+void sel_need_prepare(const sel_instance_t *inst, sel_workspace_t *ws);
+double sel_need_cover(const sel_ctx_t *c, uint64_t bits);      /* G(S) */
+double sel_need_gain(const sel_workspace_t *ws, int k);       /* marginal of k on g_wm */
+void sel_need_add(sel_workspace_t *ws, int k, double *save);  /* g_wm *= (1 - r_k); save old (or NULL) */
+void sel_need_undo(sel_workspace_t *ws, int k, const double *save);
+void sel_need_reset(sel_workspace_t *ws, int k);              /* g_wm = g_w on k's cells */
+uint64_t sel_need_greedy(sel_ctx_t *c);
 
 /* baseline.c */
 uint64_t sel_greedy(sel_ctx_t *c);

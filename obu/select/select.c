@@ -1,6 +1,5 @@
 /* sel_solve and sel_evaluate: validate, prepare the candidates, run the
- * chosen step-1 solver and step-2 allocator, and report (specs/selection.md
- * sections 2-6). */
+ * chosen step-1 solver and step-2 allocator, and report (docs/selection.md). */
 #include <math.h>
 #include <string.h>
 
@@ -13,21 +12,43 @@ void sel_params_defaults(sel_params_t *p)
     p->alloc = SEL_ALLOC_EXACT;
     p->joint = 0;
     p->seed = 1;
-    p->pop = SEL_DEFAULT_POP;
+    p->pop = 0;                               /* scaled with N */
     p->generations = SEL_DEFAULT_GENERATIONS;
     p->deadline_ns = 0;
     p->margin_ns = SEL_DEFAULT_MARGIN_NS;
     p->check_every = SEL_DEFAULT_CHECK_EVERY;
     p->now_ns = NULL;
     p->clock_ctx = NULL;
-    p->stall_generations = SEL_DEFAULT_STALL;
+    p->stall_generations = -1;                /* scaled with N */
+}
+
+uint64_t sel_cycle_seed(uint64_t run_seed, uint64_t cycle)
+{
+    uint64_t z = run_seed + 0x9E3779B97F4A7C15ULL * (cycle + 1);   /* splitmix64 */
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    return z ^ (z >> 31);
+}
+
+/* The GA's population and stall stop for n feasible candidates when the
+ * caller left them to the library (pop 0, stall -1): small instances keep the
+ * paper-sized population; larger ones get a population and a patience that
+ * grow with n, so N=64/M=8 reaches the exact optimum's neighbourhood within
+ * the 1 ms deadline (docs/selection.md, "Solvers"). */
+static void scale_ga(sel_params_t *q, int n)
+{
+    if (q->pop == 0)
+        q->pop = n <= 16 ? SEL_DEFAULT_POP : (n < SEL_MAX_POP / 2 ? 2 * n : SEL_MAX_POP);
+    if (q->stall_generations < 0)
+        q->stall_generations = n <= 16 ? SEL_DEFAULT_STALL : SEL_DEFAULT_STALL + n;
 }
 
 static int params_ok(const sel_params_t *p)
 {
     return (int)p->algo >= SEL_ALGO_GA && (int)p->algo <= SEL_ALGO_ENUM && (int)p->alloc >= SEL_ALLOC_EXACT &&
-           (int)p->alloc <= SEL_ALLOC_RANDOM && p->pop >= 2 && p->pop <= SEL_MAX_POP && p->generations >= 1 &&
-           p->generations <= 1000000 && p->check_every >= 1 && p->margin_ns >= 0 && p->stall_generations >= 0;
+           (int)p->alloc <= SEL_ALLOC_RANDOM && (p->pop == 0 || (p->pop >= 2 && p->pop <= SEL_MAX_POP)) &&
+           p->generations >= 1 && p->generations <= 1000000 && p->check_every >= 1 && p->margin_ns >= 0 &&
+           p->stall_generations >= -1;
 }
 
 static void init_ctx(sel_ctx_t *c, const sel_instance_t *in, const sel_params_t *p, sel_workspace_t *ws)
@@ -85,8 +106,10 @@ int sel_solve(const sel_instance_t *in, const sel_params_t *p, sel_workspace_t *
     if (rc != CP_OK)
         return rc;
     const int64_t t0 = p->now_ns ? p->now_ns(p->clock_ctx) : 0;
+    sel_params_t q = *p;
     sel_ctx_t c;
-    init_ctx(&c, in, p, ws);
+    init_ctx(&c, in, &q, ws);
+    scale_ga(&q, ws->n_cand);
     uint64_t bits = 0;
     int sel_opt = 0;
     switch (p->algo) {

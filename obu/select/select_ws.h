@@ -44,6 +44,18 @@ typedef struct {
     /* Scratch. */
     double pts[2 * SEL_MAX_SELECT + 2];
     int32_t slots[SEL_MAX_SELECT];
+    /* Throughput reference of F2 (bits/s), fixed per instance. */
+    double thr_ref_bps;
+    /* Need mode: the grid's cell weights, and per candidate k its entries
+     * [first[k], first[k + 1]) of (cell, r_kc = q_k p_k(c)) with r > 0. */
+    int g_nx, g_ny, g_cells, g_dropped;
+    double g_total;                        /* sum of the weights */
+    double g_w[SEL_GRID_MAX_CELLS];
+    double g_wm[SEL_GRID_MAX_CELLS];       /* w_c * prod (1 - r) of the set being evaluated */
+    int32_t g_first[SEL_MAX_VEHICLES + 1];
+    uint16_t g_cell[SEL_GRID_MAX_ENTRIES];
+    float g_r[SEL_GRID_MAX_ENTRIES];
+    double g_save[SEL_GRID_MAX_ENTRIES];   /* branch and bound: g_wm before each addition */
 } sel_workspace_t;
 
 #endif /* SEL_SELECT_WS_H */

@@ -217,7 +217,10 @@ static void test_stall_stop(void **state)
     assert_true(early.evaluations < all.evaluations);
     assert_true(early.F1 <= all.F1);                 /* the same run, stopped sooner */
     assert_false(early.deadline_hit);
-    p.stall_generations = -1;
+    p.stall_generations = -2;                       /* -1 is "scaled with N" */
+    assert_int_equal(sel_solve(&inst, &p, &ws, &early), CP_ERR_ARG);
+    p.stall_generations = 0;
+    p.pop = 1;
     assert_int_equal(sel_solve(&inst, &p, &ws, &early), CP_ERR_ARG);
 }
 
