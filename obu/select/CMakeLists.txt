@@ -1,8 +1,8 @@
-# cp_select: helper selection and resource allocation (specs/selection.md).
+# cp_select: helper selection and resource allocation (docs/selection.md).
 # No I/O, no clock reads: the library the ego OBU links. cp_select_json reads
 # instances with libcjson and writes the result JSON; cp-select is the CLI.
 add_library(cp_select STATIC
-  instance.c objective.c ga.c exact.c baseline.c select.c)
+  instance.c objective.c ga.c exact.c baseline.c select.c need.c calibration.c)
 target_include_directories(cp_select PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cp_select PUBLIC cp_common m)
 set_target_properties(cp_select PROPERTIES POSITION_INDEPENDENT_CODE ON)

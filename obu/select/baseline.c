@@ -1,5 +1,5 @@
-/* Greedy selection and the paper's selection baselines (specs/selection.md
- * section 5): random (seeded), nearest (close-car), farthest (far-car),
+/* Greedy selection and the paper's selection baselines (docs/selection.md,
+ * "Baselines"): random (seeded), nearest (close-car), farthest (far-car),
  * slowest (slow-car), each over the feasible candidates. */
 #include "sel_priv.h"
 
@@ -12,15 +12,19 @@ static uint64_t bit(int k)
  * At the deadline it keeps the best addition seen in the current round. */
 uint64_t sel_greedy(sel_ctx_t *c)
 {
+    if (c->inst->objective == SEL_OBJECTIVE_NEED && !c->p->joint)
+        return sel_need_greedy(c);            /* the same rule, on incremental gains */
     const int n = c->ws->n_cand;
     uint64_t bits = 0;
     double val = 0.0;
     for (int s = 0; s < c->inst->M && !c->deadline_hit; s++) {
         int best_k = -1;
         double best_v = val;
-        for (int k = 0; k < n && !sel_out_of_time(c); k++) {
+        for (int k = 0; k < n; k++) {
             if (bits & bit(k))
                 continue;
+            if (sel_out_of_time(c))           /* one tick per evaluation attempt */
+                break;
             const double v = sel_objective(c, bits | bit(k));
             if (v > best_v) {
                 best_v = v;
@@ -49,6 +53,10 @@ static int before(const sel_ctx_t *c, sel_algo_t algo, int a, int b)
     return ka < kb || (ka == kb && va->id < vb->id);
 }
 
+/* Random: a partial Fisher-Yates shuffle of the feasible candidates drawn
+ * from ws->rng, which sel_solve seeds with p->seed at the start of every
+ * solve: the same seed gives the same set, so a caller that wants a fresh
+ * draw per decision passes a fresh seed (sel_cycle_seed). */
 uint64_t sel_baseline(sel_ctx_t *c, sel_algo_t algo)
 {
     const int n = c->ws->n_cand, M = c->inst->M;

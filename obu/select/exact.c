@@ -1,5 +1,5 @@
-/* Exact step-1 solvers for specs/selection.md section 2 (and the joint
- * problem of section 4 by enumeration):
+/* Exact step-1 solvers for docs/selection.md (and the joint problem by
+ * enumeration):
  *  - sum coverage: F1 is modular, so the best M positive singletons;
  *  - union coverage with every q = 1: dynamic programming over the intervals
  *    sorted by end. Some optimum has no nested intervals (a nested one adds no
@@ -8,6 +8,9 @@
  *    under-counts, so the DP maximum is the optimum. O(M N^2);
  *  - union coverage with q < 1 (channel-aware): branch and bound, bounding
  *    with the best remaining singletons (the coverage is submodular);
+ *  - need mode: branch and bound on G, bounding a node S by G(S) plus the
+ *    best M - |S| marginal gains of the remaining candidates given S (G is
+ *    monotone submodular, so no completion can gain more);
  *  - exhaustive enumeration (the reference, and the joint optimum). */
 #include <math.h>
 
@@ -147,6 +150,76 @@ static uint64_t branch_and_bound(sel_ctx_t *c)
     return b.best_bits;
 }
 
+typedef struct {
+    double best;
+    uint64_t best_bits;
+    int nord;                                 /* candidates with a positive singleton gain */
+} need_bnb_t;
+
+static void need_bnb(sel_ctx_t *c, need_bnb_t *b, int pos, uint64_t bits, int count, double val, double *save)
+{
+    sel_workspace_t *ws = c->ws;
+    if (val > b->best) {
+        b->best = val;
+        b->best_bits = bits;
+    }
+    const int room = c->inst->M - count;
+    if (room <= 0 || pos >= b->nord || sel_out_of_time(c))
+        return;
+    double top[SEL_MAX_SELECT];               /* the best `room` gains, decreasing */
+    int nt = 0;
+    double g_pos = 0;
+    for (int j = pos; j < b->nord; j++) {
+        const double g = sel_need_gain(ws, ws->order[j]);
+        if (j == pos)
+            g_pos = g;
+        if (nt == room && !(g > top[nt - 1]))
+            continue;
+        int t = nt < room ? nt++ : nt - 1;
+        while (t > 0 && top[t - 1] < g) {
+            top[t] = top[t - 1];
+            t--;
+        }
+        top[t] = g;
+    }
+    ws->evals += b->nord - pos;
+    double bound = val;
+    for (int t = 0; t < nt; t++)
+        bound += top[t];
+    if (bound <= b->best * (1 + 1e-12) + 1e-300)
+        return;
+    const int k = ws->order[pos];
+    sel_need_add(ws, k, save);
+    need_bnb(c, b, pos + 1, bits | bit(k), count + 1, val + g_pos, save + (ws->g_first[k + 1] - ws->g_first[k]));
+    sel_need_undo(ws, k, save);
+    need_bnb(c, b, pos + 1, bits, count, val, save);
+}
+
+static uint64_t need_branch_and_bound(sel_ctx_t *c)
+{
+    sel_workspace_t *ws = c->ws;
+    if (!(c->inst->weights.coverage > 0) || !(ws->g_total > 0))
+        return 0;
+    need_bnb_t b;
+    b.best_bits = sel_need_greedy(c);         /* incumbent */
+    b.best = sel_need_cover(c, b.best_bits);
+    b.nord = 0;
+    for (int k = 0; k < ws->n_cand; k++) {    /* by decreasing singleton gain */
+        const double v = sel_need_gain(ws, k);
+        ws->gain[0][k] = v;
+        if (!(v > 0))
+            continue;
+        int j = b.nord++;
+        while (j > 0 && ws->gain[0][ws->order[j - 1]] < v) {
+            ws->order[j] = ws->order[j - 1];
+            j--;
+        }
+        ws->order[j] = (int16_t)k;
+    }
+    need_bnb(c, &b, 0, 0, 0, 0.0, ws->g_save);
+    return b.best_bits;
+}
+
 int sel_enumerate(sel_ctx_t *c, uint64_t *best, int *optimal)
 {
     const int n = c->ws->n_cand, M = c->inst->M < n ? c->inst->M : n;
@@ -186,7 +259,10 @@ int sel_exact(sel_ctx_t *c, uint64_t *best, int *optimal)
     if (c->p->joint)
         return sel_enumerate(c, best, optimal);
     *optimal = 1;
-    if (c->inst->coverage == SEL_COVERAGE_SUM)
+    if (c->inst->objective == SEL_OBJECTIVE_NEED) {
+        *best = need_branch_and_bound(c);
+        *optimal = !c->deadline_hit;
+    } else if (c->inst->coverage == SEL_COVERAGE_SUM)
         *best = top_singles(c);
     else if (c->all_q_one)
         *best = interval_dp(c);

@@ -1,12 +1,15 @@
 /* The paper's genetic algorithm ("We have used Genetic Algorithm to solve
  * optimization problems (falpha) and (fw)", section "Optimization Problem"),
- * for both steps of specs/selection.md.
+ * for both steps of docs/selection.md.
  *
  * Step 1: a chromosome is a bitset over the feasible candidates (one
  * uint64_t fits SEL_MAX_VEHICLES); binary tournaments, uniform crossover,
  * flip/swap mutation, repair to |S| <= M by clearing random members, two
  * elites; a child already evaluated (the memo) is mutated again, up to
- * twice, to keep the search moving; optionally stops after a stall. Step 2: a chromosome is the slot vector w of the selected helpers,
+ * twice, to keep the search moving; optionally stops after a stall. Above
+ * SEL_GA_SEED_ABOVE candidates the first individual is the greedy set (the
+ * rest are random), so the search starts from a good set on large instances.
+ * Step 2: a chromosome is the slot vector w of the selected helpers,
  * repaired to 0 <= w_i <= slots needed to carry the demand and sum w <= slots.
  * Both are anytime: every evaluation attempt passes sel_out_of_time, and the
  * best individual so far (at first the empty set / no slots, F = 0) is kept. */
@@ -104,11 +107,17 @@ uint64_t sel_ga_select(sel_ctx_t *c)
     uint64_t best = 0;
     double best_f = 0.0;
     for (int i = 0; i < P; i++) {
-        if (sel_out_of_time(c))
-            return best;
         uint64_t x = 0;
-        for (int want = 1 + rnd(c, M); sel_popcount(x) < want;)
-            x |= bit(rnd(c, n));
+        if (i == 0 && n > SEL_GA_SEED_ABOVE) {
+            x = sel_greedy(c);                /* checks the deadline itself */
+            if (c->deadline_hit && x == 0)
+                return best;
+        } else {
+            if (sel_out_of_time(c))
+                return best;
+            for (int want = 1 + rnd(c, M); sel_popcount(x) < want;)
+                x |= bit(rnd(c, n));
+        }
         ws->pop[0][i] = x;
         ws->fit[0][i] = sel_objective(c, x);
         if (ws->fit[0][i] > best_f) {

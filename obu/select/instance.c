@@ -7,8 +7,6 @@
 
 #include "sel_priv.h"
 
-#define SEL_HAVE_NEED 0   /* the need objective lands in the next commits */
-
 void sel_instance_defaults(sel_instance_t *inst)
 {
     memset(inst, 0, sizeof *inst);
@@ -137,7 +135,6 @@ int sel_validate(const sel_instance_t *in, char *err, size_t errlen)
             CHECK(v->visibility_m > 0 && v->visibility_m <= BIG, "vehicles[%d].visibility_m: %g not in (0, %g]", i,
                   v->visibility_m, BIG);
     }
-    CHECK(in->objective != SEL_OBJECTIVE_NEED || SEL_HAVE_NEED, "objective: need mode not built in yet");
     return in->objective == SEL_OBJECTIVE_NEED ? sel_validate_need(in, err, errlen) : CP_OK;
 }
 

@@ -1,7 +1,8 @@
-/* The objectives of specs/selection.md: coverage f1 (sum and union, q-weighted),
- * blur f2, F1 (section 2), goodput/energy F2 and its exact separable-concave
- * allocation (section 3), the allocation baselines (section 5), and the
- * evaluation memo and deadline check every solver shares.
+/* The objectives of docs/selection.md: the paper's coverage f1 (sum and
+ * union, q-weighted), blur f2 and F1, the need mode's F1 (need.c computes G),
+ * goodput/energy F2 with its fixed throughput reference and its exact
+ * separable-concave allocation, the allocation baselines, and the evaluation
+ * memo and deadline check every solver shares.
  *
  * Candidate k (feasible candidates sorted by interval start) is bit k of a
  * uint64_t set, so walking the bits in order visits intervals sorted by start. */
@@ -60,6 +61,16 @@ void sel_prepare(const sel_instance_t *in, sel_workspace_t *ws)
         ws->cap_bits[k] = in->rb.slot_bits * (1.0 - v->beta);
         ws->power_w[k] = pow(10.0, (v->tx_power_dbm - 30.0) / 10.0);
     }
+    /* Throughput reference: what M helpers of the candidates' mean demand
+     * ask for, fixed for the instance, so recruiting fewer helpers cannot
+     * raise the delivered share (docs/selection.md, step 2). */
+    double dsum = 0;
+    for (int k = 0; k < n; k++)
+        dsum += in->vehicles[ws->vidx[k]].demand_bits;
+    const int m_eff = in->M < n ? in->M : n;
+    ws->thr_ref_bps = n > 0 ? (double)m_eff * (dsum / n) / in->rb.period_s : 0.0;
+    if (in->objective == SEL_OBJECTIVE_NEED)
+        sel_need_prepare(in, ws);
     ws->evals = 0;
     memset(ws->cache_stamp, 0, sizeof ws->cache_stamp);
     ws->stamp = 1;
@@ -138,24 +149,17 @@ double sel_F1(sel_ctx_t *c, uint64_t bits)
 {
     double cost = 0;
     c->ws->evals++;
+    if (c->inst->objective == SEL_OBJECTIVE_NEED)
+        return c->ws->g_total > 0 ? c->inst->weights.coverage * sel_need_cover(c, bits) / c->ws->g_total : 0.0;
     for (uint64_t b = bits; b; b &= b - 1)
         cost += c->ws->cost[__builtin_ctzll(b)];
     return c->inst->weights.coverage * sel_cover(c, bits) - cost;
 }
 
-/* sum_{i in S} demand_i / period_s, the throughput normaliser. */
-static double demand_rate(const sel_ctx_t *c, uint64_t bits)
-{
-    double d = 0;
-    for (; bits; bits &= bits - 1)
-        d += c->inst->vehicles[c->ws->vidx[__builtin_ctzll(bits)]].demand_bits;
-    return d / c->inst->rb.period_s;
-}
-
 double sel_F2(const sel_ctx_t *c, uint64_t bits, const int32_t *w)
 {
     const sel_instance_t *in = c->inst;
-    const double D = demand_rate(c, bits);
+    const double D = c->ws->thr_ref_bps;
     double zeta = 0, energy = 0;
     int t = 0;
     for (; bits; bits &= bits - 1, t++) {
@@ -178,7 +182,7 @@ double sel_F2(const sel_ctx_t *c, uint64_t bits, const int32_t *w)
 double sel_alloc_exact(const sel_ctx_t *c, uint64_t bits, int32_t *w)
 {
     const sel_instance_t *in = c->inst;
-    const double D = demand_rate(c, bits);
+    const double D = c->ws->thr_ref_bps;
     const double e_norm = in->rb.slots > 0 ? in->weights.energy / ((double)in->rb.slots * SEL_P_MAX_W) : 0.0;
     double gain[2 * SEL_MAX_SELECT];
     int32_t count[2 * SEL_MAX_SELECT];

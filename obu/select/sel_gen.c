@@ -38,3 +38,49 @@ void sel_gen_instance(const sel_gen_cfg_t *cfg, cp_rng_t *rng, sel_instance_t *i
         v->candidate = i < cfg->n;
     }
 }
+
+static double fog(cp_rng_t *r)
+{
+    static const double vis[] = {1e6, 100.0, 50.0, 30.0};
+    return vis[cp_rng_range(r, 0, 3)];
+}
+
+void sel_gen_need_instance(const sel_gen_cfg_t *cfg, cp_rng_t *rng, sel_instance_t *inst)
+{
+    sel_gen_instance(cfg, rng, inst);
+    inst->objective = SEL_OBJECTIVE_NEED;
+    sel_need_t *n = &inst->need;
+    const double lane_w = 3.5, walk = 1.5;
+    const double right = -lane_w / 2, left = lane_w * (cfg->lanes > 0 ? cfg->lanes : 1) - lane_w / 2;
+    n->x_min_m = 0.0;
+    n->x_max_m = 150.0;
+    n->y_min_m = right - walk;
+    n->y_max_m = left + walk;
+    n->n_sidewalks = 2;
+    n->sidewalks[0] = (sel_band_t){right - walk, right, 0.02};
+    n->sidewalks[1] = (sel_band_t){left, left + walk, 0.02};
+    n->n_crossings = (int)cp_rng_range(rng, 0, 2);
+    for (int k = 0; k < n->n_crossings; k++) {
+        const double x = uni(rng, 20.0, 140.0);
+        n->crossings[k] = (sel_band_t){x - 2.0, x + 2.0, 0.02};
+    }
+    n->n_sightings = (int)cp_rng_range(rng, 0, 6);
+    for (int k = 0; k < n->n_sightings; k++)
+        n->sightings[k] = (sel_sighting_t){uni(rng, 0.0, 150.0), uni(rng, right, left), uni(rng, 0.0, 4.0),
+                                           uni(rng, 0.3, 1.0)};
+    inst->ego_speed_mps = uni(rng, 5.0, 25.0);
+    inst->visibility_m = fog(rng);
+    for (int i = 0; i < inst->n_vehicles; i++) {
+        sel_vehicle_t *v = &inst->vehicles[i];
+        v->heading_deg = uni(rng, -3.0, 3.0);
+        if (cp_rng_uniform(rng) < 0.3) {
+            v->has_visibility = 1;
+            v->visibility_m = fog(rng);
+        }
+        if (cp_rng_uniform(rng) < 0.5) {
+            const double d = 1.0 - v->beta + 0.15 * cp_rng_normal(rng);
+            v->frame_delivery = d < 0 ? 0.0 : (d > 1 ? 1.0 : d);
+            v->frame_count = (int32_t)cp_rng_range(rng, 1, 20);
+        }
+    }
+}

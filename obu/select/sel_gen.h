@@ -28,5 +28,14 @@ typedef struct {
 void sel_gen_defaults(sel_gen_cfg_t *cfg);
 /* One instance from cfg (instance defaults otherwise), ids 0..n+n_other-1. */
 void sel_gen_instance(const sel_gen_cfg_t *cfg, cp_rng_t *rng, sel_instance_t *inst);
+/* The same vehicles in need mode, on the road they drive (lanes 3.5 m wide,
+ * 1.5 m sidewalks on both sides): grid over x in [0, 150) m, ego speed
+ * U(5, 25) m/s, one fog visibility for the scene from {clear, 100, 50, 30} m
+ * (a vehicle has its own, from the same set, with probability 0.3), headings
+ * U(-3, 3) deg, sidewalks 0.02 pedestrians/m^2, 0-2 crossings 4 m wide at
+ * U(20, 140) m with 0.02 /m^2, 0-6 sightings on the road with age U(0, 4) s
+ * and weight U(0.3, 1), and for half of the vehicles a measured frame
+ * delivery (1 - beta + N(0, 0.15), clamped to [0, 1]) over U{1..20} frames. */
+void sel_gen_need_instance(const sel_gen_cfg_t *cfg, cp_rng_t *rng, sel_instance_t *inst);
 
 #endif /* SEL_GEN_H */

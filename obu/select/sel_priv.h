@@ -8,6 +8,7 @@
 #define SEL_DEFAULT_POP 32
 #define SEL_DEFAULT_GENERATIONS 40
 #define SEL_DEFAULT_STALL 8
+#define SEL_GA_SEED_ABOVE 16          /* more candidates: the GA starts from the greedy set */
 #define SEL_DEFAULT_MARGIN_NS 20000
 #define SEL_DEFAULT_CHECK_EVERY 16
 
@@ -52,16 +53,31 @@ double sel_ga_alloc(sel_ctx_t *c, uint64_t bits, int32_t *w);
 int sel_exact(sel_ctx_t *c, uint64_t *best, int *optimal);
 int sel_enumerate(sel_ctx_t *c, uint64_t *best, int *optimal);
 
+/* calibration.c: the reach curve of one fog visibility (p at the measured
+ * distances, evaluated at d * dscale; 0 from range_m on). */
+#define SEL_REACH_POINTS 9
+#define SEL_REACH_BUCKETS_PER_M 1
+#define SEL_REACH_BUCKETS 41               /* 0..41 m */
+typedef struct {
+    double p[SEL_REACH_POINTS];
+    double dscale, range_m;
+    uint8_t seg[SEL_REACH_BUCKETS];        /* bucket -> segment, to skip the search */
+} sel_reach_row_t;
+void sel_reach_row(double visibility_m, sel_reach_row_t *row);
+double sel_reach_row_prob(const sel_reach_row_t *row, double d_m);
+
 /* need.c: one camera of the sensor model (the ego's when self == -1). */
 typedef struct {
     double x, y, c, s, hl, hw;   /* footprint centre, heading cos/sin, half length/width */
+    double rx, ry, lx, ly;       /* camera to its right- and leftmost corners */
+    double near2;                /* squared distance from the camera to the footprint */
 } sel_occ_t;
 
 typedef struct {
     int self;                    /* vehicle index, -1 = the ego */
     double cx, cy, ux, uy;       /* camera position and heading unit vector */
     double cos_half;             /* cos(hfov / 2) */
-    double visibility_m, range_m;/* fog, and the distance beyond which reach is 0 */
+    sel_reach_row_t reach;       /* its fog's reach curve (reach.range_m: 0 beyond) */
     double blur;                 /* blur factor of its relative speed */
     int n_occ;
     sel_occ_t occ[SEL_MAX_VEHICLES + 1];
@@ -72,8 +88,7 @@ void sel_cam_setup(const sel_instance_t *inst, int i, sel_cam_t *cam, int every_
 void sel_cam_init(const sel_instance_t *inst, int i, sel_cam_t *cam);
 double sel_cam_prob(const sel_cam_t *cam, double x, double y);
 int sel_cam_hidden(const sel_cam_t *cam, double x, double y);
-/* calibration.c */
-double sel_reach_max_m(double visibility_m);
+
 /* need.c: the grid (sel_prepare calls it in need mode) and G. */
 void sel_need_prepare(const sel_instance_t *inst, sel_workspace_t *ws);
 double sel_need_cover(const sel_ctx_t *c, uint64_t bits);      /* G(S) */

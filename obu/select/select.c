@@ -93,6 +93,13 @@ static void report(sel_ctx_t *c, uint64_t bits, const int32_t *w, sel_result_t *
         res->slots[j] = w[m];
     }
     res->n_selected = m;
+    res->objective = in->objective;
+    if (in->objective == SEL_OBJECTIVE_NEED) {
+        res->need_covered = sel_need_cover(c, bits);
+        res->need_total = ws->g_total;
+        res->grid_cells = ws->g_cells;
+        res->grid_dropped = ws->g_dropped;
+    }
     res->evaluations = evals;
     res->deadline_hit = c->deadline_hit;
     res->elapsed_ns = -1;

@@ -185,6 +185,7 @@ typedef struct {
     int64_t elapsed_ns;                 /* by the injected clock; -1 without one */
     int select_optimal;                 /* selection proven optimal for its objective */
     int alloc_optimal;                  /* allocation proven optimal for the selection */
+    sel_objective_t objective;          /* the instance's */
     /* Need mode (0 in paper mode): */
     double need_covered;                /* G(S), expected covered weight */
     double need_total;                  /* sum_c w_c */

@@ -54,7 +54,7 @@ typedef struct {
     double g_wm[SEL_GRID_MAX_CELLS];       /* w_c * prod (1 - r) of the set being evaluated */
     int32_t g_first[SEL_MAX_VEHICLES + 1];
     uint16_t g_cell[SEL_GRID_MAX_ENTRIES];
-    float g_r[SEL_GRID_MAX_ENTRIES];
+    double g_r[SEL_GRID_MAX_ENTRIES];
     double g_save[SEL_GRID_MAX_ENTRIES];   /* branch and bound: g_wm before each addition */
 } sel_workspace_t;
 

@@ -1,4 +1,4 @@
-/* The GA's contract (issue 3, specs/selection.md): reproducible with a fixed
+/* The GA's contract (docs/selection.md section 7): reproducible with a fixed
  * seed and independent of the workspace's previous contents; anytime with
  * an injected clock (a fake clock that jumps past the deadline gives the
  * best so far and deadline_hit, the clock is read every check_every
@@ -19,17 +19,7 @@
 static sel_instance_t inst;
 static sel_workspace_t ws, ws2;
 
-/* ---- malloc counting ---- */
-void *__real_malloc(size_t n);
-void *__real_calloc(size_t n, size_t m);
-void *__real_realloc(void *p, size_t n);
-void *__wrap_malloc(size_t n);
-void *__wrap_calloc(size_t n, size_t m);
-void *__wrap_realloc(void *p, size_t n);
-static long heap_calls;
-void *__wrap_malloc(size_t n) { heap_calls++; return __real_malloc(n); }
-void *__wrap_calloc(size_t n, size_t m) { heap_calls++; return __real_calloc(n, m); }
-void *__wrap_realloc(void *p, size_t n) { heap_calls++; return __real_realloc(p, n); }
+#include "heap_count.h"                 /* heap_calls */
 
 /* ---- fake clock ---- */
 typedef struct {
@@ -51,7 +41,8 @@ static int64_t fake_now(void *ctx)
     return now;
 }
 
-static void big_instance(uint64_t seed)
+/* N = 64, M = 8 along 400 m, in the paper's objective or the need mode. */
+static void big_instance_in(uint64_t seed, int need)
 {
     sel_gen_cfg_t cfg;
     sel_gen_defaults(&cfg);
@@ -60,7 +51,15 @@ static void big_instance(uint64_t seed)
     cfg.x_max = 400.0;
     cp_rng_t rng;
     cp_rng_seed(&rng, seed);
-    sel_gen_instance(&cfg, &rng, &inst);
+    if (need)
+        sel_gen_need_instance(&cfg, &rng, &inst);
+    else
+        sel_gen_instance(&cfg, &rng, &inst);
+}
+
+static void big_instance(uint64_t seed)
+{
+    big_instance_in(seed, 0);
 }
 
 static void params(sel_params_t *p, sel_algo_t algo, sel_alloc_t alloc, uint64_t seed)
@@ -224,6 +223,73 @@ static void test_stall_stop(void **state)
     assert_int_equal(sel_solve(&inst, &p, &ws, &early), CP_ERR_ARG);
 }
 
+/* The defaults scale with the n feasible candidates: above 16 they are
+ * population min(2n, 128) and stall 8 + n (the same run, evaluation for
+ * evaluation); at N = 10 the paper-sized 32 and 8. */
+static void test_scaled_defaults(void **state)
+{
+    (void)state;
+    for (int need = 0; need < 2; need++) {
+        big_instance_in(21, need);
+        int nf = 0;
+        for (int i = 0; i < inst.n_vehicles; i++)
+            nf += inst.vehicles[i].candidate && inst.vehicles[i].mean_delay_ms <= inst.max_delay_ms;
+        assert_true(nf > 16 && nf < 64);
+        sel_params_t d, e;
+        sel_params_defaults(&d);
+        sel_params_defaults(&e);
+        e.pop = 2 * nf < 128 ? 2 * nf : 128;
+        e.stall_generations = 8 + nf;
+        sel_result_t a, b;
+        assert_int_equal(sel_solve(&inst, &d, &ws, &a), 0);
+        assert_int_equal(sel_solve(&inst, &e, &ws, &b), 0);
+        same(&a, &b);
+        e.stall_generations = 8;
+        assert_int_equal(sel_solve(&inst, &e, &ws, &b), 0);
+        assert_true(b.evaluations != a.evaluations);
+    }
+    sel_gen_cfg_t cfg;
+    sel_gen_defaults(&cfg);
+    cp_rng_t rng;
+    cp_rng_seed(&rng, 22);
+    sel_gen_instance(&cfg, &rng, &inst);
+    sel_params_t d, e;
+    sel_params_defaults(&d);
+    sel_params_defaults(&e);
+    e.pop = 32;
+    e.stall_generations = 8;
+    sel_result_t a, b;
+    assert_int_equal(sel_solve(&inst, &d, &ws, &a), 0);
+    assert_int_equal(sel_solve(&inst, &e, &ws, &b), 0);
+    same(&a, &b);
+}
+
+/* Above 16 candidates the GA starts from the greedy set: stopped by the
+ * deadline soon after (the clock jumps on its 40th read, about 620
+ * evaluation attempts in), it is already at least as good as greedy, in both
+ * objective modes. */
+static void test_greedy_seed(void **state)
+{
+    (void)state;
+    for (int need = 0; need < 2; need++)
+        for (uint64_t sd = 30; sd < 36; sd++) {
+            big_instance_in(sd, need);
+            sel_params_t p;
+            sel_params_defaults(&p);
+            p.algo = SEL_ALGO_GREEDY;
+            sel_result_t g, r;
+            assert_int_equal(sel_solve(&inst, &p, &ws, &g), 0);
+            p.algo = SEL_ALGO_GA;
+            fake_clock_t clk = {.t = 0, .step = 0, .jump_at = 40, .jump_to = 5000000000LL};
+            p.now_ns = fake_now;
+            p.clock_ctx = &clk;
+            p.deadline_ns = 1000000000LL;
+            assert_int_equal(sel_solve(&inst, &p, &ws, &r), 0);
+            assert_true(r.deadline_hit);
+            assert_true(r.F1 >= g.F1 - 1e-12);
+        }
+}
+
 static void test_no_heap(void **state)
 {
     (void)state;
@@ -271,6 +337,8 @@ int main(void)
         cmocka_unit_test(test_margin_and_check_every),
         cmocka_unit_test(test_exact_and_alloc_deadline),
         cmocka_unit_test(test_stall_stop),
+        cmocka_unit_test(test_scaled_defaults),
+        cmocka_unit_test(test_greedy_seed),
         cmocka_unit_test(test_no_heap),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

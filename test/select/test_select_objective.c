@@ -1,4 +1,4 @@
-/* Objectives of specs/selection.md sections 2-3 against hand-computed values:
+/* Paper-mode objectives of docs/selection.md sections 3 and 5 against hand-computed values:
  * occlusion, vehicles behind the ego, overlapping lanes, sum vs union,
  * channel-aware weights, the empty selection, demand caps and the exact and
  * uniform allocations; and sel_validate naming the bad field. */
@@ -221,6 +221,35 @@ static void test_demand_cap_and_energy(void **state)
     assert_int_equal(sel_evaluate(&inst, &id, 1, &too_many, &ws, &r), CP_ERR_RANGE);
 }
 
+/* The throughput term is normalised by a fixed reference, min(M, n) times
+ * the feasible candidates' mean demand, not by the selected set's own demand:
+ * one helper fully served out of three candidates (demands 60, 80, 100 kbit,
+ * mean 80) delivers 60 / 240 of the reference, all three 240 / 240. */
+static void test_throughput_reference(void **state)
+{
+    (void)state;
+    add(1, 10.0, 0, 0.0)->demand_bits = 60000;
+    add(2, 40.0, 1, 0.0)->demand_bits = 80000;
+    add(3, 70.0, 2, 0.0)->demand_bits = 100000;
+    add(4, 90.0, 2, 0.0)->candidate = 0;              /* not a candidate: not in the mean */
+    inst.vehicles[3].demand_bits = 1e6;
+    const double P = pow(10.0, -0.7), e_slot = 0.2 * P * 0.001 / (400 * 0.2 * 0.001);
+    const int32_t one = 1, w100 = 100;
+    sel_result_t r;
+    eval(&one, 1, &w100, &r);
+    near(r.goodput_bps, 600000.0);
+    near(r.F2, 60000.0 / 240000.0 - 100 * e_slot);
+    const int32_t all[] = {1, 2, 3}, w[] = {39, 52, 65};   /* ceil(demand / 1544) each */
+    eval(all, 3, w, &r);
+    near(r.F2, 1.0 - (39 + 52 + 65) * e_slot);
+    inst.M = 5;                                       /* only 3 can be chosen: the same reference */
+    eval(&one, 1, &w100, &r);
+    near(r.F2, 60000.0 / 240000.0 - 100 * e_slot);
+    inst.M = 2;                                       /* 2 x 80 kbit */
+    eval(&one, 1, &w100, &r);
+    near(r.F2, 60000.0 / 160000.0 - 100 * e_slot);
+}
+
 /* Scarce slots go to the better channel first: 30 slots for two helpers of
  * equal demand, the one with beta 0 gets all of them. */
 static void test_scarce_slots(void **state)
@@ -348,6 +377,7 @@ int main(void)
         cmocka_unit_test_setup(test_empty_selection, setup),
         cmocka_unit_test_setup(test_demand_cap_and_energy, setup),
         cmocka_unit_test_setup(test_scarce_slots, setup),
+        cmocka_unit_test_setup(test_throughput_reference, setup),
         cmocka_unit_test_setup(test_uniform_and_baselines, setup),
         cmocka_unit_test_setup(test_validate, setup),
     };

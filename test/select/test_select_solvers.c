@@ -1,5 +1,5 @@
 /* Every solver against exhaustive enumeration on random small instances
- * (specs/selection.md sections 2-4). The reference is computed here, from
+ * (docs/selection.md sections 3-7). The reference is computed here, from
  * sel_evaluate over every feasible subset, independently of the library's
  * own enumeration. Seed: SEL_TEST_SEED or 20261214, printed. */
 #include <math.h>
