@@ -1,4 +1,4 @@
-/* cp-select: solve one selection instance (specs/selection.md) and print the
+/* cp-select: solve one selection instance (docs/selection.md) and print the
  * result JSON of section 6. Thin main over cp_select and cp_select_json; bad
  * input gets one line on stderr naming the field or flag, and exit 2. */
 #include <errno.h>
@@ -16,7 +16,9 @@ static const char usage[] =
     "usage: cp-select --instance FILE.json [--algo ga|exact|greedy|random|nearest|farthest|slowest|enum]\n"
     "                 [--alloc exact|ga|uniform|random] [--joint] [--seed S] [--deadline-us D]\n"
     "                 [--pop P] [--generations G] [--stall S]\n"
-    "  --stall S: GA stops after S generations without improvement (0 = never; default 8)\n";
+    "  --pop P, --stall S: GA population, and generations without improvement before it stops\n"
+    "                     (0 = never); by default both scale with the number of candidates\n"
+    "  the objective (paper or need) is the instance's \"objective\" key\n";
 
 static sel_instance_t inst;
 static sel_workspace_t ws;

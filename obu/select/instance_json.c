@@ -1,7 +1,9 @@
-/* Instance reader (libcjson) and result writer for cp-select,
- * specs/selection.md sections 1 and 6. Table-driven: each JSON object is
- * walked key by key against the table of its fields, so an unknown,
- * misspelt or repeated key is an error rather than a silent default. */
+/* Instance reader (libcjson) and result writer for cp-select
+ * (docs/selection.md, "Instance file" and "Output"). Table-driven: each JSON
+ * object is walked key by key against the table of its fields, so an
+ * unknown, misspelt or repeated key is an error rather than a silent
+ * default; arrays of objects (sidewalks, crossings, sightings) are checked
+ * against their compiled capacity. */
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -14,15 +16,18 @@
 #include "instance_json.h"
 #include "sel_priv.h"
 
-typedef enum { F_NUM, F_INT, F_BOOL, F_COVERAGE, F_OBJ } ftype_t;
+typedef enum { F_NUM, F_INT, F_BOOL, F_COVERAGE, F_OBJ, F_ENUM, F_ARRAY } ftype_t;
 
 typedef struct field {
     const char *key;
     ftype_t type;
     size_t off;                    /* into the struct being filled */
-    const struct field *sub;       /* F_OBJ: fields of the nested object */
+    const struct field *sub;       /* F_OBJ, F_ARRAY: fields of the (element) object */
     int required;
     int *flag;                     /* set to 1 when present (optional) */
+    const char *const *names;      /* F_ENUM: value names, index = value, NULL-terminated */
+    size_t elem, count_off;        /* F_ARRAY: element size, offset of the int count */
+    int capacity;                  /* F_ARRAY: most elements */
 } field_t;
 
 /* A malformed input file: a one-line message naming the field. */
@@ -31,55 +36,106 @@ typedef struct field {
 #define OFF(T, f) offsetof(T, f)
 
 static const field_t camera_fields[] = {
-    {"exposure_s", F_NUM, OFF(sel_camera_t, exposure_s), NULL, 0, NULL},
-    {"focal_m", F_NUM, OFF(sel_camera_t, focal_m), NULL, 0, NULL},
-    {"pixel_m", F_NUM, OFF(sel_camera_t, pixel_m), NULL, 0, NULL},
-    {"depth_m", F_NUM, OFF(sel_camera_t, depth_m), NULL, 0, NULL},
-    {NULL, F_NUM, 0, NULL, 0, NULL}};
+    {.key = "exposure_s", .type = F_NUM, .off = OFF(sel_camera_t, exposure_s)},
+    {.key = "focal_m", .type = F_NUM, .off = OFF(sel_camera_t, focal_m)},
+    {.key = "pixel_m", .type = F_NUM, .off = OFF(sel_camera_t, pixel_m)},
+    {.key = "depth_m", .type = F_NUM, .off = OFF(sel_camera_t, depth_m)},
+    {.key = NULL, .type = F_NUM}};
 static const field_t weight_fields[] = {
-    {"coverage", F_NUM, OFF(sel_weights_t, coverage), NULL, 0, NULL},
-    {"blur", F_NUM, OFF(sel_weights_t, blur), NULL, 0, NULL},
-    {"throughput", F_NUM, OFF(sel_weights_t, throughput), NULL, 0, NULL},
-    {"energy", F_NUM, OFF(sel_weights_t, energy), NULL, 0, NULL},
-    {NULL, F_NUM, 0, NULL, 0, NULL}};
+    {.key = "coverage", .type = F_NUM, .off = OFF(sel_weights_t, coverage)},
+    {.key = "blur", .type = F_NUM, .off = OFF(sel_weights_t, blur)},
+    {.key = "throughput", .type = F_NUM, .off = OFF(sel_weights_t, throughput)},
+    {.key = "energy", .type = F_NUM, .off = OFF(sel_weights_t, energy)},
+    {.key = NULL, .type = F_NUM}};
 static const field_t rb_fields[] = {
-    {"slots", F_INT, OFF(sel_rb_t, slots), NULL, 0, NULL},
-    {"slot_bits", F_NUM, OFF(sel_rb_t, slot_bits), NULL, 0, NULL},
-    {"slot_s", F_NUM, OFF(sel_rb_t, slot_s), NULL, 0, NULL},
-    {"period_s", F_NUM, OFF(sel_rb_t, period_s), NULL, 0, NULL},
-    {NULL, F_NUM, 0, NULL, 0, NULL}};
+    {.key = "slots", .type = F_INT, .off = OFF(sel_rb_t, slots)},
+    {.key = "slot_bits", .type = F_NUM, .off = OFF(sel_rb_t, slot_bits)},
+    {.key = "slot_s", .type = F_NUM, .off = OFF(sel_rb_t, slot_s)},
+    {.key = "period_s", .type = F_NUM, .off = OFF(sel_rb_t, period_s)},
+    {.key = NULL, .type = F_NUM}};
 /* "ego" fills two instance fields; offsets are into sel_instance_t. */
 static const field_t ego_fields[] = {
-    {"lane", F_INT, OFF(sel_instance_t, ego_lane), NULL, 0, NULL},
-    {"speed_mps", F_NUM, OFF(sel_instance_t, ego_speed_mps), NULL, 0, NULL},
-    {NULL, F_NUM, 0, NULL, 0, NULL}};
+    {.key = "lane", .type = F_INT, .off = OFF(sel_instance_t, ego_lane)},
+    {.key = "speed_mps", .type = F_NUM, .off = OFF(sel_instance_t, ego_speed_mps)},
+    {.key = NULL, .type = F_NUM}};
+static const char *const objective_names[] = {"paper", "need", NULL};
+static const char *const urgency_names[] = {"time", "distance", NULL};
+_Static_assert(SEL_OBJECTIVE_PAPER == 0 && SEL_OBJECTIVE_NEED == 1, "objective_names order");
+_Static_assert(SEL_URGENCY_TIME == 0 && SEL_URGENCY_DISTANCE == 1, "urgency_names order");
+
+#define ARRAY(k, T, arr, n, fields, cap)                                                                    \
+    {.key = k, .type = F_ARRAY, .off = OFF(sel_need_t, arr), .sub = fields, .elem = sizeof(T),              \
+     .count_off = OFF(sel_need_t, n), .capacity = cap}
+static const field_t band_fields[] = {
+    {.key = "lo_m", .type = F_NUM, .off = OFF(sel_band_t, lo_m), .required = 1},
+    {.key = "hi_m", .type = F_NUM, .off = OFF(sel_band_t, hi_m), .required = 1},
+    {.key = "density_per_m2", .type = F_NUM, .off = OFF(sel_band_t, density_per_m2), .required = 1},
+    {.key = NULL, .type = F_NUM}};
+static const field_t sighting_fields[] = {
+    {.key = "x", .type = F_NUM, .off = OFF(sel_sighting_t, x_m), .required = 1},
+    {.key = "y", .type = F_NUM, .off = OFF(sel_sighting_t, y_m), .required = 1},
+    {.key = "age_s", .type = F_NUM, .off = OFF(sel_sighting_t, age_s)},
+    {.key = "weight", .type = F_NUM, .off = OFF(sel_sighting_t, weight)},
+    {.key = NULL, .type = F_NUM}};
+static const field_t need_fields[] = {
+    {.key = "x_min_m", .type = F_NUM, .off = OFF(sel_need_t, x_min_m)},
+    {.key = "x_max_m", .type = F_NUM, .off = OFF(sel_need_t, x_max_m)},
+    {.key = "y_min_m", .type = F_NUM, .off = OFF(sel_need_t, y_min_m)},
+    {.key = "y_max_m", .type = F_NUM, .off = OFF(sel_need_t, y_max_m)},
+    {.key = "cell_x_m", .type = F_NUM, .off = OFF(sel_need_t, cell_x_m)},
+    {.key = "cell_y_m", .type = F_NUM, .off = OFF(sel_need_t, cell_y_m)},
+    {.key = "urgency", .type = F_ENUM, .off = OFF(sel_need_t, urgency), .names = urgency_names},
+    {.key = "horizon_s", .type = F_NUM, .off = OFF(sel_need_t, horizon_s)},
+    {.key = "ego_hfov_deg", .type = F_NUM, .off = OFF(sel_need_t, ego_hfov_deg)},
+    {.key = "ego_length_m", .type = F_NUM, .off = OFF(sel_need_t, ego_length_m)},
+    {.key = "ego_width_m", .type = F_NUM, .off = OFF(sel_need_t, ego_width_m)},
+    {.key = "mount_x_m", .type = F_NUM, .off = OFF(sel_need_t, mount_x_m)},
+    {.key = "ped_height_m", .type = F_NUM, .off = OFF(sel_need_t, ped_height_m)},
+    {.key = "scene_speed_mps", .type = F_NUM, .off = OFF(sel_need_t, scene_speed_mps)},
+    {.key = "base_density_per_m2", .type = F_NUM, .off = OFF(sel_need_t, base_density_per_m2)},
+    ARRAY("sidewalks", sel_band_t, sidewalks, n_sidewalks, band_fields, SEL_MAX_SIDEWALKS),
+    ARRAY("crossings", sel_band_t, crossings, n_crossings, band_fields, SEL_MAX_CROSSINGS),
+    ARRAY("sightings", sel_sighting_t, sightings, n_sightings, sighting_fields, SEL_MAX_SIGHTINGS),
+    {.key = "sighting_sigma_m", .type = F_NUM, .off = OFF(sel_need_t, sighting_sigma_m)},
+    {.key = "walk_speed_mps", .type = F_NUM, .off = OFF(sel_need_t, walk_speed_mps)},
+    {.key = "sighting_memory_s", .type = F_NUM, .off = OFF(sel_need_t, sighting_memory_s)},
+    {.key = "delivery_prior_frames", .type = F_NUM, .off = OFF(sel_need_t, delivery_prior_frames)},
+    {.key = NULL, .type = F_NUM}};
 static const field_t vehicle_fields[] = {
-    {"id", F_INT, OFF(sel_vehicle_t, id), NULL, 1, NULL},
-    {"x", F_NUM, OFF(sel_vehicle_t, x), NULL, 1, NULL},
-    {"y", F_NUM, OFF(sel_vehicle_t, y), NULL, 0, NULL},
-    {"lane", F_INT, OFF(sel_vehicle_t, lane), NULL, 0, NULL},
-    {"speed_mps", F_NUM, OFF(sel_vehicle_t, speed_mps), NULL, 0, NULL},
-    {"beta", F_NUM, OFF(sel_vehicle_t, beta), NULL, 0, NULL},
-    {"mean_delay_ms", F_NUM, OFF(sel_vehicle_t, mean_delay_ms), NULL, 0, NULL},
-    {"tx_power_dbm", F_NUM, OFF(sel_vehicle_t, tx_power_dbm), NULL, 0, NULL},
-    {"demand_bits", F_NUM, OFF(sel_vehicle_t, demand_bits), NULL, 0, NULL},
-    {"candidate", F_BOOL, OFF(sel_vehicle_t, candidate), NULL, 0, NULL},
-    {"visibility_m", F_NUM, OFF(sel_vehicle_t, visibility_m), NULL, 0, NULL},
-    {NULL, F_NUM, 0, NULL, 0, NULL}};
+    {.key = "id", .type = F_INT, .off = OFF(sel_vehicle_t, id), .required = 1},
+    {.key = "x", .type = F_NUM, .off = OFF(sel_vehicle_t, x), .required = 1},
+    {.key = "y", .type = F_NUM, .off = OFF(sel_vehicle_t, y)},
+    {.key = "lane", .type = F_INT, .off = OFF(sel_vehicle_t, lane)},
+    {.key = "speed_mps", .type = F_NUM, .off = OFF(sel_vehicle_t, speed_mps)},
+    {.key = "beta", .type = F_NUM, .off = OFF(sel_vehicle_t, beta)},
+    {.key = "mean_delay_ms", .type = F_NUM, .off = OFF(sel_vehicle_t, mean_delay_ms)},
+    {.key = "tx_power_dbm", .type = F_NUM, .off = OFF(sel_vehicle_t, tx_power_dbm)},
+    {.key = "demand_bits", .type = F_NUM, .off = OFF(sel_vehicle_t, demand_bits)},
+    {.key = "candidate", .type = F_BOOL, .off = OFF(sel_vehicle_t, candidate)},
+    {.key = "visibility_m", .type = F_NUM, .off = OFF(sel_vehicle_t, visibility_m)},
+    {.key = "heading_deg", .type = F_NUM, .off = OFF(sel_vehicle_t, heading_deg)},
+    {.key = "hfov_deg", .type = F_NUM, .off = OFF(sel_vehicle_t, hfov_deg)},
+    {.key = "length_m", .type = F_NUM, .off = OFF(sel_vehicle_t, length_m)},
+    {.key = "width_m", .type = F_NUM, .off = OFF(sel_vehicle_t, width_m)},
+    {.key = "frame_delivery", .type = F_NUM, .off = OFF(sel_vehicle_t, frame_delivery)},
+    {.key = "frame_count", .type = F_INT, .off = OFF(sel_vehicle_t, frame_count)},
+    {.key = NULL, .type = F_NUM}};
 /* Top level; "vehicles" is handled apart. */
 static const field_t top_fields[] = {
-    {"M", F_INT, OFF(sel_instance_t, M), NULL, 1, NULL},
-    {"visibility_m", F_NUM, OFF(sel_instance_t, visibility_m), NULL, 0, NULL},
-    {"decay_per_m", F_NUM, OFF(sel_instance_t, decay_per_m), NULL, 0, NULL},
-    {"coverage", F_COVERAGE, OFF(sel_instance_t, coverage), NULL, 0, NULL},
-    {"channel_aware", F_BOOL, OFF(sel_instance_t, channel_aware), NULL, 0, NULL},
-    {"max_delay_ms", F_NUM, OFF(sel_instance_t, max_delay_ms), NULL, 0, NULL},
-    {"camera", F_OBJ, OFF(sel_instance_t, camera), camera_fields, 0, NULL},
-    {"weights", F_OBJ, OFF(sel_instance_t, weights), weight_fields, 0, NULL},
-    {"blur_ref_speed_mps", F_NUM, OFF(sel_instance_t, blur_ref_speed_mps), NULL, 0, NULL},
-    {"ego", F_OBJ, 0, ego_fields, 0, NULL},
-    {"rb", F_OBJ, OFF(sel_instance_t, rb), rb_fields, 0, NULL},
-    {NULL, F_NUM, 0, NULL, 0, NULL}};
+    {.key = "M", .type = F_INT, .off = OFF(sel_instance_t, M), .required = 1},
+    {.key = "objective", .type = F_ENUM, .off = OFF(sel_instance_t, objective), .names = objective_names},
+    {.key = "need", .type = F_OBJ, .off = OFF(sel_instance_t, need), .sub = need_fields},
+    {.key = "visibility_m", .type = F_NUM, .off = OFF(sel_instance_t, visibility_m)},
+    {.key = "decay_per_m", .type = F_NUM, .off = OFF(sel_instance_t, decay_per_m)},
+    {.key = "coverage", .type = F_COVERAGE, .off = OFF(sel_instance_t, coverage)},
+    {.key = "channel_aware", .type = F_BOOL, .off = OFF(sel_instance_t, channel_aware)},
+    {.key = "max_delay_ms", .type = F_NUM, .off = OFF(sel_instance_t, max_delay_ms)},
+    {.key = "camera", .type = F_OBJ, .off = OFF(sel_instance_t, camera), .sub = camera_fields},
+    {.key = "weights", .type = F_OBJ, .off = OFF(sel_instance_t, weights), .sub = weight_fields},
+    {.key = "blur_ref_speed_mps", .type = F_NUM, .off = OFF(sel_instance_t, blur_ref_speed_mps)},
+    {.key = "ego", .type = F_OBJ, .sub = ego_fields},
+    {.key = "rb", .type = F_OBJ, .off = OFF(sel_instance_t, rb), .sub = rb_fields},
+    {.key = NULL, .type = F_NUM}};
 
 /* Fills base from object o by table t; path names the object in messages. */
 static int fill(const cJSON *o, const field_t *t, char *base, const char *path, int *vis_flag, char *err,
@@ -142,6 +198,36 @@ static int fill(const cJSON *o, const field_t *t, char *base, const char *path, 
                 return rc;
             break;
         }
+        case F_ENUM: {
+            int v = -1;
+            for (int k = 0; cJSON_IsString(it) && f->names[k]; k++)
+                if (strcmp(it->valuestring, f->names[k]) == 0)
+                    v = k;
+            if (v < 0)
+                return fail(err, errlen, "%s: expected \"%s\" or \"%s\"", where, f->names[0], f->names[1]);
+            memcpy(dst, &v, sizeof v);
+            break;
+        }
+        case F_ARRAY: {
+            if (!cJSON_IsArray(it))
+                return fail(err, errlen, "%s: not an array", where);
+            if (cJSON_GetArraySize(it) > f->capacity)
+                return fail(err, errlen, "%s: %d entries, capacity is %d", where, cJSON_GetArraySize(it), f->capacity);
+            int k = 0;
+            for (const cJSON *e = it->child; e; e = e->next, k++) {
+                char ewhere[180];
+                (void)snprintf(ewhere, sizeof ewhere, "%s[%d]", where, k);
+                char *elem = dst + (size_t)k * f->elem;
+                memset(elem, 0, f->elem);
+                if (f->sub == sighting_fields)      /* a sighting counts one pedestrian, fresh */
+                    ((sel_sighting_t *)(void *)elem)->weight = 1.0;
+                const int rc = fill(e, f->sub, elem, ewhere, NULL, err, errlen);
+                if (rc != CP_OK)
+                    return rc;
+            }
+            memcpy(base + f->count_off, &k, sizeof k);
+            break;
+        }
         }
     }
     for (const field_t *f = t; f->key; f++)
@@ -151,6 +237,7 @@ static int fill(const cJSON *o, const field_t *t, char *base, const char *path, 
 }
 
 _Static_assert(sizeof(int) == sizeof(int32_t), "F_INT and F_BOOL store 32-bit ints");
+_Static_assert(sizeof(sel_objective_t) == sizeof(int) && sizeof(sel_urgency_t) == sizeof(int), "F_ENUM stores ints");
 
 int sel_instance_from_json(const char *text, sel_instance_t *inst, char *err, size_t errlen)
 {
@@ -249,6 +336,10 @@ int sel_result_to_json(const sel_result_t *r, const sel_params_t *p, int64_t dea
         put(buf, cap, &len, "%s{\"id\": %d, \"slots\": %d}", i ? ", " : "", (int)r->selected[i], (int)r->slots[i]);
     put(buf, cap, &len, "], \"F2\": %.10g, \"F\": %.10g, \"goodput_bps\": %.10g, \"energy_j\": %.10g", r->F2, r->F,
         r->goodput_bps, r->energy_j);
+    put(buf, cap, &len, ", \"objective\": \"%s\"", sel_objective_name(r->objective));
+    if (r->objective == SEL_OBJECTIVE_NEED)
+        put(buf, cap, &len, ", \"need_covered\": %.10g, \"need_total\": %.10g, \"grid_cells\": %d, \"grid_dropped\": %d",
+            r->need_covered, r->need_total, r->grid_cells, r->grid_dropped);
     put(buf, cap, &len, ", \"evaluations\": %lld", (long long)r->evaluations);
     if (r->elapsed_ns >= 0)
         put(buf, cap, &len, ", \"elapsed_us\": %.3f", (double)r->elapsed_ns / 1e3);

@@ -1,5 +1,5 @@
-/* JSON instances and results for cp-select (specs/selection.md sections 1
- * and 6), read with libcjson. Separate from cp_select so the library the ego
+/* JSON instances and results for cp-select (docs/selection.md sections 2
+ * and 10), read with libcjson. Separate from cp_select so the library the ego
  * links has no I/O. */
 #ifndef SEL_INSTANCE_JSON_H
 #define SEL_INSTANCE_JSON_H

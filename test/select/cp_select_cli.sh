@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# cp-select bad-input test (specs/selection.md section 6): every kind of bad
+# cp-select bad-input test (docs/selection.md section 11): every kind of bad
 # input exits 2 with exactly one line on stderr naming the field or flag;
 # a good instance exits 0 with one JSON object. usage: cp_select_cli.sh CP_SELECT
 set -u
@@ -77,6 +77,30 @@ expect_bad "bad --seed" "--seed: '-3'" --instance "$T/good.json" --seed -3
 expect_bad "bad --deadline-us" "--deadline-us: '10ms'" --instance "$T/good.json" --deadline-us 10ms
 big=$(for i in $(seq 0 59); do veh "$i" "$((i * 5))"; [ "$i" -lt 59 ] && printf ', '; done)
 expect_bad "joint too large" "too many subsets" --instance "$(file big "{\"M\": 8, \"vehicles\": [$big]}")" --algo exact --joint
+
+# need mode: a good instance, then its inputs broken one at a time
+need='"objective": "need", "visibility_m": 30, "need": {"sidewalks": [{"lo_m": 5, "hi_m": 7, "density_per_m2": 0.02}], "sightings": [{"x": 50, "y": 1, "age_s": 1}]}'
+printf '{%s, %s}' "$(good_body)" "$need" >"$T/need.json"
+if out=$("$BIN" --instance "$T/need.json" --algo exact 2>"$T/err") && [ ! -s "$T/err" ] \
+   && printf '%s' "$out" | grep -q '"objective": "need", "need_covered": [0-9.e-]*, "need_total": [0-9.e-]*, "grid_cells": 525'; then
+  echo "ok   need instance: $out"
+else
+  echo "FAIL need instance: $out $(cat "$T/err")"; fails=$((fails + 1))
+fi
+nb() { printf '{"M": 2, "objective": "need", %s, "vehicles": [%s]}' "$1" "${2:-$(veh 1 10)}"; }
+expect_bad "objective unknown" "objective: expected \"paper\" or \"need\"" --instance "$(file obj '{"M": 2, "objective": "best", "vehicles": []}')"
+expect_bad "urgency unknown" "need.urgency: expected" --instance "$(file urg "$(nb '"need": {"urgency": "soon"}')")"
+expect_bad "need unknown key" "need.cell_m: unknown key" --instance "$(file nkey "$(nb '"need": {"cell_m": 2}')")"
+expect_bad "grid too fine" "need.cell_x_m: 1500 cells along x" --instance "$(file fine "$(nb '"need": {"cell_x_m": 0.1}')")"
+expect_bad "band reversed" "need.sidewalks[0].hi_m" --instance "$(file band "$(nb '"need": {"sidewalks": [{"lo_m": 3, "hi_m": 1, "density_per_m2": 0.1}]}')")"
+expect_bad "band missing field" "need.crossings[0].density_per_m2: missing" --instance "$(file bandm "$(nb '"need": {"crossings": [{"lo_m": 3, "hi_m": 5}]}')")"
+expect_bad "sightings not array" "need.sightings: not an array" --instance "$(file sna "$(nb '"need": {"sightings": {}}')")"
+sights=$(for i in $(seq 0 64); do printf '{"x": %s, "y": 0}' "$i"; [ "$i" -lt 64 ] && printf ', '; done)
+expect_bad "too many sightings" "need.sightings: 65 entries, capacity is 64" --instance "$(file sman "$(nb "\"need\": {\"sightings\": [$sights]}")")"
+expect_bad "negative age" "need.sightings[0].age_s" --instance "$(file age "$(nb '"need": {"sightings": [{"x": 1, "y": 0, "age_s": -2}]}')")"
+expect_bad "hfov out of range" "vehicles[0].hfov_deg: 200" --instance "$(file fov "$(nb '"need": {}' "$(veh 1 10 ', "hfov_deg": 200')")")"
+expect_bad "frame delivery > 1" "vehicles[0].frame_delivery" --instance "$(file fd "$(nb '"need": {}' "$(veh 1 10 ', "frame_delivery": 1.5')")")"
+expect_bad "frame count fractional" "vehicles[0].frame_count: expected an integer" --instance "$(file fc "$(nb '"need": {}' "$(veh 1 10 ', "frame_count": 2.5')")")"
 
 if [ "$fails" -ne 0 ]; then echo "$fails failure(s)"; exit 1; fi
 echo "all cp-select bad-input checks passed"

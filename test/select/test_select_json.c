@@ -1,5 +1,5 @@
-/* The JSON instance reader and result writer (specs/selection.md sections 1
- * and 6): the spec's example parses to the values it shows, missing optional
+/* The JSON instance reader and result writer (docs/selection.md sections 2
+ * and 10): the spec's example parses to the values it shows, missing optional
  * fields take the defaults, and the writer reports a short buffer. Bad input
  * is covered end to end by cp_select_cli.sh. */
 #include <setjmp.h>
@@ -114,10 +114,57 @@ static void test_result_json(void **state)
     assert_int_equal(sel_result_to_json(&r, &p, -1, buf, 40), CP_ERR_FULL);
 }
 
+/* The need mode's keys land in their fields; arrays fill their counts. */
+static void test_need_keys(void **state)
+{
+    (void)state;
+    static const char need[] =
+        "{\"M\": 2, \"objective\": \"need\", \"visibility_m\": 30,\n"
+        " \"need\": {\"x_min_m\": -5, \"x_max_m\": 95, \"y_min_m\": -3, \"y_max_m\": 9, \"cell_x_m\": 2.5,\n"
+        "  \"cell_y_m\": 1.5, \"urgency\": \"distance\", \"horizon_s\": 3, \"ego_hfov_deg\": 70, \"ego_length_m\": 5,\n"
+        "  \"ego_width_m\": 2, \"mount_x_m\": 1.0, \"ped_height_m\": 1.6, \"scene_speed_mps\": 0.5,\n"
+        "  \"base_density_per_m2\": 0.004, \"sidewalks\": [{\"lo_m\": -3, \"hi_m\": -1.5, \"density_per_m2\": 0.03}],\n"
+        "  \"crossings\": [{\"lo_m\": 40, \"hi_m\": 44, \"density_per_m2\": 0.05},\n"
+        "                {\"lo_m\": 70, \"hi_m\": 73, \"density_per_m2\": 0.01}],\n"
+        "  \"sightings\": [{\"x\": 50, \"y\": 2, \"age_s\": 1.5, \"weight\": 0.7}, {\"x\": 20, \"y\": -1}],\n"
+        "  \"sighting_sigma_m\": 0.8, \"walk_speed_mps\": 1.2, \"sighting_memory_s\": 6, \"delivery_prior_frames\": 4},\n"
+        " \"vehicles\": [{\"id\": 1, \"x\": 30, \"heading_deg\": -3, \"hfov_deg\": 90, \"length_m\": 12,\n"
+        "   \"width_m\": 2.5, \"frame_delivery\": 0.7, \"frame_count\": 9}]}";
+    char err[160] = "";
+    assert_int_equal(sel_instance_from_json(need, &inst, err, sizeof err), 0);
+    assert_int_equal(inst.objective, SEL_OBJECTIVE_NEED);
+    const sel_need_t *n = &inst.need;
+    assert_true(n->x_min_m == -5 && n->x_max_m == 95 && n->y_min_m == -3 && n->y_max_m == 9);
+    assert_true(n->cell_x_m == 2.5 && n->cell_y_m == 1.5);
+    assert_int_equal(n->urgency, SEL_URGENCY_DISTANCE);
+    assert_true(n->horizon_s == 3 && n->ego_hfov_deg == 70 && n->ego_length_m == 5 && n->ego_width_m == 2);
+    assert_true(n->mount_x_m == 1.0 && n->ped_height_m == 1.6 && n->scene_speed_mps == 0.5);
+    assert_true(n->base_density_per_m2 == 0.004);
+    assert_int_equal(n->n_sidewalks, 1);
+    assert_true(n->sidewalks[0].lo_m == -3 && n->sidewalks[0].hi_m == -1.5 && n->sidewalks[0].density_per_m2 == 0.03);
+    assert_int_equal(n->n_crossings, 2);
+    assert_true(n->crossings[1].lo_m == 70 && n->crossings[1].hi_m == 73 && n->crossings[1].density_per_m2 == 0.01);
+    assert_int_equal(n->n_sightings, 2);
+    assert_true(n->sightings[0].x_m == 50 && n->sightings[0].y_m == 2 && n->sightings[0].age_s == 1.5);
+    assert_true(n->sightings[0].weight == 0.7);
+    assert_true(n->sightings[1].age_s == 0 && n->sightings[1].weight == 1.0);   /* a fresh, whole sighting */
+    assert_true(n->sighting_sigma_m == 0.8 && n->walk_speed_mps == 1.2 && n->sighting_memory_s == 6);
+    assert_true(n->delivery_prior_frames == 4);
+    const sel_vehicle_t *v = &inst.vehicles[0];
+    assert_true(v->heading_deg == -3 && v->hfov_deg == 90 && v->length_m == 12 && v->width_m == 2.5);
+    assert_true(v->frame_delivery == 0.7);
+    assert_int_equal(v->frame_count, 9);
+    /* defaults of the need mode when the object is absent */
+    assert_int_equal(sel_instance_from_json("{\"M\": 1, \"vehicles\": []}", &inst, err, sizeof err), 0);
+    assert_int_equal(inst.objective, SEL_OBJECTIVE_PAPER);
+    assert_true(inst.need.cell_x_m == 2.0 && inst.need.x_max_m == 150.0 && inst.need.n_sightings == 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_example),
+        cmocka_unit_test(test_need_keys),
         cmocka_unit_test(test_defaults),
         cmocka_unit_test(test_errors),
         cmocka_unit_test(test_result_json),
