@@ -1,6 +1,7 @@
-/* sel-bench: the selector benchmark of issue 3. Decision latency (p50, p99,
- * max) of exact and GA at (N=10, M=3) and (N=64, M=8) over random instances
- * with the paper's distributions (sel_gen.h), the GA's agreement with the
+/* sel-bench: the selector benchmark. Decision latency (p50, p99, max) of
+ * exact and GA at (N=10, M=3) and (N=64, M=8), for the paper's objective and
+ * the need objective, over random instances with the paper's distributions
+ * (sel_gen.h; need mode: sel_gen_need_instance), the GA's agreement with the
  * exact optimum, heap allocations per solve (malloc, calloc, realloc and
  * free are wrapped at link time and counted) and the workspace's static
  * size. Timings are whatever this machine gives in this run.
@@ -78,6 +79,8 @@ static void percentiles(stats_t *s, int n)
 
 /* Solves n instances of (N, M) with p; fills opt_F1 when record, otherwise
  * counts how often F1 equals opt_F1. Returns the stats. */
+static int need_mode;                        /* run(): draw need-mode instances */
+
 static stats_t run(const char *name, int N, int M, int channel_aware, const sel_params_t *p0, int64_t deadline_ns,
                    int n, uint64_t seed, int record, int *equal, double *ratio_sum)
 {
@@ -97,7 +100,10 @@ static stats_t run(const char *name, int N, int M, int channel_aware, const sel_
     if (ratio_sum)
         *ratio_sum = 0;
     for (int i = 0; i < n; i++) {
-        sel_gen_instance(&cfg, &rng, &inst);
+        if (need_mode)
+            sel_gen_need_instance(&cfg, &rng, &inst);
+        else
+            sel_gen_instance(&cfg, &rng, &inst);
         sel_params_t p = *p0;
         p.seed = seed + (uint64_t)i;
         sel_result_t r;
@@ -246,6 +252,22 @@ int main(int argc, char **argv)
     joint.joint = 1;
     s = run("exact joint N=10 M=3 (enumeration)", 10, 3, 0, &joint, 0, n, seed, 1, NULL, NULL);
     print(csv, &s);
+
+    /* The need objective (select_need.h), same sizes; exact is branch and bound. */
+    need_mode = 1;
+    s = run("need exact N=10 M=3 (B&B)", 10, 3, 0, &exact, 0, n, seed + 11, 1, NULL, NULL);
+    print(csv, &s);
+    (void)snprintf(label, sizeof label, "need ga N=10 M=3 (defaults)");
+    s = run(label, 10, 3, 0, &ga, 0, n, seed + 11, 0, &eq, &ratio);
+    print(csv, &s);
+    printf("  GA == exact optimum on %d / %d = %.3f %%; mean F1 ratio %.6f\n", eq, n, 100.0 * eq / n, ratio / n);
+    const int nb = n < 1000 ? n : 1000;
+    s = run("need exact N=64 M=8 (B&B)", 64, 8, 0, &exact, 0, nb, seed + 13, 1, NULL, NULL);
+    print(csv, &s);
+    s = run("need ga N=64 M=8 (defaults, 1 ms deadline)", 64, 8, 0, &ga, CP_NS_PER_MS, nb, seed + 13, 0, &eq, &ratio);
+    print(csv, &s);
+    printf("  mean F1 GA / exact = %.6f; equal on %.2f %%\n", ratio / s.n, 100.0 * eq / s.n);
+    need_mode = 0;
     if (csv && fclose(csv) != 0) {
         fprintf(stderr, "sel-bench: %s: write failed\n", csv_path);
         return 1;

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# select.sh: the selector benchmark (issue 3): latency p50/p99/max of exact and
-# GA at N=10/M=3 and N=64/M=8, GA optimality, heap allocations per solve and
+# select.sh: the selector benchmark: latency p50/p99/max of exact and
+# GA at N=10/M=3 and N=64/M=8 for the paper and need objectives, GA optimality, heap allocations per solve and
 # the workspace size. Builds build/ if needed; prints the table and writes
 # the CSV to --out (default runs/bench/select.csv).
 # usage: tools/bench/select.sh [--instances N] [--out FILE] [sel-bench flags...]
