@@ -18,30 +18,41 @@
 
 /* ---- one camera ---------------------------------------------------------- */
 
-void sel_cam_init(const sel_instance_t *in, int i, sel_cam_t *cam)
-{
-    sel_cam_setup(in, i, cam, 0);
-}
-
-void sel_cam_setup(const sel_instance_t *in, int i, sel_cam_t *cam, int every_occluder)
+void sel_feet(const sel_instance_t *in, sel_foot_t *feet)
 {
     const sel_need_t *n = &in->need;
-    double x = 0, y = 0, h = 0, speed = in->ego_speed_mps, hfov = n->ego_hfov_deg, vis = in->visibility_m;
+    feet[0] = (sel_foot_t){0.0, 0.0, 1.0, 0.0, n->ego_length_m / 2, n->ego_width_m / 2,
+                           0.5 * hypot(n->ego_length_m, n->ego_width_m)};
+    for (int j = 0; j < in->n_vehicles; j++) {
+        const sel_vehicle_t *o = &in->vehicles[j];
+        const double h = o->heading_deg * DEG;
+        feet[j + 1] = (sel_foot_t){o->x, o->y, cos(h), sin(h), o->length_m / 2, o->width_m / 2,
+                                   0.5 * hypot(o->length_m, o->width_m)};
+    }
+}
+
+void sel_cam_init(const sel_instance_t *in, const sel_foot_t *feet, int i, sel_cam_t *cam)
+{
+    sel_cam_setup(in, feet, i, cam, 0);
+}
+
+void sel_cam_setup(const sel_instance_t *in, const sel_foot_t *feet, int i, sel_cam_t *cam, int every_occluder)
+{
+    const sel_need_t *n = &in->need;
+    double speed = in->ego_speed_mps, hfov = n->ego_hfov_deg, vis = in->visibility_m;
     if (i >= 0) {
         const sel_vehicle_t *v = &in->vehicles[i];
-        x = v->x;
-        y = v->y;
-        h = v->heading_deg * DEG;
         speed = v->speed_mps;
         hfov = v->hfov_deg;
         if (v->has_visibility)
             vis = v->visibility_m;
     }
+    const sel_foot_t *me = &feet[i + 1];
     cam->self = i;
-    cam->ux = cos(h);
-    cam->uy = sin(h);
-    cam->cx = x + n->mount_x_m * cam->ux;
-    cam->cy = y + n->mount_x_m * cam->uy;
+    cam->ux = me->c;
+    cam->uy = me->s;
+    cam->cx = me->x + n->mount_x_m * cam->ux;
+    cam->cy = me->y + n->mount_x_m * cam->uy;
     cam->cos_half = cos(hfov * DEG / 2);
     sel_reach_row(vis, &cam->reach);
     const double rx = speed * cam->ux - n->scene_speed_mps, ry = speed * cam->uy;
@@ -52,25 +63,18 @@ void sel_cam_setup(const sel_instance_t *in, int i, sel_cam_t *cam, int every_oc
     for (int j = -1; j < in->n_vehicles; j++) {
         if (j == i)
             continue;
-        double ox = 0, oy = 0, oh = 0, L = n->ego_length_m, W = n->ego_width_m;
-        if (j >= 0) {
-            const sel_vehicle_t *o = &in->vehicles[j];
-            ox = o->x;
-            oy = o->y;
-            oh = o->heading_deg * DEG;
-            L = o->length_m;
-            W = o->width_m;
-        }
-        const double dx = ox - cam->cx, dy = oy - cam->cy, reach = cam->reach.range_m + 0.5 * hypot(L, W);
+        const sel_foot_t *f = &feet[j + 1];
+        const double ox = f->x, oy = f->y;
+        const double dx = ox - cam->cx, dy = oy - cam->cy, reach = cam->reach.range_m + f->rad;
         if (!every_occluder && dx * dx + dy * dy > reach * reach)
             continue;
         sel_occ_t *oc = &cam->occ[cam->n_occ];
         oc->x = ox;
         oc->y = oy;
-        oc->c = cos(oh);
-        oc->s = sin(oh);
-        oc->hl = L / 2;
-        oc->hw = W / 2;
+        oc->c = f->c;
+        oc->s = f->s;
+        oc->hl = f->hl;
+        oc->hw = f->hw;
         /* a camera inside a footprint (overlapping vehicles: implausible
          * input) is not blinded by it */
         const double lx = dx * oc->c + dy * oc->s, ly = -dx * oc->s + dy * oc->c;
@@ -94,7 +98,7 @@ void sel_cam_setup(const sel_instance_t *in, int i, sel_cam_t *cam, int every_oc
         const double gx = fabs(lx) - oc->hl > 0 ? fabs(lx) - oc->hl : 0, gy = fabs(ly) - oc->hw > 0 ? fabs(ly) - oc->hw : 0;
         oc->near2 = gx * gx + gy * gy;
         /* wholly behind the camera's image plane, or beyond its range: no shadow in the wedge */
-        const double ahead = (dx * cam->ux + dy * cam->uy) + 0.5 * hypot(L, W);
+        const double ahead = (dx * cam->ux + dy * cam->uy) + f->rad;
         if (!every_occluder && (ahead < 0 || oc->near2 >= cam->reach.range_m * cam->reach.range_m))
             continue;
         cam->n_occ++;
@@ -174,8 +178,10 @@ int sel_detect_prob(const sel_instance_t *in, int i, double x, double y, double 
 {
     if (!in || !p || i < -1 || i >= in->n_vehicles || sel_validate(in, NULL, 0) != CP_OK)
         return CP_ERR_RANGE;
+    sel_foot_t feet[SEL_MAX_VEHICLES + 1];
+    sel_feet(in, feet);
     sel_cam_t cam;
-    sel_cam_init(in, i, &cam);
+    sel_cam_init(in, feet, i, &cam);
     *p = sel_cam_prob(&cam, x, y);
     return CP_OK;
 }
@@ -184,8 +190,10 @@ int sel_occluded(const sel_instance_t *in, int i, double x, double y)
 {
     if (!in || i < -1 || i >= in->n_vehicles || sel_validate(in, NULL, 0) != CP_OK)
         return CP_ERR_RANGE;
+    sel_foot_t feet[SEL_MAX_VEHICLES + 1];
+    sel_feet(in, feet);
     sel_cam_t cam;
-    sel_cam_setup(in, i, &cam, 1);
+    sel_cam_setup(in, feet, i, &cam, 1);
     return sel_cam_hidden(&cam, x, y);
 }
 
@@ -321,8 +329,10 @@ void sel_need_prepare(const sel_instance_t *in, sel_workspace_t *ws)
             ws->g_w[ix * ny + iy] *= u;
     }
     /* what the ego sees itself is not needed */
+    sel_foot_t feet[SEL_MAX_VEHICLES + 1];
+    sel_feet(in, feet);
     sel_cam_t cam;
-    sel_cam_init(in, -1, &cam);
+    sel_cam_init(in, feet, -1, &cam);
     cell_box_t b = wedge_box(n, ws, &cam);
     for (int ix = b.ix0; ix < b.ix1; ix++)
         for (int iy = b.iy0; iy < b.iy1; iy++) {
@@ -343,7 +353,7 @@ void sel_need_prepare(const sel_instance_t *in, sel_workspace_t *ws)
     for (int k = 0; k < ws->n_cand; k++) {
         ws->g_first[k] = used;
         const int i = ws->vidx[k];
-        sel_cam_init(in, i, &cam);
+        sel_cam_init(in, feet, i, &cam);
         const double q = sel_delivery_weight(in, i);
         b = wedge_box(n, ws, &cam);
         for (int ix = b.ix0; ix < b.ix1 && q > 0; ix++) {

@@ -83,9 +83,14 @@ typedef struct {
     sel_occ_t occ[SEL_MAX_VEHICLES + 1];
 } sel_cam_t;
 
+/* Every footprint once per instance: feet[0] the ego's, feet[j + 1] vehicle j's. */
+typedef struct {
+    double x, y, c, s, hl, hw, rad;   /* centre, heading cos/sin, half length/width, half diagonal */
+} sel_foot_t;
+void sel_feet(const sel_instance_t *inst, sel_foot_t *feet);
 /* Occluders within the camera's range (every_occluder: all of them). */
-void sel_cam_setup(const sel_instance_t *inst, int i, sel_cam_t *cam, int every_occluder);
-void sel_cam_init(const sel_instance_t *inst, int i, sel_cam_t *cam);
+void sel_cam_setup(const sel_instance_t *inst, const sel_foot_t *feet, int i, sel_cam_t *cam, int every_occluder);
+void sel_cam_init(const sel_instance_t *inst, const sel_foot_t *feet, int i, sel_cam_t *cam);
 double sel_cam_prob(const sel_cam_t *cam, double x, double y);
 int sel_cam_hidden(const sel_cam_t *cam, double x, double y);
 
