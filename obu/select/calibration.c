@@ -32,11 +32,12 @@
 
 #include "sel_priv.h"
 
-#define BLIND_M 3.46               /* ground enters the frame (see above) */
+#define BLIND_M SEL_REACH_BLIND_M
 #define CLEAR_INV_V 0.0
 
-static const double reach_d[] = {4.71, 5.0, 7.25, 10.47, 15.7, 20.0, 23.56, 30.0, 40.0};
-#define N_D ((int)(sizeof reach_d / sizeof reach_d[0]))
+const double sel_reach_d[SEL_REACH_POINTS] = {4.71, 5.0, 7.25, 10.47, 15.7, 20.0, 23.56, 30.0, 40.0};
+#define reach_d sel_reach_d
+#define N_D SEL_REACH_POINTS
 static const double reach_inv_v[] = {CLEAR_INV_V, 1.0 / 100, 1.0 / 50, 1.0 / 30};
 #define N_V ((int)(sizeof reach_inv_v / sizeof reach_inv_v[0]))
 static const double reach_p[N_V][N_D] = {
@@ -86,23 +87,6 @@ void sel_reach_row(double visibility_m, sel_reach_row_t *row)
             j++;
         row->seg[b] = (uint8_t)j;
     }
-}
-
-double sel_reach_row_prob(const sel_reach_row_t *row, double d_m)
-{
-    if (!(d_m >= 0 && d_m < row->range_m))
-        return 0.0;
-    const double d = d_m * row->dscale;
-    if (!(d > BLIND_M) || d >= reach_d[N_D - 1])
-        return 0.0;
-    if (d < reach_d[0])
-        return row->p[0] * (d - BLIND_M) / (reach_d[0] - BLIND_M);
-    /* the segment from the bucket index, then at most a step or two */
-    int lo = row->seg[(int)(d * SEL_REACH_BUCKETS_PER_M)];
-    while (reach_d[lo + 1] <= d)
-        lo++;
-    const double t = (d - reach_d[lo]) / (reach_d[lo + 1] - reach_d[lo]);
-    return row->p[lo] + t * (row->p[lo + 1] - row->p[lo]);
 }
 
 double sel_reach_prob(double d_m, double visibility_m)

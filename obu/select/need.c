@@ -1,4 +1,4 @@
-/* The need mode (docs/selection.md, "Need mode"; inputs in select_need.h):
+/* The need mode (docs/selection.md section 4; inputs in select_need.h):
  * the sensor model of one camera (wedge, occlusion, reach, blur), the cell
  * weights of the road grid, the per-candidate coverage entries, and the
  * expected covered weight G(S) with its incremental marginal gains (greedy,
@@ -137,7 +137,7 @@ static int crosses(const sel_cam_t *cam, const sel_occ_t *o, double px, double p
     return 1;
 }
 
-int sel_cam_hidden(const sel_cam_t *cam, double px, double py)
+static inline int hidden(const sel_cam_t *cam, double px, double py)
 {
     const double vx = px - cam->cx, vy = py - cam->cy, d2 = vx * vx + vy * vy;
     for (int k = 0; k < cam->n_occ; k++) {
@@ -151,6 +151,11 @@ int sel_cam_hidden(const sel_cam_t *cam, double px, double py)
     return 0;
 }
 
+int sel_cam_hidden(const sel_cam_t *cam, double px, double py)
+{
+    return hidden(cam, px, py);
+}
+
 static inline double cam_prob(const sel_cam_t *cam, double px, double py)
 {
     const double dx = px - cam->cx, dy = py - cam->cy;
@@ -162,7 +167,7 @@ static inline double cam_prob(const sel_cam_t *cam, double px, double py)
         return 0.0;                           /* outside the wedge (hfov < 180 deg) */
     const double d = sqrt(d2);
     const double p = sel_reach_row_prob(&cam->reach, d);
-    if (!(p > 0) || sel_cam_hidden(cam, px, py))
+    if (!(p > 0) || (cam->n_occ > 0 && hidden(cam, px, py)))
         return 0.0;
     return p * cam->blur;
 }

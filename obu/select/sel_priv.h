@@ -64,7 +64,25 @@ typedef struct {
     uint8_t seg[SEL_REACH_BUCKETS];        /* bucket -> segment, to skip the search */
 } sel_reach_row_t;
 void sel_reach_row(double visibility_m, sel_reach_row_t *row);
-double sel_reach_row_prob(const sel_reach_row_t *row, double d_m);
+extern const double sel_reach_d[SEL_REACH_POINTS];   /* the measured distances, m */
+#define SEL_REACH_BLIND_M 3.46                       /* the ground enters the frame */
+
+/* p of the row at camera distance d_m (inline: the need mode's inner loop). */
+static inline double sel_reach_row_prob(const sel_reach_row_t *row, double d_m)
+{
+    if (!(d_m >= 0 && d_m < row->range_m))
+        return 0.0;
+    const double d = d_m * row->dscale;
+    if (!(d > SEL_REACH_BLIND_M) || d >= sel_reach_d[SEL_REACH_POINTS - 1])
+        return 0.0;
+    if (d < sel_reach_d[0])
+        return row->p[0] * (d - SEL_REACH_BLIND_M) / (sel_reach_d[0] - SEL_REACH_BLIND_M);
+    int lo = row->seg[(int)(d * SEL_REACH_BUCKETS_PER_M)];   /* then at most a step or two */
+    while (sel_reach_d[lo + 1] <= d)
+        lo++;
+    const double t = (d - sel_reach_d[lo]) / (sel_reach_d[lo + 1] - sel_reach_d[lo]);
+    return row->p[lo] + t * (row->p[lo + 1] - row->p[lo]);
+}
 
 /* need.c: one camera of the sensor model (the ego's when self == -1). */
 typedef struct {
