@@ -188,7 +188,8 @@ static void gap_ga(const char *dir, int G, uint64_t seed)
 
 static void gap_joint(const char *dir, int G, uint64_t seed)
 {
-    FILE *f = open_csv(dir, "gap_joint.csv", "instance,slots,F_two_step,F_joint,F1_two_step,F1_joint,same_set");
+    FILE *f = open_csv(dir, "gap_joint.csv",
+                       "instance,slots,F_two_step,F_joint,F1_two_step,F1_joint,same_set,n_two_step,n_joint");
     sel_gen_cfg_t cfg;
     sel_gen_defaults(&cfg);
     cp_rng_t rng;
@@ -200,7 +201,8 @@ static void gap_joint(const char *dir, int G, uint64_t seed)
         const sel_result_t j = solve(&inst, SEL_ALGO_EXACT, SEL_ALLOC_EXACT, 1, 1, NULL);
         const int same = t.n_selected == j.n_selected &&
                          memcmp(t.selected, j.selected, sizeof t.selected[0] * (size_t)t.n_selected) == 0;
-        fprintf(f, "%d,%d,%.12f,%.12f,%.12f,%.12f,%d\n", i, cfg.slots, t.F, j.F, t.F1, j.F1, same);
+        fprintf(f, "%d,%d,%.12f,%.12f,%.12f,%.12f,%d,%d,%d\n", i, cfg.slots, t.F, j.F, t.F1, j.F1, same, t.n_selected,
+                j.n_selected);
     }
     close_csv(f);
 }

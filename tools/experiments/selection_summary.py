@@ -76,6 +76,12 @@ def main():
     lines.append(f"  gap (joint - two-step) / joint: mean {100 * rel.mean():.4f} %, max {100 * rel.max():.4f} %, "
                  f"mean where it differs {100 * (rel[differ].mean() if differ.any() else 0):.4f} %")
     lines.append(f"  min of joint - two-step over all instances: {diff.min():.3e} (never negative beyond rounding)")
+    if jt and "n_joint" in jt[0]:
+        nt = np.array([int(r["n_two_step"]) for r in jt])
+        nj = np.array([int(r["n_joint"]) for r in jt])
+        lines.append(f"  where they differ, the joint set has more helpers on {(differ & (nj > nt)).sum()}, fewer on "
+                     f"{(differ & (nj < nt)).sum()}, as many on {(differ & (nj == nt)).sum()}; mean size two-step "
+                     f"{nt.mean():.3f}, joint {nj.mean():.3f}")
     text = "\n".join(lines) + "\n"
     with open(os.path.join(out, "summary.txt"), "w") as f:
         f.write(text)
