@@ -1,5 +1,5 @@
-/* Greedy selection and the paper's selection baselines (docs/selection.md,
- * "Baselines"): random (seeded), nearest (close-car), farthest (far-car),
+/* Greedy selection and the paper's selection baselines (docs/selection.md section 8):
+ * random (seeded), nearest (close-car), farthest (far-car),
  * slowest (slow-car), each over the feasible candidates. */
 #include "sel_priv.h"
 

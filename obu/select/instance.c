@@ -1,5 +1,5 @@
 /* Instance defaults, validation, visual ranges and the algorithm names
- * (docs/selection.md sections 1, 2 and 3). */
+ * (docs/selection.md sections 2 to 4). */
 #include <math.h>
 #include <stdarg.h>
 #include <stdio.h>

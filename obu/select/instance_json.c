@@ -1,5 +1,5 @@
 /* Instance reader (libcjson) and result writer for cp-select
- * (docs/selection.md, "Instance file" and "Output"). Table-driven: each JSON
+ * (docs/selection.md sections 2 and 10). Table-driven: each JSON
  * object is walked key by key against the table of its fields, so an
  * unknown, misspelt or repeated key is an error rather than a silent
  * default; arrays of objects (sidewalks, crossings, sightings) are checked

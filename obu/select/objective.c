@@ -63,7 +63,7 @@ void sel_prepare(const sel_instance_t *in, sel_workspace_t *ws)
     }
     /* Throughput reference: what M helpers of the candidates' mean demand
      * ask for, fixed for the instance, so recruiting fewer helpers cannot
-     * raise the delivered share (docs/selection.md, step 2). */
+     * raise the delivered share (docs/selection.md section 5). */
     double dsum = 0;
     for (int k = 0; k < n; k++)
         dsum += in->vehicles[ws->vidx[k]].demand_bits;

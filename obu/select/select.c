@@ -34,7 +34,7 @@ uint64_t sel_cycle_seed(uint64_t run_seed, uint64_t cycle)
  * caller left them to the library (pop 0, stall -1): small instances keep the
  * paper-sized population; larger ones get a population and a patience that
  * grow with n, so N=64/M=8 reaches the exact optimum's neighbourhood within
- * the 1 ms deadline (docs/selection.md, "Solvers"). */
+ * the 1 ms deadline (docs/selection.md section 7). */
 static void scale_ga(sel_params_t *q, int n)
 {
     if (q->pop == 0)

@@ -1,5 +1,5 @@
 /* Inputs of the need-aware objective (objective mode SEL_OBJECTIVE_NEED,
- * docs/selection.md section "Need mode"); included by select.h.
+ * docs/selection.md section 4); included by select.h.
  *
  * The need objective asks "which M helpers deliver the most of what the ego
  * cannot see itself, where pedestrians are likely, weighted by how soon the

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# cp-select bad-input test (docs/selection.md section 11): every kind of bad
+# cp-select bad-input test (docs/selection.md section 12): every kind of bad
 # input exits 2 with exactly one line on stderr naming the field or flag;
 # a good instance exits 0 with one JSON object. usage: cp_select_cli.sh CP_SELECT
 set -u

@@ -1,4 +1,4 @@
-/* The need objective (docs/selection.md, "Need mode"; select_need.h):
+/* The need objective (docs/selection.md section 4; select_need.h):
  *  - the sensor model on hand-computed cases: wedge, heading, blind zone,
  *    occlusion by straight and turned footprints and by the ego, blur from
  *    the speed relative to the scene, the delivery weight;

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# selection.sh: the selection experiments of issue 3 in one command: the data
+# selection.sh: the selection experiments in one command: the data
 # behind the paper's Figs. 5-8 plus the GA optimality gap and the two-step vs
 # joint gap (build/bin/sel-experiment, fixed seeds), then the PNG plots and
 # summary.txt (tools/experiments/selection_*.py, the project venv).
