@@ -172,8 +172,10 @@ def same_file(a, b):
 
 
 def cmd_sync(src, dst):
-    """Makes DST a copy of SRC's git-visible files; unchanged files keep
-    their times so an existing build there stays incremental."""
+    """Makes DST a copy of SRC's git-visible files. Unchanged files keep
+    their times so an existing build there stays incremental; a changed
+    file gets the time of the copy (not the source's, which can be older
+    than an object built from another version of it there)."""
     files = set(git_files(src))
     copied = removed = 0
     for f in sorted(files):
@@ -181,7 +183,8 @@ def cmd_sync(src, dst):
         if same_file(a, b):
             continue
         os.makedirs(os.path.dirname(b), exist_ok=True)
-        shutil.copy2(a, b)
+        shutil.copyfile(a, b)
+        shutil.copymode(a, b)
         copied += 1
     for dirpath, dirnames, filenames in os.walk(dst):
         rel = os.path.relpath(dirpath, dst)
