@@ -13,6 +13,7 @@ add_library(cp_detect STATIC
   fusion_eval.cpp
   fusion_ground.cpp
   fusion_oracle.cpp
+  jpeg_header.cpp
   letterbox.cpp
   metrics.cpp
   model.cpp

@@ -29,8 +29,15 @@ int read_file(const std::string &path, std::string &text, std::string &err)
     char buf[65536];
     std::size_t k;
     text.clear();
-    while ((k = std::fread(buf, 1, sizeof buf, f)) > 0)
+    constexpr std::size_t kMaxBytes = 512u << 20;   /* far beyond any COCO file we read */
+    while ((k = std::fread(buf, 1, sizeof buf, f)) > 0) {
+        if (text.size() + k > kMaxBytes) {
+            std::fclose(f);
+            err = path + ": larger than " + std::to_string(kMaxBytes) + " bytes";
+            return CP_ERR_RANGE;
+        }
         text.append(buf, k);
+    }
     const bool bad = std::ferror(f) != 0;
     std::fclose(f);
     if (bad) {
@@ -64,6 +71,21 @@ bool get_number(const cJSON *o, const char *key, double &v)
     v = j->valuedouble;
     return true;
 }
+
+/* A whole number within [lo, hi], checked before any cast (a double out of
+ * the target type's range is undefined behaviour to cast). */
+bool get_whole(const cJSON *o, const char *key, long long lo, long long hi, long long &v)
+{
+    double d;
+    if (!get_number(o, key, d) || d != std::floor(d) || d < static_cast<double>(lo) || d > static_cast<double>(hi))
+        return false;
+    v = static_cast<long long>(d);
+    return true;
+}
+
+constexpr long long kIdMax = 1LL << 52;   /* ids exact in a double */
+constexpr long long kIntMax = 2147483647LL;
+constexpr long long kSideMax = 1LL << 20;
 
 bool get_bbox(const cJSON *o, Box &b)
 {
@@ -112,8 +134,8 @@ int coco_load_gt(const std::string &path, const std::string &category, CocoGt &o
     cJSON_ArrayForEach(c, cats)
     {
         const cJSON *name = cJSON_GetObjectItemCaseSensitive(c, "name");
-        double id;
-        if (cJSON_IsString(name) && category == name->valuestring && get_number(c, "id", id))
+        long long id;
+        if (cJSON_IsString(name) && category == name->valuestring && get_whole(c, "id", 0, kIntMax, id))
             out.category_id = static_cast<int>(id);
     }
     if (out.category_id < 0) {
@@ -126,15 +148,19 @@ int coco_load_gt(const std::string &path, const std::string &category, CocoGt &o
     cJSON_ArrayForEach(im, images)
     {
         CocoImage ci;
-        double id, w = 0, h = 0;
+        long long id, w = 0, h = 0;
         const cJSON *fn = cJSON_GetObjectItemCaseSensitive(im, "file_name");
-        if (!get_number(im, "id", id) || !cJSON_IsString(fn) || !fn->valuestring[0]) {
-            err = path + ": images[" + std::to_string(k) + "] needs a numeric id and a file_name";
+        if (!get_whole(im, "id", -kIdMax, kIdMax, id) || !cJSON_IsString(fn) || !fn->valuestring[0]) {
+            err = path + ": images[" + std::to_string(k) + "] needs a whole-number id and a file_name";
             return CP_ERR_PARSE;
         }
-        (void)get_number(im, "width", w);
-        (void)get_number(im, "height", h);
-        ci.id = static_cast<long long>(id);
+        if ((cJSON_GetObjectItemCaseSensitive(im, "width") && !get_whole(im, "width", 0, kSideMax, w)) ||
+            (cJSON_GetObjectItemCaseSensitive(im, "height") && !get_whole(im, "height", 0, kSideMax, h))) {
+            err = path + ": images[" + std::to_string(k) + "]: width and height must be whole numbers in [0, " +
+                  std::to_string(kSideMax) + "]";
+            return CP_ERR_PARSE;
+        }
+        ci.id = id;
         ci.file_name = fn->valuestring;
         ci.width = static_cast<int>(w);
         ci.height = static_cast<int>(h);
@@ -150,22 +176,23 @@ int coco_load_gt(const std::string &path, const std::string &category, CocoGt &o
     const cJSON *a;
     cJSON_ArrayForEach(a, anns)
     {
-        double img, cat, aid = k;
+        long long img, cat, aid = k;
         GtBox g;
-        if (!get_number(a, "image_id", img) || !get_number(a, "category_id", cat) || !get_bbox(a, g.box)) {
-            err = path + ": annotations[" + std::to_string(k) + "] needs image_id, category_id and bbox [x,y,w,h] (w,h >= 0)";
+        if (!get_whole(a, "image_id", -kIdMax, kIdMax, img) || !get_whole(a, "category_id", -kIntMax, kIntMax, cat) ||
+            !get_bbox(a, g.box) ||
+            (cJSON_GetObjectItemCaseSensitive(a, "id") && !get_whole(a, "id", -kIntMax, kIntMax, aid))) {
+            err = path + ": annotations[" + std::to_string(k) +
+                  "] needs whole-number image_id, category_id (and id) and bbox [x,y,w,h] (w,h >= 0)";
             return CP_ERR_PARSE;
         }
         ++k;
-        if (static_cast<int>(cat) != out.category_id)
+        if (cat != out.category_id)
             continue;
-        const auto it = index.find(static_cast<long long>(img));
+        const auto it = index.find(img);
         if (it == index.end()) {
-            err = path + ": annotations[" + std::to_string(k - 1) + "]: unknown image_id " +
-                  std::to_string(static_cast<long long>(img));
+            err = path + ": annotations[" + std::to_string(k - 1) + "]: unknown image_id " + std::to_string(img);
             return CP_ERR_PARSE;
         }
-        (void)get_number(a, "id", aid);
         g.id = static_cast<int>(aid);
         g.box.score = 1.0f;
         g.ignore = flag(a, "iscrowd") || flag(a, "ignore");
@@ -194,21 +221,22 @@ int coco_load_results(const std::string &path, const CocoGt &gt, std::vector<std
     const cJSON *r;
     cJSON_ArrayForEach(r, root.get())
     {
-        double img, score, cat = gt.category_id;
+        long long img, cat = gt.category_id;
+        double score;
         Box b;
-        if (!get_number(r, "image_id", img) || !get_number(r, "score", score) || !get_bbox(r, b)) {
-            err = path + ": result[" + std::to_string(k) + "] needs image_id, bbox [x,y,w,h] and score";
+        if (!get_whole(r, "image_id", -kIdMax, kIdMax, img) || !get_number(r, "score", score) || !get_bbox(r, b) ||
+            (cJSON_GetObjectItemCaseSensitive(r, "category_id") && !get_whole(r, "category_id", -kIntMax, kIntMax, cat))) {
+            err = path + ": result[" + std::to_string(k) + "] needs a whole-number image_id, bbox [x,y,w,h] and score";
             return CP_ERR_PARSE;
         }
-        (void)get_number(r, "category_id", cat);
-        const auto it = index.find(static_cast<long long>(img));
+        const auto it = index.find(img);
         if (it == index.end()) {
-            err = path + ": result[" + std::to_string(k) + "]: image_id " +
-                  std::to_string(static_cast<long long>(img)) + " is not in the ground truth";
+            err = path + ": result[" + std::to_string(k) + "]: image_id " + std::to_string(img) +
+                  " is not in the ground truth";
             return CP_ERR_PARSE;
         }
         ++k;
-        if (static_cast<int>(cat) != gt.category_id)
+        if (cat != gt.category_id)
             continue;
         b.score = static_cast<float>(score);
         dets[it->second].push_back(b);

@@ -17,6 +17,7 @@
 #include "cp_ground_truth_t.h"
 #include "fusion_eval.h"
 #include "fusion_oracle.h"
+#include "jpeg_header.h"
 #include "model_resolve.h"
 
 namespace cpd {
@@ -171,6 +172,20 @@ DetectNode::Source *DetectNode::source(int vehicle_id, bool create)
 void DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
                               std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now)
 {
+    /* The pixel count is checked before anything is decoded or copied. */
+    int w = 0, h = 0;
+    if (jpeg_header_size(static_cast<const std::uint8_t *>(jpeg), jpeg_size, w, h) < 0) {
+        ++stats_.bad_jpeg;
+        CP_WARN(EV_BAD_JPEG, "frame %lld of vehicle %d: no JPEG frame header (%d bytes); dropped",
+                static_cast<long long>(frame_id), vehicle_id, jpeg_size);
+        return;
+    }
+    if (!jpeg_size_acceptable(static_cast<const std::uint8_t *>(jpeg), jpeg_size, w, h)) {
+        ++stats_.too_large;
+        CP_WARN(EV_BAD_JPEG, "frame %lld of vehicle %d: JPEG claims %dx%d, beyond %dx%d or %lld px; dropped undecoded",
+                static_cast<long long>(frame_id), vehicle_id, w, h, kMaxImageSide, kMaxImageSide, kMaxImagePixels);
+        return;
+    }
     Source *s = source(vehicle_id, true);
     if (!s) {
         if (stats_.sources_full++ == 0)

@@ -52,6 +52,7 @@ struct DetectStats {
     long long cam_msgs = 0, helper_msgs = 0, gt_msgs = 0;
     long long bad_msgs = 0;        /* truncated / malformed / wrong ego id */
     long long bad_jpeg = 0;        /* JPEG that does not decode */
+    long long too_large = 0;       /* JPEG header unreadable or over the pixel cap (never decoded) */
     long long bad_camera = 0;      /* camera model unusable for fusion */
     long long dropped = 0;         /* pending frames replaced by a newer one */
     long long sources_full = 0;    /* frames of a helper beyond kMaxSources */

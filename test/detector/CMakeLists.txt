@@ -10,3 +10,5 @@ add_dependencies(test_detector_eval cp-eval)
 cp_add_script_test(NAME test_detector_live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_detect.sh LABEL scenario TIMEOUT 90 NETNS)
 # The benchmark, label bench: run by tools/bench/detector.sh, not by tools/test.sh.
 cp_add_script_test(NAME bench_detector COMMAND ${CMAKE_SOURCE_DIR}/tools/bench/detector.sh --quick LABEL bench TIMEOUT 900)
+# Hostile frames (pixel cap before decoding); its own file, next to the node tests.
+cp_add_test(NAME test_detector_hostile SOURCES test_detector_hostile.cpp LIBS cp_detect LABEL unit TIMEOUT 120)
