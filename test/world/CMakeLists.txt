@@ -1,5 +1,5 @@
 # cp-world tests (issue 6 item 8) and the render benchmark (label bench).
-foreach(t camera fog blur night scenario occlusion replay)
+foreach(t camera fog blur night scenario occlusion replay hostile)
   cp_add_test(NAME test_world_${t} SOURCES test_world_${t}.cpp LIBS cp_world LABEL unit TIMEOUT 120)
 endforeach()
 

@@ -58,7 +58,10 @@ struct Dataset {
     std::vector<std::vector<std::string>> frame_files;   /* per tick, parallel to frames */
 };
 
-/* Reads a dataset folder; throws std::runtime_error naming file and field. */
+/* Reads a dataset folder; throws std::runtime_error naming file and field.
+ * Bounded: no allocation is sized by a declared count (ticks), every file is
+ * read up to a size limit, every numeric field is finite and in range before
+ * it is cast, and every file it names stays inside dir. */
 Dataset load_dataset(const std::string &dir);
 
 /* Export mode: steps sim as fast as possible, writing every tick's states
@@ -66,8 +69,9 @@ Dataset load_dataset(const std::string &dir);
  * scenario's duration when max_frames <= 0). Returns the ticks run. */
 long run_export(Simulation &sim, const Scenario &sc, const std::string &dir, long max_frames);
 
-/* Reads a whole file into bytes; throws on failure. */
-std::vector<unsigned char> read_file_bytes(const std::string &path);
+/* Reads a whole file of at most max_bytes into bytes; throws on failure or
+ * when the file is larger. */
+std::vector<unsigned char> read_file_bytes(const std::string &path, std::size_t max_bytes);
 
 } // namespace cpw
 

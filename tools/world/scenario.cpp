@@ -282,7 +282,12 @@ PedestrianSpec parse_pedestrian(const cJSON *o, const std::string &p)
         if (!cJSON_IsArray(pt) || cJSON_GetArraySize(pt) != 2 || !cJSON_IsNumber(cJSON_GetArrayItem(pt, 0)) ||
             !cJSON_IsNumber(cJSON_GetArrayItem(pt, 1)))
             fail(ip, "must be [s_m, offset_m] (two numbers)");
-        d.path.push_back({cJSON_GetArrayItem(pt, 0)->valuedouble, cJSON_GetArrayItem(pt, 1)->valuedouble});
+        const double s_m = cJSON_GetArrayItem(pt, 0)->valuedouble, off = cJSON_GetArrayItem(pt, 1)->valuedouble;
+        if (!std::isfinite(s_m) || s_m < -1e5 || s_m > 1e5)
+            fail(ip + "[0]", "s_m must be finite and in [-1e+05, 1e+05], got " + num(s_m));
+        if (!std::isfinite(off) || off < -1e4 || off > 1e4)
+            fail(ip + "[1]", "offset_m must be finite and in [-1e+04, 1e+04], got " + num(off));
+        d.path.push_back({s_m, off});
     }
     const cJSON *sp = get(o, "speed_mps");
     if (sp && cJSON_IsNumber(sp) && sp->valuedouble < 0)
