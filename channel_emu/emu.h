@@ -50,6 +50,7 @@
 #define SL_EMU_MAX_OBU     CP_MAX_VEHICLES  /* OBUs (helpers and the ego)        */
 #define SL_EMU_QUEUE_CAP   32               /* packets queued per OBU            */
 #define SL_EMU_MAX_RES     SL_SPS_MAX_T2    /* resources per RRI of one OBU      */
+_Static_assert(SL_EMU_MAX_RES == CP_SL_MAX_RESOURCES, "cp-obu sizes its slot pool by CP_SL_MAX_RESOURCES");
 #define SL_EMU_MAX_BG      2048             /* simulated background vehicles     */
 #define SL_EMU_MAX_UE      (SL_EMU_MAX_OBU + SL_EMU_MAX_BG)
 #define SL_EMU_MAX_TX_SF   512              /* transmissions in one subframe     */

@@ -16,5 +16,12 @@
 #define CP_MAX_LINKS        128   /* directed links in one link_stats_t       */
 #define CP_MAX_SOURCES        8   /* vehicles merged into one fused object    */
 #define CP_MAX_JPEG_BYTES (512 * 1024) /* one JPEG on a local bus             */
+/* Across daemons: the resources of S sub-channels one OBU may hold per
+ * reservation interval in cp-chemu's Mode 4 scheduler. A helper holds one for
+ * its beacons plus its granted stream slots rounded up to whole resources,
+ * so an ego may grant at most S * (CP_SL_MAX_RESOURCES - 1) slots per period
+ * (cp-obu checks its slot pool against it at start-up; cp-chemu refuses a
+ * larger reservation). */
+#define CP_SL_MAX_RESOURCES 100
 
 #endif /* CP_LIMITS_H */

@@ -4,6 +4,7 @@
 #include <string.h>
 
 #include "cp_err.h"
+#include "cp_limits.h"
 #include "cp_log.h"
 #include "select.h"
 
@@ -111,6 +112,17 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
     }
     if (c->sl_subchannels != 2 && c->sl_subchannels != 4) {
         (void)snprintf(err, errlen, "sl_subchannels: %lld is not 2 or 4", c->sl_subchannels);
+        return CP_ERR_RANGE;
+    }
+    /* Limits across daemons: every helper's reservation must stay within
+     * what cp-chemu takes from one OBU (lcmtypes/cp_limits.h), or an honest
+     * grant gets all of the helper's packets refused. */
+    long long max_pool = c->sl_subchannels * (CP_SL_MAX_RESOURCES - 1);
+    if (c->rb_slots > max_pool) {
+        (void)snprintf(err, errlen,
+                       "rb_slots: %lld is more than the sidelink lets one helper reserve: %lld (%lld sub-channels x %d "
+                       "resources per interval, one kept for beacons)",
+                       c->rb_slots, max_pool, c->sl_subchannels, CP_SL_MAX_RESOURCES - 1);
         return CP_ERR_RANGE;
     }
     if (c->solver_budget_us > c->deadline_us) {

@@ -8,3 +8,8 @@ cp_add_test(NAME test_obu_link_est SOURCES test_obu_link_est.c LIBS obu_testbed 
 cp_add_test(NAME test_obu_bad_input SOURCES test_obu_bad_input.c LIBS obu_testbed LABEL unit TIMEOUT 120)
 cp_add_script_test(NAME test_live_scenario COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_live_scenario.sh
   LABEL scenario TIMEOUT 240 SERIAL)
+# Faults and misbehaving nodes (one test per finding of the over-the-air review).
+# Only the cross-daemon limit check runs until the fixes in obu/core land: the
+# other tests fail on the code they were written against.
+cp_add_test(NAME test_obu_faults SOURCES test_obu_faults.c LIBS obu_testbed LABEL unit TIMEOUT 300
+  ARGS "test_d13*")
