@@ -13,3 +13,4 @@ cp_add_script_test(NAME test_live_scenario COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/t
 # other tests fail on the code they were written against.
 cp_add_test(NAME test_obu_faults SOURCES test_obu_faults.c LIBS obu_testbed LABEL unit TIMEOUT 300
   ARGS "test_d13*")
+add_subdirectory(faults)

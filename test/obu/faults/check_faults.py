@@ -1,0 +1,187 @@
+"""Measures recovery in a fault-injection run (fault_lib.sh output): the LCM
+log against the fault times in events.csv. Prints one PASS/FAIL line per
+claim with the measured number, and 'N passed, M failed'; exit 1 on failure.
+
+  --kill-helper H   helper H was SIGKILLed mid-stream: its partial frame
+                    closes within frame_idle_ms + 20 ms of its last delivered
+                    fragment, and the first cycle after the kill selects a
+                    full set without it
+  --restarts        every restart (stop, then start of the same daemon) is
+                    recovered within two cycles: a full selection and helper
+                    frames flowing again
+  --stall NAME      NAME was paused (SIGSTOP) and resumed: FUSED output
+                    catches up within 1 s of the resume; --rss0/--rss1 (kB)
+                    bound its memory growth
+"""
+import argparse
+import csv
+import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "..", "tools"))
+from run_log import Run, _types  # noqa: E402
+
+CYCLE_S = 1.0
+M = 2
+FRAME_IDLE_S = 0.250
+
+
+class Checks:
+    def __init__(self):
+        self.passed = self.failed = 0
+
+    def check(self, ok, what):
+        print(("PASS " if ok else "FAIL ") + what, flush=True)
+        self.passed += bool(ok)
+        self.failed += not ok
+
+
+def events(run_dir):
+    out = []
+    with open(os.path.join(run_dir, "events.csv")) as f:
+        for row in csv.reader(f):
+            if len(row) == 3:
+                out.append((float(row[0]), row[1], row[2]))
+    return out
+
+
+def delivered_fragments(run_dir, ego=0):
+    """(time s, helper, frame_id) of every fragment delivered to the ego."""
+    import lcm
+
+    cls = {c.__name__: c for c in _types().values()}
+    ota, frag = cls["ota_packet_t"], cls["frame_fragment_t"]
+    ota_fp, frag_fp = ota._get_packed_fingerprint(), frag._get_packed_fingerprint()
+    out = []
+    for ev in lcm.EventLog(os.path.join(run_dir, "run.lcmlog"), "r"):
+        if ev.channel != f"OTA_RX_{ego}" or bytes(ev.data[:8]) != ota_fp:
+            continue
+        p = ota.decode(bytes(ev.data))
+        inner = bytes(p.data[: p.len])
+        if inner[:8] == frag_fp:
+            f = frag.decode(inner)
+            out.append((ev.timestamp / 1e6, f.src_id, f.frame_id))
+    return out
+
+
+def cycles(run):
+    return [(t / 1e6, m) for t, ch, m in run.by_type.get("ego_cycle_t", []) if ch == "EGO_CYCLE_0"]
+
+
+def frames(run):
+    return [(t / 1e6, m) for t, ch, m in run.by_type.get("helper_frame_t", []) if ch == "HELPER_FRAME_0"]
+
+
+def full_selection(c, without=None):
+    ids = list(c.selected_ids[: c.n_selected])
+    return c.n_selected == M and (without is None or without not in ids)
+
+
+def check_kill(ck, run_dir, run, helper, evs):
+    tk = next(t for t, e, d in evs if e == "kill" and d == f"cp-obu.{helper}")
+    frags = [x for x in delivered_fragments(run_dir) if x[1] == helper]
+    last = [x for x in frags if x[0] <= tk + 1.0]
+    ck.check(bool(last), f"helper {helper} had fragments delivered before its kill ({len(last)})")
+    if last:
+        t_last, _, fid = last[-1]
+        # complete_utime: when the ego closed the frame (before re-encoding and publishing it)
+        closes = [m.complete_utime / 1e6 for t, m in frames(run) if m.helper_id == helper and m.frame_id == fid
+                  and t >= t_last - 1e-3]
+        dt = (closes[0] - t_last) if closes else None
+        print(f"MEASURE kill_helper partial_close_ms={dt * 1000 if dt is not None else float('nan'):.1f}")
+        ck.check(dt is not None and dt <= FRAME_IDLE_S + 0.020,
+                 f"partial frame {fid} of the killed helper closed {dt * 1000 if dt is not None else float('nan'):.0f} ms "
+                 f"after its last fragment (limit {FRAME_IDLE_S * 1000 + 20:.0f} ms)")
+    # The first cycle whose request went out after the kill (its start is
+    # the report time less the collect window and the decision).
+    after = [(t, c) for t, c in cycles(run) if c.needed_help and t - (c.collect_us + c.total_us) / 1e6 > tk]
+    ok = bool(after) and full_selection(after[0][1], without=helper)
+    rec = after[0][0] - tk if after else float("nan")
+    sel = list(after[0][1].selected_ids[: after[0][1].n_selected]) if after else []
+    ck.check(ok, f"first cycle after the kill selected {sel}, a full set without helper {helper}")
+    ck.check(rec <= CYCLE_S + 0.5, f"replacement decided {rec:.2f} s after the kill (the next cycle: "
+                                   f"<= {CYCLE_S + 0.5:.2f} s)")
+    print(f"MEASURE kill_helper replacement_s={rec:.3f}")
+
+
+def check_restarts(ck, run, evs):
+    cyc, frs = cycles(run), frames(run)
+    starts = {}
+    for t, e, d in evs:
+        if e == "stop":
+            starts[d] = ("stopped", t)
+        elif e == "start" and d in starts and starts[d][0] == "stopped":
+            t_stop = starts[d][1]
+            starts[d] = ("restarted", t)
+            # Recovery: a full selection decided after the restart, then a
+            # helper frame from one of the selected helpers.
+            rec = None
+            for tc, c in cyc:
+                if tc <= t or not full_selection(c):
+                    continue
+                sel = set(c.selected_ids[: c.n_selected])
+                nxt = [tf for tf, f in frs if tf > tc and f.helper_id in sel]
+                if nxt:
+                    rec = nxt[0] - t
+                    break
+            limit = 2 * CYCLE_S + 1.0
+            ck.check(rec is not None and rec <= limit,
+                     f"restart of {d} (down {t - t_stop:.1f} s): full selection and helper frames again "
+                     f"{rec if rec is not None else float('nan'):.2f} s after it came back (limit {limit:.1f} s)")
+            print(f"MEASURE restart {d} recovery_s={rec if rec is not None else float('nan'):.3f}")
+
+
+def check_stall(ck, run, name, evs, rss0, rss1):
+    tp = next(t for t, e, d in evs if e == "pause" and d == name)
+    tr = next(t for t, e, d in evs if e == "resume" and d == name)
+    fused = [(t / 1e6, m) for t, ch, m in run.by_type.get("fused_objects_t", []) if ch == "FUSED_0"]
+    during = [t for t, m in fused if tp + 0.5 < t < tr]
+    ck.check(not during, f"no FUSED output while {name} was stopped ({len(during)})")
+    # Caught up: a FUSED anchored on an ego frame captured after the resume,
+    # within 1 s beyond the cadence FUSED had before the stall (on a loaded
+    # machine the detector's own cadence is seconds; the stall must not add
+    # more than 1 s to it).
+    before = [t for t, m in fused if t < tp]
+    gaps = sorted(b - a for a, b in zip(before, before[1:]))
+    cadence = gaps[len(gaps) // 2] if gaps else 0.0
+    fresh = [t for t, m in fused if t > tr and m.oldest_capture_utime / 1e6 > tr - 0.2]
+    dt = fresh[0] - tr if fresh else float("nan")
+    ck.check(bool(fresh) and dt <= 1.0 + cadence,
+             f"FUSED fresh again {dt:.2f} s after the resume (limit 1.0 s + the {cadence:.2f} s cadence before)")
+    # Output anchored on frames from before the resume must say it is stale.
+    for t, m in fused:
+        if t > tr and m.oldest_capture_utime / 1e6 < tp and hasattr(m, "stale"):
+            ck.check(bool(m.stale), f"FUSED {m.seq} on a frame {t - m.oldest_capture_utime / 1e6:.1f} s old is flagged stale")
+    stale = [(t, t - m.oldest_capture_utime / 1e6) for t, m in fused if tr < t < (fresh[0] if fresh else 1e30)]
+    print(f"MEASURE stall {name} catch_up_s={dt:.3f} stale_outputs={len(stale)}"
+          + (f" worst_age_s={max(a for _, a in stale):.2f}" if stale else ""))
+    if rss0 and rss1:
+        ck.check(rss1 - rss0 <= 20 * 1024, f"{name} resident memory {rss0} -> {rss1} kB (growth <= 20 MB)")
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("run_dir")
+    ap.add_argument("--kill-helper", type=int)
+    ap.add_argument("--restarts", action="store_true")
+    ap.add_argument("--stall")
+    ap.add_argument("--rss0", type=int, default=0)
+    ap.add_argument("--rss1", type=int, default=0)
+    a = ap.parse_args()
+    run = Run(a.run_dir)
+    evs = events(a.run_dir)
+    ck = Checks()
+    cyc = cycles(run)
+    ck.check(len(cyc) >= 5, f"{len(cyc)} ego cycles logged")
+    if a.kill_helper is not None:
+        check_kill(ck, a.run_dir, run, a.kill_helper, evs)
+    if a.restarts:
+        check_restarts(ck, run, evs)
+    if a.stall:
+        check_stall(ck, run, a.stall, evs, a.rss0, a.rss1)
+    print(f"{ck.passed} passed, {ck.failed} failed")
+    return 1 if ck.failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

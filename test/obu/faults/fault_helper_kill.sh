@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# Fault: the helper that is streaming is SIGKILLed mid-frame. Its partial
+# frame must close within frame_idle_ms + 20 ms and the next cycle must
+# select a replacement (check_faults.py --kill-helper).
+. "$(dirname "$0")/fault_lib.sh"
+OBU_SETS+=(--set max_helpers=2)
+bring_up
+sleep 8
+H=$(granted_helper)
+[ -n "$H" ] || { echo "fault test: no helper was granted in 8 s"; finish --kill-helper 1; }
+kill_hard "cp-obu.$H"
+sleep 5
+finish --kill-helper "$H"
