@@ -1,6 +1,6 @@
 #include "jpeg_header.h"
 
-#include "c_runtime.h"
+#include "cp_err.h"
 
 namespace cpd {
 

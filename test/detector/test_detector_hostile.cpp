@@ -14,7 +14,9 @@
 
 #include <opencv2/imgcodecs.hpp>
 
-#include "c_runtime.h"
+#include "cp_err.h"
+#include "cp_config.h"
+#include "cp_time.h"
 #include "camera_lcm.h"
 #include "coco.h"
 #include "cp_camera_frame_t.h"

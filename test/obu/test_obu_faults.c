@@ -27,6 +27,7 @@
 #include "jpeg_codec.h"
 #include "link_est.h"
 #include "obu_testbed.h"
+#include "obu_tx.h"
 #include "ota.h"
 #include "reassembly.h"
 #include "stripes.h"
@@ -163,20 +164,10 @@ static void bed_up(int two_egos)
     last_request_id[0] = last_request_id[1] = -1;
     n_sent = split_frames = 0;
     tb_init(&tb);
-    obu_time_t t = {tb.mono_ns, tb.wall_us};
-    assert_int_equal(obu_init(&ego, 0, OBU_ROLE_EGO, &cfg, tb.lc, t), 0);
-    assert_int_equal(obu_init(&h1, 1, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
-    assert_int_equal(obu_init(&h2, 2, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
-    assert_int_equal(obu_init(&h3, 3, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
-    tb_add(&tb, &ego);
-    tb_add(&tb, &h1);
-    tb_add(&tb, &h2);
-    tb_add(&tb, &h3);
-    if (two_egos) {   /* the second ego started 2.5 cycles after the first */
-        obu_time_t t2 = {tb.mono_ns + 2500 * CP_NS_PER_MS, tb.wall_us + 2500000};
-        assert_int_equal(obu_init(&ego2, 5, OBU_ROLE_EGO, &cfg, tb.lc, t2), 0);
-        tb_add(&tb, &ego2);
-    }
+    assert_int_equal(tb_start(&tb, &ego, 0, OBU_ROLE_EGO, &cfg), 0);
+    assert_int_equal(tb_start(&tb, &h1, 1, OBU_ROLE_HELPER, &cfg), 0);
+    assert_int_equal(tb_start(&tb, &h2, 2, OBU_ROLE_HELPER, &cfg), 0);
+    assert_int_equal(tb_start(&tb, &h3, 3, OBU_ROLE_HELPER, &cfg), 0);
     (void)lcm_subscribe(tb.lc, CP_CH_EGO_CYCLE ".*", on_cycle, NULL);
     (void)lcm_subscribe(tb.lc, CP_CH_HELPER_FRAME ".*", on_frame, NULL);
     (void)lcm_subscribe(tb.lc, CP_CH_OTA_TX, on_air, NULL);
@@ -355,10 +346,12 @@ static int candidate_in(const cp_ego_cycle_t *c, int id)
     return 0;
 }
 
-static double per_of(obu_t *e, int32_t id, double dist_m)
+/* The ego's estimate of the packet error rate from id (the prior when it
+ * has no entry for it). */
+static double per_of(const obu_t *e, int32_t id, double dist_m)
 {
-    link_est_entry_t *en = link_est_find(&e->links, id);
-    return link_est_per(&e->links, en, sl_analytical_table_per(&e->ego.prior, dist_m));
+    const nbr_entry_t *n = obu_neighbour(e, id);
+    return link_est_per(&e->ctx.nb.est, n ? &n->link : NULL, sl_analytical_table_per(&e->ego.prior, dist_m));
 }
 
 /* ---- D1: one implausible beacon must not break every decision ---------- */
@@ -417,7 +410,8 @@ static void test_d1_own_speed_negative(void **state)
 static void test_d2_link_est_extreme_sequences(void **state)
 {
     (void)state;
-    static link_est_t le;
+    link_est_t le;
+    link_est_init(&le, 10.0, 200.0);
     const int64_t vals[] = {INT64_MIN, INT64_MIN + 1, -1, 0, 1, 63, 64, 65, INT64_MAX - 64, INT64_MAX - 1,
                             INT64_MAX, 1LL << 62, -(1LL << 62)};
     const int nv = (int)(sizeof vals / sizeof vals[0]);
@@ -425,16 +419,18 @@ static void test_d2_link_est_extreme_sequences(void **state)
     for (int a = 0; a < nv; a++)
         for (int b = 0; b < nv; b++)
             for (int c = 0; c < nv; c++) {
-                link_est_init(&le, 10.0, 200.0);
+                link_est_link_t l;
                 const int64_t seq[3] = {vals[a], vals[b], vals[c]};
                 for (int k = 0; k < 3; k++) {
                     t += 100000000;
-                    link_est_entry_t *e = link_est_observe(&le, 7, seq[k], t);
-                    assert_non_null(e);
-                    double per = link_est_per(&le, e, 0.1);
+                    if (k == 0)
+                        link_est_start(&l, seq[k], t);
+                    else
+                        link_est_observe(&le, &l, seq[k], t);
+                    double per = link_est_per(&le, &l, 0.1);
                     assert_true(isfinite(per) && per >= 0.0 && per <= 1.0);
                     int exp_n = -1, rcv = -1;
-                    link_est_counts(e, &exp_n, &rcv);
+                    link_est_counts(&l, &exp_n, &rcv);
                     assert_true(exp_n >= 1 && exp_n <= OBU_SEQ_WINDOW && rcv >= 0 && rcv <= exp_n);
                 }
             }
@@ -537,7 +533,7 @@ static void test_d5_grant_capped_by_pool(void **state)
     for (int i = 0; i < 3; i++) {
         forge_grant(0, id, id, huge[i], last_request_id[0], last_grant_seq[0] + 1 + i, 1000000);
         int rsv, rri;
-        obu_reservation(h, &rsv, &rri);
+        obu_tx_reservation(&h->ctx, &rsv, &rri);
         printf("D5: forged grant of %d slots -> helper holds %d, reserves %d\n", huge[i],
                h->helper.granted ? h->helper.slots : 0, rsv);
         /* cp-chemu accepts at most S sub-channels times its resources per RRI */
@@ -660,7 +656,7 @@ static void test_d9_sybil_acks(void **state)
            last_cycle[0].selected_ids[1]);
     for (int id = 1; id <= 3; id++) {
         assert_true(candidate_in(&last_cycle[0], id));
-        assert_non_null(link_est_find(&ego.links, id));
+        assert_non_null(obu_neighbour(&ego, id));
     }
     assert_int_equal(last_cycle[0].n_selected, 2);
     for (int k = 0; k < 2; k++)
@@ -672,7 +668,9 @@ static void test_d9_sybil_acks(void **state)
 static void test_d10_two_egos(void **state)
 {
     (void)state;
-    for (int t = 0; t < 10000; t += 100) {
+    run(2500, 1);                              /* the second ego starts 2.5 cycles after the first */
+    assert_int_equal(tb_start(&tb, &ego2, 5, OBU_ROLE_EGO, &cfg), 0);
+    for (int t = 2500; t < 10000; t += 100) {
         if (t % 100 == 0 && t >= 1200)
             for (int id = 1; id <= 3; id++)
                 tb_publish_camera(&tb, id, t / 100, 160, 120, id);
@@ -725,11 +723,10 @@ static void test_d11_link_table_evicts(void **state)
     }
     cp_beacon_t b = plausible_beacon(9999, 60.0, 0);
     forge_beacon(0, &b);
-    printf("D11: after %d ids, new neighbour tracked %d, link entry %d\n", 10 * OBU_MAX_NEIGHBOURS,
-           obu_neighbour(&ego, 9999) != NULL, link_est_find(&ego.links, 9999) != NULL);
+    printf("D11: after %d ids, new neighbour tracked %d\n", 10 * OBU_MAX_NEIGHBOURS, obu_neighbour(&ego, 9999) != NULL);
     assert_non_null(obu_neighbour(&ego, 9999));
-    assert_non_null(link_est_find(&ego.links, 9999));
-    assert_non_null(link_est_find(&ego.links, 1));   /* the genuine helpers stay tracked */
+    for (int id = 1; id <= 3; id++)                 /* the genuine helpers stay tracked */
+        assert_non_null(obu_neighbour(&ego, id));
 }
 
 static int done_count;
@@ -781,8 +778,9 @@ static void test_d12_helper_restart_followed(void **state)
     run(4000, 0);                                  /* 40 beacons of helper 1, no loss */
     double before = per_of(&ego, 1, 30.0);
     obu_fini(&h1);                                 /* restart: its beacon sequence starts over */
+    static obu_frames_t frames;
     obu_time_t t = {tb.mono_ns, tb.wall_us};
-    assert_int_equal(obu_init(&h1, 1, OBU_ROLE_HELPER, &cfg, tb.lc, t), 0);
+    assert_int_equal(obu_init(&h1, 1, OBU_ROLE_HELPER, &cfg, tb.lc, t, &frames), 0);
     cp_rng_seed(&drop_rng, 12);
     drop_half_of = 1;
     tb.drop = drop_half;
@@ -833,11 +831,19 @@ static void test_d13_cross_daemon_limits(void **state)
     assert_true(obu_config_resolve(&c, &rs, err, sizeof err) < 0);
 }
 
-/* An optional argument selects tests by name pattern (cmocka filter). */
+/* Optional arguments: name prefixes of the tests to run (all by default). */
+static int chosen(const char *name, int argc, char **argv)
+{
+    if (argc < 2)
+        return 1;
+    for (int i = 1; i < argc; i++)
+        if (strncmp(name, argv[i], strlen(argv[i])) == 0)
+            return 1;
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
-    if (argc > 1)
-        cmocka_set_test_filter(argv[1]);
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_d1_implausible_beacon_excluded),
         cmocka_unit_test_setup_teardown(test_d1_own_speed_negative, setup_one, teardown),
@@ -860,5 +866,10 @@ int main(int argc, char **argv)
         cmocka_unit_test_setup_teardown(test_d12_camera_restart_accepted, setup_one, teardown),
         cmocka_unit_test(test_d13_cross_daemon_limits),
     };
-    return cmocka_run_group_tests_name("obu_faults", tests, NULL, NULL);
+    struct CMUnitTest run[sizeof tests / sizeof tests[0]];
+    size_t n = 0;
+    for (size_t i = 0; i < sizeof tests / sizeof tests[0]; i++)
+        if (chosen(tests[i].name, argc, argv))
+            run[n++] = tests[i];
+    return _cmocka_run_group_tests("obu_faults", run, n, NULL, NULL);
 }

@@ -7,11 +7,9 @@
 
 #include <cjson/cJSON.h>
 
-extern "C" {
 #include "cp_err.h"
 #include "cp_limits.h"
 #include "cp_time.h"
-}
 
 #include <algorithm>
 #include <cmath>
