@@ -145,6 +145,14 @@ void ego_on_ack(ego_t *e, const cp_beacon_t *b)
     const obu_ctx_t *o = e->o;
     if (e->phase != EGO_COLLECT || b->request_id != e->request_id || !b->volunteer)
         return;
+    /* An Ack counts only from a sender already established by its beacons
+     * and not in quarantine: identities that appear just to answer (Sybils)
+     * do not crowd out the vehicles the ego has been hearing. */
+    const nbr_entry_t *n = nbr_live(&o->nb, b->vehicle_id, o->now.mono_ns, obu_silent_ns(o));
+    if (!n || n->beacons <= OBU_ESTABLISHED_BEACONS || plaus_suspect(&n->track, o->now.mono_ns)) {
+        e->acks_unestablished++;
+        return;
+    }
     for (int i = 0; i < e->n_acks; i++)
         if (e->acks[i].id == b->vehicle_id) {
             e->acks[i].ack = *b;             /* a repeated Ack refreshes */
@@ -214,7 +222,7 @@ static void build_instance(ego_t *e)
     in->channel_aware = o->cfg.channel_aware;
     in->max_delay_ms = o->cfg.max_delay_ms;
     in->ego_lane = o->self.lane;
-    in->ego_speed_mps = o->self.speed_mps;
+    in->ego_speed_mps = plaus_speed(o->self.speed_mps);   /* noise below 0 reads as standing */
     in->rb.slots = (int32_t)o->cfg.rb_slots;
     in->rb.slot_bits = (double)o->cfg.slot_bits;
     in->rb.slot_s = 0.001;
@@ -227,13 +235,17 @@ static void build_instance(ego_t *e)
         const nbr_entry_t *n = &o->nb.e[i];
         if (n->id < 0 || o->now.mono_ns - n->last_rx_ns > o->cfg.silent_ms * CP_NS_PER_MS)
             continue;
+        /* Per vehicle, never for the whole instance: a sender in quarantine
+         * or not yet established is left out, the cycle goes on. */
+        if (n->beacons < OBU_ESTABLISHED_BEACONS || plaus_suspect(&n->track, o->now.mono_ns))
+            continue;
         const cp_beacon_t *b = &n->last;
         double dx = b->x - o->self.x, dy = b->y - o->self.y;
         sel_vehicle_t *v = &in->vehicles[in->n_vehicles++];
         sel_vehicle_defaults(v, n->id, dx * ch + dy * sh);
         v->y = -dx * sh + dy * ch;
         v->lane = b->lane;
-        v->speed_mps = b->speed_mps >= 0.0 ? b->speed_mps : 0.0;
+        v->speed_mps = plaus_speed(b->speed_mps);
         double dist = sqrt(dx * dx + dy * dy);
         v->beta = link_est_per(&o->nb.est, &n->link, sl_analytical_table_per(&e->prior, dist));
         v->mean_delay_ms = b->mean_delay_ms >= 0.0 ? b->mean_delay_ms : 0.0;

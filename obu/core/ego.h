@@ -47,6 +47,7 @@ typedef struct {
     int n_acks;
     ego_ack_t acks[CP_MAX_CANDIDATES];
     int64_t acks_dropped;       /* Acks beyond the capacity */
+    int64_t acks_unestablished; /* Acks from senders not established or in quarantine */
 
     sel_instance_t inst;
     sel_params_t params;

@@ -29,23 +29,34 @@ typedef struct {
     int64_t last_rx_ns;    /* monotonic time of the last beacon */
     double expected_eff;   /* forgetting-weighted sequence numbers spanned */
     double received_eff;   /* forgetting-weighted beacons received */
+    int64_t resets;        /* times the evidence started over (restart, implausible jump) */
 } link_est_link_t;
+
+/* The shortest beacon period cp-obu allows: no sender uses sequence numbers
+ * faster than one per this. */
+#define LINK_EST_MIN_PERIOD_NS (20 * 1000000LL)
 
 /* The estimator's parameters, shared by every link. */
 typedef struct {
     double prior_weight;   /* pseudo-observations behind the prior */
     double forget;         /* per-sequence-number forgetting factor, 1 - 1/memory */
+    int64_t min_period_ns; /* a bigger jump than elapsed / min_period is a reset, not losses */
 } link_est_t;
 
 void link_est_init(link_est_t *le, double prior_weight, double memory);
-/* Starts a link's evidence at its first beacon. */
+/* Starts a link's evidence at its first beacon (or over, after a reset). */
 void link_est_start(link_est_link_t *l, int64_t seq, int64_t now_ns);
-/* Records a further received beacon of a started link. */
+/* Records a further received beacon of a started link. Any int64 sequence
+ * number is handled without overflow: a jump forward by more than the
+ * sender can have used since the link was last heard, or back past the
+ * reordering window, is a sequence reset (a restart, or a forged number)
+ * and starts the evidence over instead of counting phantom losses. */
 void link_est_observe(const link_est_t *le, link_est_link_t *l, int64_t seq, int64_t now_ns);
 /* Beacons expected and received within the bitmap window (expected >= received). */
 void link_est_counts(const link_est_link_t *l, int *expected, int *received);
 /* Posterior packet error rate given the model's prior at this distance
- * (l NULL: no evidence, the prior). */
+ * (l NULL: no evidence, the prior): finite and in [0, 0.999] for every
+ * link state and prior. */
 double link_est_per(const link_est_t *le, const link_est_link_t *l, double prior_per);
 
 #endif

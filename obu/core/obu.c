@@ -24,6 +24,44 @@ const nbr_entry_t *obu_neighbour(const obu_t *o, int32_t id)
 
 /* ---- receive path ------------------------------------------------------ */
 
+static void implausible(obu_ctx_t *c, const cp_beacon_t *b, plaus_reason_t r)
+{
+    int64_t n = c->cnt.implausible[r]++;
+    if (n < 3 || n % 100 == 0)   /* a flood must not flood the log */
+        CP_WARN(OBU_EV_IMPLAUSIBLE, "beacon of %d implausible (%s), %lld so far: %s", b->vehicle_id,
+                plaus_reason_name(r), (long long)n + 1,
+                r == PLAUS_RATE || r >= PLAUS_ACCELERATION ? "in quarantine" : "excluded");
+}
+
+/* A beacon passes the field checks before anything is recorded; a sender
+ * over the beacon rate is dropped unrecorded; the track checks then judge
+ * it against the sender's previous claims (plausibility.h). */
+static void on_beacon(obu_t *o, const cp_beacon_t *b)
+{
+    obu_ctx_t *c = &o->ctx;
+    plaus_reason_t r = plaus_beacon_fields(b);
+    if (r != PLAUS_OK) {
+        implausible(c, b, r);
+        return;
+    }
+    nbr_entry_t *n = nbr_find(&c->nb, b->vehicle_id);
+    if (n && !plaus_rate_ok(&n->track, c->now.mono_ns)) {
+        implausible(c, b, PLAUS_RATE);
+        return;
+    }
+    n = nbr_observe(&c->nb, b, c->now.mono_ns);
+    if (!n)
+        return;
+    if (n->beacons == 1)
+        (void)plaus_rate_ok(&n->track, c->now.mono_ns);   /* a new sender's first token */
+    double self_xy[2] = {c->self.x, c->self.y};
+    r = plaus_beacon_track(&n->track, b, c->now.mono_ns, c->have_self ? self_xy : NULL);
+    if (r != PLAUS_OK)
+        implausible(c, b, r);
+    if (c->role == OBU_ROLE_EGO && b->request_id >= 0)
+        ego_on_ack(&o->ego, b);
+}
+
 static void on_ota(obu_t *o, const cp_ota_packet_t *p)
 {
     obu_ctx_t *c = &o->ctx;
@@ -41,9 +79,7 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
         if (b.vehicle_id == c->id)
             return;
         c->cnt.beacons_rx++;
-        (void)nbr_observe(&c->nb, &b, c->now.mono_ns);
-        if (c->role == OBU_ROLE_EGO && b.request_id >= 0)
-            ego_on_ack(&o->ego, &b);
+        on_beacon(o, &b);
         return;
     }
     case OTA_HELP_REQUEST: {
@@ -122,6 +158,12 @@ static void on_state_raw(const lcm_recv_buf_t *rb, const char *channel, void *us
     o->ctx.cnt.rx_total++;
     if (cp_vehicle_state_t_decode(rb->data, 0, (int)rb->data_size, &s) < 0 || s.vehicle_id != o->ctx.id) {
         malformed(o, "vehicle state", channel, rb->data_size);
+        return;
+    }
+    if (!plaus_own_state(s.x, s.y, s.heading_rad, s.speed_mps)) {
+        if (o->ctx.cnt.own_state_bad++ < 3)
+            CP_WARN(OBU_EV_IMPLAUSIBLE, "own vehicle state on %s not finite or out of range: kept the last one",
+                    channel);
         return;
     }
     o->ctx.self = s;
@@ -216,6 +258,7 @@ int obu_init(obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg, lcm
     ota_init();
     cp_rng_seed(&c->rng, (uint64_t)cfg->seed ^ ((uint64_t)(uint32_t)id * UINT64_C(0x9E3779B97F4A7C15)));
     nbr_init(&c->nb, cfg->prior_weight, cfg->link_memory);
+    nbr_set_evict_after(&c->nb, obu_silent_ns(c));   /* live vehicles are never pushed out */
     rc = jpeg_codec_init(&c->codec);
     if (rc != CP_OK)
         return rc;
@@ -281,6 +324,19 @@ void obu_log_counters(const obu_t *o, int signal, int64_t lcm_errors)
             signal, (long long)c->rx_total, (long long)c->rx_malformed, (long long)c->rx_unknown_kind,
             (long long)c->rx_bad_sender, (long long)c->tx_packets, (long long)c->tx_bytes,
             (long long)c->tx_errors, (long long)lcm_errors);
+    const nbr_table_t *nb = &o->ctx.nb;
+    CP_INFO(OBU_EV_STOP, "beacons: %lld received; implausible: %lld not finite, %lld position, %lld speed, "
+            "%lld lane, %lld tx power, %lld delay, %lld visual range, %lld demand, %lld ratio, %lld acceleration, "
+            "%lld jump, %lld rate, %lld range; own state refused %lld; neighbours: %lld evicted, %lld refused, "
+            "%lld restarts",
+            (long long)c->beacons_rx, (long long)c->implausible[PLAUS_NOT_FINITE],
+            (long long)c->implausible[PLAUS_POSITION], (long long)c->implausible[PLAUS_SPEED],
+            (long long)c->implausible[PLAUS_LANE], (long long)c->implausible[PLAUS_TX_POWER],
+            (long long)c->implausible[PLAUS_DELAY], (long long)c->implausible[PLAUS_VISUAL_RANGE],
+            (long long)c->implausible[PLAUS_DEMAND], (long long)c->implausible[PLAUS_RATIO],
+            (long long)c->implausible[PLAUS_ACCELERATION], (long long)c->implausible[PLAUS_JUMP],
+            (long long)c->implausible[PLAUS_RATE], (long long)c->implausible[PLAUS_RANGE],
+            (long long)c->own_state_bad, (long long)nb->evictions, (long long)nb->refused, (long long)nb->restarts);
     if (o->ctx.role == OBU_ROLE_EGO)
         ego_log_counters(&o->ego);
     else

@@ -15,6 +15,7 @@
 #include "neighbours.h"
 #include "obu_config.h"
 #include "obu_limits.h"
+#include "plausibility.h"
 
 typedef struct {
     int64_t mono_ns;    /* CLOCK_MONOTONIC, deadlines and periods */
@@ -25,6 +26,8 @@ typedef struct {
     int64_t rx_total, rx_malformed, rx_unknown_kind, rx_bad_sender, rx_not_for_me;
     int64_t tx_packets, tx_bytes, tx_errors;
     int64_t beacons_rx;
+    int64_t implausible[PLAUS_N_REASONS];   /* beacons that failed a check, by reason */
+    int64_t own_state_bad;                  /* own vehicle states refused */
 } obu_counters_t;
 
 /* Clock for durations inside one step (phase timings, the solver's

@@ -20,7 +20,9 @@ enum {
     OBU_EV_ENCODE_FAIL,
     OBU_EV_FRAME_DONE = 140,    /* ego closed a helper frame */
     OBU_EV_FRAGMENT_BAD,
-    OBU_EV_SELECT_FAIL
+    OBU_EV_SELECT_FAIL,
+    OBU_EV_IMPLAUSIBLE = 150,   /* a beacon failed a plausibility check (plausibility.h) */
+    OBU_EV_UNBOUND              /* a control message the protocol state does not bind to */
 };
 
 #endif
