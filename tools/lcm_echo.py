@@ -16,7 +16,7 @@ import time
 KEY_FIELDS = {
     "vehicle_state_t": ["vehicle_id", "seq", "role", "x", "y", "speed_mps", "lane"],
     "camera_frame_t": ["vehicle_id", "frame_id", "jpeg_size"],
-    "beacon_t": ["vehicle_id", "seq", "request_id", "volunteer", "x", "speed_mps", "visual_range_m", "cbr"],
+    "beacon_t": ["vehicle_id", "seq", "request_id", "ego_id", "volunteer", "x", "speed_mps", "visual_range_m", "cbr"],
     "help_request_t": ["ego_id", "request_id", "x", "visibility_m", "max_helpers"],
     "grant_t": ["ego_id", "seq", "request_id", "n_helpers", "helper_ids", "slots"],
     "frame_fragment_t": ["src_id", "dst_id", "frame_id", "frag_index", "frag_count", "payload_len"],

@@ -3,7 +3,8 @@
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 add_library(cp_obu STATIC
   beacon.c ego.c helper.c instance_dump.c jpeg_abbrev.c jpeg_codec.c link_est.c neighbours.c obu.c
-  obu_config.c obu_tx.c ota.c plausibility.c reassembly.c stripes.c)
+  binding.c obu_config.c obu_tx.c ota.c plausibility.c reassembly.c stripes.c
+  token_bucket.c)
 target_include_directories(cp_obu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cp_obu PUBLIC cp_common cp_lcmtypes cp_select cp_sidelink PkgConfig::TURBOJPEG m)
 cp_warnings(cp_obu)

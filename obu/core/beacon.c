@@ -9,6 +9,7 @@ void beacon_build(cp_beacon_t *b, const cp_vehicle_state_t *self, const beacon_i
     b->seq = info->seq;
     b->vehicle_id = info->vehicle_id;
     b->request_id = info->request_id;
+    b->ego_id = info->request_id >= 0 ? info->ack_ego_id : -1;
     b->volunteer = (int8_t)(info->volunteer != 0);
     b->x = self->x;
     b->y = self->y;

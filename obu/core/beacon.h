@@ -14,6 +14,7 @@ typedef struct {
     int64_t utime;              /* wall clock stamp */
     int64_t seq;                /* beacon sequence number */
     int64_t request_id;         /* the request this Ack answers; -1 for a periodic beacon */
+    int32_t ack_ego_id;         /* the ego that request came from; -1 for a periodic beacon */
     int volunteer;              /* offers to help */
     double visual_range_m;
     double tx_power_dbm;

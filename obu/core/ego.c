@@ -145,6 +145,10 @@ void ego_on_ack(ego_t *e, const cp_beacon_t *b)
     const obu_ctx_t *o = e->o;
     if (e->phase != EGO_COLLECT || b->request_id != e->request_id || !b->volunteer)
         return;
+    if (b->ego_id != o->id) {                /* an Ack to another ego's request */
+        e->acks_other_ego++;
+        return;
+    }
     /* An Ack counts only from a sender already established by its beacons
      * and not in quarantine: identities that appear just to answer (Sybils)
      * do not crowd out the vehicles the ego has been hearing. */
@@ -168,8 +172,43 @@ void ego_on_ack(ego_t *e, const cp_beacon_t *b)
     e->n_acks++;
 }
 
+/* A granted helper's fragments are taken for the grant's validity and one
+ * reassembly timeout after it (its last frame may still be on the air). */
+static void note_grantee(ego_t *e, int32_t id)
+{
+    const obu_ctx_t *o = e->o;
+    int64_t until = o->now.mono_ns + (o->cfg.grant_validity_ms + o->cfg.frame_timeout_ms) * CP_NS_PER_MS;
+    int slot = -1;
+    for (int i = 0; i < 2 * CP_MAX_HELPERS; i++) {
+        if (e->grantees[i].id == id) {
+            slot = i;
+            break;
+        }
+        if (slot < 0 && e->grantees[i].until_ns <= o->now.mono_ns)
+            slot = i;                          /* free or expired */
+    }
+    if (slot >= 0) {
+        e->grantees[slot].id = id;
+        e->grantees[slot].until_ns = until;
+    }
+}
+
+static int granted(const ego_t *e, int32_t id)
+{
+    for (int i = 0; i < 2 * CP_MAX_HELPERS; i++)
+        if (e->grantees[i].id == id && e->grantees[i].until_ns > e->o->now.mono_ns)
+            return 1;
+    return 0;
+}
+
 void ego_on_fragment(ego_t *e, const cp_frame_fragment_t *f)
 {
+    if (!granted(e, f->src_id)) {            /* only helpers this ego granted lately */
+        if (e->fragments_ungranted++ % 1000 == 0)
+            CP_WARN(OBU_EV_FRAGMENT_BAD, "fragment from %d, which this ego did not grant: dropped (%lld so far)",
+                    f->src_id, (long long)e->fragments_ungranted);
+        return;
+    }
     reasm_status_t st = reasm_fragment(&e->fr->reasm, f, e->o->now.mono_ns);
     if (st == REASM_INVALID || st == REASM_CORRUPT)
         CP_WARN(OBU_EV_FRAGMENT_BAD, "fragment %d/%d of frame %lld from %d rejected: %s", f->frag_index,
@@ -302,7 +341,13 @@ static void start_cycle(ego_t *e)
         publish_report(e);
         return;
     }
-    e->request_id++;
+    /* Request ids are random nonces (62 bits from the seeded PRNG), so no one
+     * can send the next one ahead of the ego and have it taken as answered. */
+    int64_t id;
+    do
+        id = (int64_t)(cp_rng_u64(&o->rng) >> 2);
+    while (id == e->request_id);
+    e->request_id = id;
     e->n_acks = 0;
     cp_help_request_t req;
     memset(&req, 0, sizeof req);
@@ -390,6 +435,7 @@ static void send_grant(ego_t *e)
     for (int k = 0; k < e->res.n_selected; k++) {
         g->helper_ids[k] = e->res.selected[k];
         g->slots[k] = e->res.slots[k];
+        note_grantee(e, g->helper_ids[k]);
     }
     g->slot_bits = (int32_t)o->cfg.slot_bits;
     g->period_ms = (int32_t)o->cfg.grant_period_ms;
@@ -483,4 +529,10 @@ void ego_log_counters(const ego_t *e)
             (long long)e->misses, (long long)e->slips, e->max_total_us, (long long)e->frames_published,
             (long long)e->frames_whole, (long long)e->frames_partial, (long long)r->accepted,
             (long long)r->duplicates, (long long)r->stale, (long long)r->invalid, (long long)r->corrupt);
+    CP_INFO(OBU_EV_STOP, "ego: Acks dropped %lld, unestablished %lld, for another ego %lld; fragments from "
+            "ungranted senders %lld, out of the frame-id window %lld, over the new-frame rate %lld; frame-id "
+            "resets %lld; helper entries evicted %lld",
+            (long long)e->acks_dropped, (long long)e->acks_unestablished, (long long)e->acks_other_ego,
+            (long long)e->fragments_ungranted, (long long)r->out_of_window, (long long)r->rate_limited,
+            (long long)r->resets, (long long)r->helpers_evicted);
 }

@@ -48,6 +48,14 @@ typedef struct {
     ego_ack_t acks[CP_MAX_CANDIDATES];
     int64_t acks_dropped;       /* Acks beyond the capacity */
     int64_t acks_unestablished; /* Acks from senders not established or in quarantine */
+    int64_t acks_other_ego;     /* Acks naming another ego */
+    /* Helpers granted lately and until when their fragments are taken
+     * (monotonic): fragments of any other sender are not reassembled. */
+    struct {
+        int32_t id;
+        int64_t until_ns;
+    } grantees[2 * CP_MAX_HELPERS];
+    int64_t fragments_ungranted;
 
     sel_instance_t inst;
     sel_params_t params;

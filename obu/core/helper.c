@@ -33,7 +33,11 @@ void helper_init(helper_t *h, obu_ctx_t *o, helper_frames_t *frames)
     h->o = o;
     h->fr = frames;
     h->ego_id = -1;
-    h->last_request_id = -1;
+    /* An Acked request binds grants for two of the ego's cycles and its Ack
+     * window; a grant may hand out at most what one helper can reserve on the
+     * sidelink (lcmtypes/cp_limits.h). */
+    bind_init(&h->bind, (2 * o->cfg.cycle_ms + o->cfg.ack_window_ms) * CP_NS_PER_MS,
+              (int32_t)(o->cfg.sl_subchannels * (CP_SL_MAX_RESOURCES - 1)));
     h->quality = (int)o->cfg.stream_quality;
     h->frag_header_bytes = fragment_header_bytes(h);
     h->camera_hz = 0.0;
@@ -57,15 +61,36 @@ int64_t helper_demand_bits(const helper_t *h)
     return (int64_t)per_period;
 }
 
+/* The ego the helper serves now (-1: none). */
+static int32_t serving(const helper_t *h) { return h->granted ? h->ego_id : -1; }
+
 void helper_on_request(helper_t *h, const cp_help_request_t *req)
 {
     obu_ctx_t *o = h->o;
-    if (!o->cfg.volunteer || !o->have_self || req->request_id == h->last_request_id)
+    if (!o->cfg.volunteer || !o->have_self)
         return;
-    h->last_request_id = req->request_id;
-    h->ego_id = req->ego_id;
-    if (obu_tx_ack(o, req->request_id, h->ego_id, helper_demand_bits(h)) == CP_OK)
+    /* Only an ego the helper has been hearing, and that is not in
+     * quarantine, gets an Ack: an invented ego id solicits nothing. */
+    const nbr_entry_t *n = nbr_live(&o->nb, req->ego_id, o->now.mono_ns, obu_silent_ns(o));
+    if (!n || n->beacons < OBU_ESTABLISHED_BEACONS || plaus_suspect(&n->track, o->now.mono_ns)) {
+        h->requests_unknown++;
+        return;
+    }
+    /* One ego at a time; each request Acked once; Acks rate-limited per ego. */
+    if (bind_on_request(&h->bind, req, serving(h), o->now.mono_ns) != BIND_ACK)
+        return;
+    if (obu_tx_ack(o, req->request_id, req->ego_id, helper_demand_bits(h)) == CP_OK)
         h->requests_answered++;
+}
+
+static void unbound(const helper_t *h, const cp_grant_t *g, bind_grant_verdict_t v)
+{
+    int64_t n = 0;
+    for (int i = 0; i < BIND_N_GRANT_VERDICTS; i++)
+        n += h->bind.grants_refused[i];
+    if (n <= 3 || n % 100 == 0)
+        CP_WARN(OBU_EV_UNBOUND, "grant %lld from ego %d for request %lld refused: %s (%lld so far)", (long long)g->seq,
+                g->ego_id, (long long)g->request_id, bind_grant_verdict_name(v), (long long)n);
 }
 
 void helper_on_grant(helper_t *h, const cp_grant_t *g)
@@ -76,16 +101,21 @@ void helper_on_grant(helper_t *h, const cp_grant_t *g)
     for (int i = 0; i < n; i++)
         if (g->helper_ids[i] == o->id)
             k = i;
-    if (k < 0) {
-        if (h->granted && g->ego_id == h->ego_id) {   /* a newer grant left us out */
-            set_granted(h, 0);
-            CP_INFO(OBU_EV_GRANT_END, "grant %lld from ego %d does not name us: stop streaming",
-                    (long long)g->seq, g->ego_id);
-        }
+    if (k < 0 && !(h->granted && g->ego_id == h->ego_id))
+        return;                              /* neither for us nor from the ego we serve */
+    /* Bound to a request we Acked, newer than the last grant obeyed for it,
+     * within the pool (binding.h). */
+    bind_grant_verdict_t v = bind_on_grant(&h->bind, g, k, serving(h), o->now.mono_ns);
+    if (v != BIND_OBEY) {
+        unbound(h, g, v);
         return;
     }
-    if (g->slots[k] <= 0 || g->slot_bits <= 0 || g->period_ms <= 0 || g->period_ms > 10000)
+    if (k < 0) {                             /* a newer grant of our ego left us out */
+        set_granted(h, 0);
+        CP_INFO(OBU_EV_GRANT_END, "grant %lld from ego %d does not name us: stop streaming", (long long)g->seq,
+                g->ego_id);
         return;
+    }
     int was = h->granted;
     h->ego_id = g->ego_id;
     h->grant_seq = g->seq;
@@ -98,8 +128,8 @@ void helper_on_grant(helper_t *h, const cp_grant_t *g)
     int64_t left_us = g->valid_until_utime - o->now.wall_us;
     if (left_us < 0)
         left_us = 0;
-    if (left_us > 60LL * 1000000)
-        left_us = 60LL * 1000000;
+    if (left_us > o->cfg.grant_validity_ms * 1000)   /* no grant outlives what an honest one asks */
+        left_us = o->cfg.grant_validity_ms * 1000;
     h->valid_until_ns = o->now.mono_ns + left_us * CP_NS_PER_US;
     if (!was)
         h->next_period_ns = o->now.mono_ns;

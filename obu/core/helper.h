@@ -9,6 +9,7 @@
 #include "cp_frame_fragment_t.h"
 #include "cp_grant_t.h"
 #include "cp_help_request_t.h"
+#include "binding.h"
 #include "obu_ctx.h"
 #include "stripes.h"
 
@@ -31,7 +32,7 @@ typedef struct {
     int64_t valid_until_ns;     /* monotonic, converted from the wall-clock window */
     int64_t next_period_ns;
     int64_t budget_bits;        /* what this grant period can still carry */
-    int64_t last_request_id;
+    bind_t bind;                /* requests Acked and grants obeyed, per ego (binding.h) */
     /* stream */
     int quality;                /* current JPEG quality (rate control) */
     int frag_header_bytes;      /* air bytes of a fragment besides its payload */
@@ -47,6 +48,7 @@ typedef struct {
     /* counters */
     int64_t grants, frames_sent, frames_dropped, frames_skipped, fragments_sent, encode_failures,
         requests_answered;
+    int64_t requests_unknown;   /* requests from an ego not established by its beacons */
     int64_t budget_exhausted;   /* periods that ended with fragments left */
     cp_frame_fragment_t tx_frag; /* encode scratch (kilobytes: kept off the stack) */
 } helper_t;

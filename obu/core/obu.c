@@ -52,8 +52,6 @@ static void on_beacon(obu_t *o, const cp_beacon_t *b)
     n = nbr_observe(&c->nb, b, c->now.mono_ns);
     if (!n)
         return;
-    if (n->beacons == 1)
-        (void)plaus_rate_ok(&n->track, c->now.mono_ns);   /* a new sender's first token */
     double self_xy[2] = {c->self.x, c->self.y};
     r = plaus_beacon_track(&n->track, b, c->now.mono_ns, c->have_self ? self_xy : NULL);
     if (r != PLAUS_OK)

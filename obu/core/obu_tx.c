@@ -65,6 +65,7 @@ static int send_beacon(obu_ctx_t *c, int64_t request_id, int32_t ego_id, int64_t
         .utime = c->now.wall_us,
         .seq = c->tx.beacon_seq,
         .request_id = request_id,
+        .ack_ego_id = ego_id,
         .volunteer = c->role == OBU_ROLE_HELPER && c->cfg.volunteer,
         .visual_range_m = obu_visual_range(c),
         .tx_power_dbm = c->cfg.tx_power_dbm,

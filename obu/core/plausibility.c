@@ -38,21 +38,9 @@ double plaus_speed(double claimed_mps) { return claimed_mps > 0.0 ? claimed_mps 
 
 int plaus_suspect(const plaus_track_t *t, int64_t now_ns) { return now_ns < t->suspect_until_ns; }
 
-/* Token bucket: PLAUS_MAX_BEACON_HZ sustained, PLAUS_RATE_BURST at once. */
 int plaus_rate_ok(plaus_track_t *t, int64_t now_ns)
 {
-    if (t->tokens_ns == 0) {
-        t->tokens = PLAUS_RATE_BURST;
-    } else if (now_ns > t->tokens_ns) {
-        t->tokens += (double)(now_ns - t->tokens_ns) * 1e-9 * PLAUS_MAX_BEACON_HZ;
-        if (t->tokens > PLAUS_RATE_BURST)
-            t->tokens = PLAUS_RATE_BURST;
-    }
-    t->tokens_ns = now_ns;
-    if (t->tokens < 1.0)
-        return 0;
-    t->tokens -= 1.0;
-    return 1;
+    return token_bucket_take(&t->rate, PLAUS_MAX_BEACON_HZ, PLAUS_RATE_BURST, now_ns);
 }
 
 static plaus_reason_t track_reason(const plaus_track_t *t, const cp_beacon_t *b, int64_t now_ns,

@@ -24,6 +24,7 @@
 #include <stdint.h>
 
 #include "cp_beacon_t.h"
+#include "token_bucket.h"
 
 typedef enum {
     PLAUS_OK = 0,
@@ -65,8 +66,7 @@ typedef struct {
     double x, y, speed;        /* previous accepted claim */
     int64_t prev_ns;           /* when it was received (monotonic) */
     int64_t suspect_until_ns;  /* quarantine end; 0 = none */
-    double tokens;             /* beacon-rate bucket */
-    int64_t tokens_ns;
+    token_bucket_t rate;       /* beacon rate */
 } plaus_track_t;
 
 /* Field checks on one beacon. */

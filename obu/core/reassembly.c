@@ -11,41 +11,89 @@ void reasm_init(reasm_t *r, jpeg_codec_t *codec, int64_t timeout_ns, int64_t idl
     r->idle_ns = idle_ns;
     for (int i = 0; i < OBU_REASM_SLOTS; i++)   /* not the frame buffers: open_frame fills them */
         r->slot[i].in_use = 0;
-    for (int i = 0; i < CP_MAX_VEHICLES; i++) {
+    memset(r->helpers, 0, sizeof r->helpers);
+    for (int i = 0; i < CP_MAX_VEHICLES; i++)
         r->helpers[i].helper_id = -1;
-        r->helpers[i].last_closed = -1;
-    }
     r->timeout_ns = timeout_ns;
     r->done = done;
     r->done_ctx = ctx;
     r->codec = codec;
     r->accepted = r->duplicates = r->stale = r->invalid = r->corrupt = 0;
     r->evicted = r->closed_whole = r->closed_partial = 0;
+    r->out_of_window = r->resets = r->rate_limited = r->helpers_evicted = 0;
     memset(r->tables.len, 0, sizeof r->tables.len);
 }
 
-static reasm_helper_t *helper_entry(reasm_t *r, int32_t id, int create)
+static int helper_has_open_frame(const reasm_t *r, int32_t id)
 {
-    reasm_helper_t *free_e = NULL;
+    for (int i = 0; i < OBU_REASM_SLOTS; i++)
+        if (r->slot[i].in_use && r->slot[i].helper_id == id)
+            return 1;
+    return 0;
+}
+
+/* The entry of id; with create, a free one or the one idle longest (not
+ * one with a frame open). */
+static reasm_helper_t *helper_entry(reasm_t *r, int32_t id, int create, int64_t now_ns)
+{
+    reasm_helper_t *free_e = NULL, *idle = NULL;
     for (int i = 0; i < CP_MAX_VEHICLES; i++) {
-        if (r->helpers[i].helper_id == id)
-            return &r->helpers[i];
-        if (!free_e && r->helpers[i].helper_id < 0)
-            free_e = &r->helpers[i];
+        reasm_helper_t *h = &r->helpers[i];
+        if (h->helper_id == id)
+            return h;
+        if (h->helper_id < 0) {
+            if (!free_e)
+                free_e = h;
+        } else if ((!idle || h->last_ns < idle->last_ns) && !helper_has_open_frame(r, h->helper_id)) {
+            idle = h;
+        }
     }
-    if (create && free_e) {
+    if (!create)
+        return NULL;
+    if (!free_e && idle) {
+        r->helpers_evicted++;
+        free_e = idle;
+    }
+    if (free_e) {
+        memset(free_e, 0, sizeof *free_e);
         free_e->helper_id = id;
-        free_e->last_closed = -1;
-        return free_e;
+        free_e->last_ns = now_ns;
     }
-    return NULL;
+    return free_e;
+}
+
+/* Frame id within the window of the helper's newest closed frame, or a
+ * recognised reset. Returns REASM_ACCEPTED, REASM_STALE or
+ * REASM_OUT_OF_WINDOW. Differences in unsigned arithmetic: any int64. */
+static reasm_status_t check_window(reasm_t *r, reasm_helper_t *h, int64_t frame_id)
+{
+    if (!h->have_closed)
+        return REASM_ACCEPTED;
+    if (frame_id <= h->last_closed && (uint64_t)h->last_closed - (uint64_t)frame_id <= REASM_LATE_WINDOW)
+        return REASM_STALE;
+    if (frame_id > h->last_closed && (uint64_t)frame_id - (uint64_t)h->last_closed <= REASM_FRAME_WINDOW)
+        return REASM_ACCEPTED;
+    /* Outside the window. A frame that continues from an earlier
+     * out-of-window one means the sender's numbering started over. */
+    if (h->have_candidate && frame_id > h->candidate &&
+        (uint64_t)frame_id - (uint64_t)h->candidate <= REASM_FRAME_WINDOW) {
+        h->have_closed = 0;
+        h->have_candidate = 0;
+        r->resets++;
+        return REASM_ACCEPTED;
+    }
+    h->have_candidate = 1;
+    h->candidate = frame_id;
+    return REASM_OUT_OF_WINDOW;
 }
 
 static void close_frame(reasm_t *r, reasm_frame_t *f, int64_t now_ns)
 {
-    reasm_helper_t *h = helper_entry(r, f->helper_id, 1);
-    if (h && f->frame_id > h->last_closed)
+    reasm_helper_t *h = helper_entry(r, f->helper_id, 1, now_ns);
+    if (h && (!h->have_closed || f->frame_id > h->last_closed)) {
         h->last_closed = f->frame_id;
+        h->have_closed = 1;
+    }
     if (f->n_received == f->frag_count)
         r->closed_whole++;
     else
@@ -107,20 +155,37 @@ reasm_status_t reasm_fragment(reasm_t *r, const cp_frame_fragment_t *f, int64_t 
         r->invalid++;
         return REASM_INVALID;
     }
-    reasm_helper_t *h = helper_entry(r, f->src_id, 0);
-    if (h && f->frame_id <= h->last_closed) {
-        r->stale++;
-        return REASM_STALE;
+    reasm_helper_t *h = helper_entry(r, f->src_id, 1, now_ns);
+    if (!h) {                              /* every entry has a frame open: not a new helper now */
+        r->rate_limited++;
+        return REASM_RATE;
     }
+    h->last_ns = now_ns;
     reasm_frame_t *fr = NULL;
-    for (int i = 0; i < OBU_REASM_SLOTS; i++) {
-        reasm_frame_t *s = &r->slot[i];
-        if (!s->in_use || s->helper_id != f->src_id)
-            continue;
-        if (s->frame_id == f->frame_id)
-            fr = s;
-        else if (s->frame_id < f->frame_id)
-            close_frame(r, s, now_ns);     /* the helper moved on to a newer frame */
+    for (int i = 0; i < OBU_REASM_SLOTS && !fr; i++)
+        if (r->slot[i].in_use && r->slot[i].helper_id == f->src_id && r->slot[i].frame_id == f->frame_id)
+            fr = &r->slot[i];
+    if (!fr) {
+        /* A new frame: its id must be in the window, and the helper within
+         * its new-frame rate, before anything is closed or decoded. */
+        reasm_status_t w = check_window(r, h, f->frame_id);
+        if (w == REASM_STALE) {
+            r->stale++;
+            return REASM_STALE;
+        }
+        if (w == REASM_OUT_OF_WINDOW) {
+            r->out_of_window++;
+            return REASM_OUT_OF_WINDOW;
+        }
+        if (!token_bucket_take(&h->new_frames, REASM_NEW_FRAMES_PER_S, REASM_NEW_FRAME_BURST, now_ns)) {
+            r->rate_limited++;
+            return REASM_RATE;
+        }
+        for (int i = 0; i < OBU_REASM_SLOTS; i++) {
+            reasm_frame_t *s = &r->slot[i];
+            if (s->in_use && s->helper_id == f->src_id && s->frame_id < f->frame_id)
+                close_frame(r, s, now_ns);     /* the helper moved on to a newer frame */
+        }
     }
     if (fr && (fr->frag_count != f->frag_count || fr->width != f->width || fr->height != f->height)) {
         r->invalid++;

@@ -13,9 +13,9 @@ if(TARGET cp-world AND TARGET cp-detect AND TARGET cp-select)   # the whole syst
     LABEL scenario TIMEOUT 240 SERIAL)
 endif()
 # Faults and misbehaving nodes (one test per finding of the over-the-air review).
-# The findings whose fixes have landed (the others fail on today's code).
-cp_add_test(NAME test_obu_faults SOURCES test_obu_faults.c LIBS obu_testbed LABEL unit TIMEOUT 300
-  ARGS test_d1_ test_d2_ test_d3_ test_d9_ test_d11_link test_d12_helper test_d13_)
+# Each test failed on the code it was written against; arguments, when given,
+# choose tests by name prefix.
+cp_add_test(NAME test_obu_faults SOURCES test_obu_faults.c LIBS obu_testbed LABEL unit TIMEOUT 300)
 if(TARGET cp-world AND TARGET cp-detect)   # the fault-injection harness runs the whole system
   add_subdirectory(faults)
 endif()

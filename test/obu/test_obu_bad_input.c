@@ -145,6 +145,14 @@ static void test_bad_fragments(void **state)
     (void)state;
     static uint8_t inner[CP_OTA_MAX_BYTES];
     static cp_frame_fragment_t f;
+    /* The ego reassembles only what helpers it granted send: let a cycle
+     * grant helper 1 first. */
+    for (int t = 0; t < 1300; t += 100) {
+        tb_publish_state(&tb, 0, 0, 0, 10, 1);
+        tb_publish_state(&tb, 1, 40, 0, 10, 0);
+        tb_run(&tb, 100);
+    }
+    assert_true(helper.helper.granted);
     memset(&f, 0, sizeof f);
     f.src_id = 1;
     f.dst_id = 0;

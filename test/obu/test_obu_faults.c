@@ -42,7 +42,8 @@ static int n_cycles[2];
 static int64_t last_request_id[2] = {-1, -1};   /* heard on the air */
 static int64_t last_grant_seq[2];
 static int frames_at[2][8];               /* frames published at ego [e] from helper [h] */
-static int64_t frame_ids_at[2][8][64];    /* their frame ids, first 64 */
+#define MAX_IDS 256
+static int64_t frame_ids_at[2][8][MAX_IDS]; /* their frame ids, first MAX_IDS */
 static uint8_t pkt_buf[4096];
 static stripe_set_t stripes;
 static jpeg_codec_t codec;
@@ -67,7 +68,7 @@ static void on_frame(const lcm_recv_buf_t *rb, const char *ch, void *u)
         return;
     if (f.helper_id >= 0 && f.helper_id < 8) {
         int n = frames_at[e][f.helper_id]++;
-        if (n < 64)
+        if (n < MAX_IDS)
             frame_ids_at[e][f.helper_id][n] = f.frame_id;
     }
 }
@@ -398,9 +399,11 @@ static void test_d1_implausible_beacon_excluded(void **state)
 static void test_d1_own_speed_negative(void **state)
 {
     (void)state;
-    run(900, 0);
-    tb_publish_state(&tb, 0, 0.0, 0, -0.01, 1);
-    tb_run(&tb, 400);
+    for (int t = 0; t < 1300; t += 100) {           /* the ego stands, its speed read as -0.01 m/s */
+        states(0);
+        tb_publish_state(&tb, 0, 0.0, 0, -0.01, 1);
+        tb_run(&tb, 100);
+    }
     assert_int_equal(n_cycles[0], 1);
     assert_int_equal(last_cycle[0].n_selected, 2);
 }
@@ -683,7 +686,7 @@ static void test_d10_two_egos(void **state)
         if (sent[i].frame_id < 40 || sent[i].frame_id > 95)
             continue;                          /* both egos asking, before the end */
         sent_to[h][e]++;
-        for (int k = 0; k < frames_at[e][h] && k < 64; k++)
+        for (int k = 0; k < frames_at[e][h] && k < MAX_IDS; k++)
             if (frame_ids_at[e][h][k] == sent[i].frame_id) {
                 reached[h][e]++;
                 break;
@@ -801,6 +804,7 @@ static void test_d12_camera_restart_accepted(void **state)
         run(200, 0);
     }
     int before = frames_at[0][id];
+    printf("D12: %d of 5 frames before the camera restart\n", before);
     for (int f = 0; f < 10; f++) {                 /* the camera restarted: ids from 0 */
         tb_publish_camera(&tb, id, f, 160, 120, f);
         run(200, 0);
