@@ -104,7 +104,30 @@ def check_kill(ck, run_dir, run, helper, evs):
     print(f"MEASURE kill_helper replacement_s={rec:.3f}")
 
 
-def check_restarts(ck, run, evs):
+def first_output(run_dir, run, daemon, after):
+    """When a restarted daemon is demonstrably up: its first message after
+    `after` (cp-world: a vehicle state; cp-chemu: a delivery; the ego: a
+    cycle report; a helper: a packet it sent)."""
+    import lcm
+
+    if daemon == "cp-obu.0":
+        ts = [t for t, c in cycles(run) if t > after]
+        return ts[0] if ts else None
+    want = {"cp-world": ("VEH_STATE_",), "cp-chemu": ("OTA_RX_",)}.get(daemon, ("OTA_TX",))
+    cls = {c.__name__: c for c in _types().values()}
+    ota = cls["ota_packet_t"]
+    for ev in lcm.EventLog(os.path.join(run_dir, "run.lcmlog"), "r"):
+        t = ev.timestamp / 1e6
+        if t <= after or not ev.channel.startswith(want):
+            continue
+        if want == ("OTA_TX",):
+            if ota.decode(bytes(ev.data)).src_id != int(daemon.split(".")[1]):
+                continue
+        return t
+    return None
+
+
+def check_restarts(ck, run_dir, run, evs):
     cyc, frs = cycles(run), frames(run)
     starts = {}
     for t, e, d in evs:
@@ -113,22 +136,26 @@ def check_restarts(ck, run, evs):
         elif e == "start" and d in starts and starts[d][0] == "stopped":
             t_stop = starts[d][1]
             starts[d] = ("restarted", t)
-            # Recovery: a full selection decided after the restart, then a
-            # helper frame from one of the selected helpers.
+            up = first_output(run_dir, run, d, t)
+            # Recovery: a full selection decided after the daemon is up
+            # again, then a helper frame from one of the selected helpers.
             rec = None
             for tc, c in cyc:
-                if tc <= t or not full_selection(c):
+                if up is None or tc <= up or not full_selection(c):
                     continue
                 sel = set(c.selected_ids[: c.n_selected])
                 nxt = [tf for tf, f in frs if tf > tc and f.helper_id in sel]
                 if nxt:
-                    rec = nxt[0] - t
+                    rec = nxt[0] - up
                     break
             limit = 2 * CYCLE_S + 1.0
+            nan = float("nan")
             ck.check(rec is not None and rec <= limit,
-                     f"restart of {d} (down {t - t_stop:.1f} s): full selection and helper frames again "
-                     f"{rec if rec is not None else float('nan'):.2f} s after it came back (limit {limit:.1f} s)")
-            print(f"MEASURE restart {d} recovery_s={rec if rec is not None else float('nan'):.3f}")
+                     f"restart of {d} (down {t - t_stop:.1f} s, up {up - t if up else nan:.1f} s after its start): "
+                     f"full selection and helper frames {rec if rec is not None else nan:.2f} s after it was up "
+                     f"(limit two cycles and 1 s: {limit:.1f} s)")
+            print(f"MEASURE restart {d} startup_s={up - t if up else nan:.3f} "
+                  f"recovery_s={rec if rec is not None else nan:.3f}")
 
 
 def check_stall(ck, run, name, evs, rss0, rss1):
@@ -176,7 +203,7 @@ def main():
     if a.kill_helper is not None:
         check_kill(ck, a.run_dir, run, a.kill_helper, evs)
     if a.restarts:
-        check_restarts(ck, run, evs)
+        check_restarts(ck, a.run_dir, run, evs)
     if a.stall:
         check_stall(ck, run, a.stall, evs, a.rss0, a.rss1)
     print(f"{ck.passed} passed, {ck.failed} failed")

@@ -31,7 +31,9 @@ start_obu() { # id role
   start_daemon "cp-obu.$1" "$BIN/cp-obu" --id "$1" --role "$2" "${OBU_SETS[@]}" "${extra[@]}"
 }
 start_world() { start_daemon cp-world "$BIN/cp-world" --scenario "$SCENARIO" --live --seed 1 --duration 300; }
-start_chemu() { start_daemon cp-chemu "$BIN/cp-chemu" --seed 1 --set rt_priority=0; }
+# cp-chemu's subframe clock runs SCHED_FIFO, as in tools/run_phase.sh: on the
+# loaded machine normal scheduling delivers in bursts that look like silence.
+start_chemu() { start_daemon cp-chemu "$BIN/cp-chemu" --seed 1 --set rt_priority=20; }
 start_detect() { start_daemon cp-detect "$BIN/cp-detect" --ego-id 0 --set fuse_max_age_ms=2500; }
 
 bring_up() { # [detect]
