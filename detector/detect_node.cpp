@@ -48,6 +48,7 @@ struct DetectNode::Source {
     long long served = 0;   /* serve_count_ when last detected (round robin) */
     bool eval_pending = false;   /* detected, its ground truth not yet seen */
     Counts counts;
+    cp_mono_ns_t last_ns = 0;    /* its newest frame's arrival */
 };
 
 namespace {
@@ -123,22 +124,39 @@ int DetectNode::subscribe(std::string &err)
     return 0;
 }
 
-DetectNode::Source *DetectNode::source(int vehicle_id, bool create)
+DetectNode::Source *DetectNode::source(int vehicle_id, bool create, cp_mono_ns_t now)
 {
     for (Source &s : sources_)
         if (s.used && s.vehicle_id == vehicle_id)
             return &s;
     if (!create)
         return nullptr;
+    /* A free helper source, else the helper silent longest once it has been
+     * silent for kSourceIdleNs (its pending frame, if any, counts as
+     * dropped): helpers come and go, the table must not fill for good. */
+    Source *take = nullptr;
     for (Source &s : sources_)
         if (!s.used) {
-            s = Source();
-            s.used = true;
-            s.helper = true;
-            s.vehicle_id = vehicle_id;
-            return &s;
+            take = &s;
+            break;
         }
-    return nullptr;
+    if (!take) {
+        for (Source &s : sources_)
+            if (s.helper && now - s.last_ns > kSourceIdleNs && (!take || s.last_ns < take->last_ns))
+                take = &s;
+        if (!take)
+            return nullptr;
+        Slot &slot = slots_[static_cast<std::size_t>(take - sources_.data())];
+        if (slot.full)
+            ++stats_.dropped;
+        slot.full = false;
+        ++stats_.sources_evicted;
+    }
+    *take = Source();
+    take->used = true;
+    take->helper = true;
+    take->vehicle_id = vehicle_id;
+    return take;
 }
 
 void DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
@@ -158,12 +176,13 @@ void DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int
                 static_cast<long long>(frame_id), vehicle_id, w, h, kMaxImageSide, kMaxImageSide, kMaxImagePixels);
         return;
     }
-    Source *s = source(vehicle_id, true);
+    Source *s = source(vehicle_id, true, now);
     if (!s) {
         if (stats_.sources_full++ == 0)
             CP_WARN(EV_SOURCES_FULL, "more than %d sources: frames of vehicle %d ignored", kMaxSources, vehicle_id);
         return;
     }
+    s->last_ns = now;
     Slot &slot = slots_[static_cast<std::size_t>(s - sources_.data())];
     if (slot.full)
         ++stats_.dropped;
@@ -226,8 +245,8 @@ void DetectNode::on_gt(const void *buf, int len)
         CP_WARN(EV_BAD_MSG, "GT: malformed ground_truth_t (%d bytes) dropped", len);
         return;
     }
-    if (!gt_.put(g))
-        return;   /* more vehicles with truth than the store holds */
+    if (gt_.put(g))
+        ++stats_.gt_evicted;   /* the truth of the vehicle heard longest ago made room */
     /* Truth that arrives after its frame was detected. */
     Source *s = source(g.vehicle_id, false);
     if (s && s->eval_pending && s->frame_id == g.frame_id)

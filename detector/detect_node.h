@@ -35,6 +35,7 @@
 namespace cpd {
 
 constexpr int kMaxSources = 1 + CP_MAX_HELPERS;   /* ego + helpers */
+constexpr cp_mono_ns_t kSourceIdleNs = 5 * CP_NS_PER_S;  /* a helper silent this long may be replaced */
 
 struct DetectStats {
     long long cam_msgs = 0, helper_msgs = 0, gt_msgs = 0;
@@ -43,7 +44,9 @@ struct DetectStats {
     long long too_large = 0;       /* JPEG header unreadable or over the pixel cap (never decoded) */
     long long bad_camera = 0;      /* camera model unusable for fusion */
     long long dropped = 0;         /* pending frames replaced by a newer one */
-    long long sources_full = 0;    /* frames of a helper beyond kMaxSources */
+    long long sources_full = 0;    /* frames of a helper beyond kMaxSources (all live) */
+    long long sources_evicted = 0; /* helper sources silent kSourceIdleNs given to a new helper */
+    long long gt_evicted = 0;      /* vehicles whose truth made room for another's */
     long long detect_fail = 0;
     long long frames_detected = 0;
     long long fused_cycles = 0;
@@ -87,7 +90,7 @@ public:
 private:
     struct Slot;
     struct Source;
-    Source *source(int vehicle_id, bool create);
+    Source *source(int vehicle_id, bool create, cp_mono_ns_t now = 0);
     void accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
                       std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now);
     void publish_detections(const Source &s, const Slot &slot, const Detections &d, const StageTimes &t);

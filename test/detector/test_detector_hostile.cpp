@@ -20,6 +20,8 @@
 #include "camera_lcm.h"
 #include "coco.h"
 #include "cp_camera_frame_t.h"
+#include "cp_ground_truth_t.h"
+#include "cp_helper_frame_t.h"
 #include "detect_node.h"
 #include "jpeg_header.h"
 
@@ -231,6 +233,85 @@ static void test_coco_numbers_checked(void **state)
     std::remove(path.c_str());
 }
 
+std::vector<std::uint8_t> helper_msg(int helper, std::int64_t frame_id, const std::vector<std::uint8_t> &jpeg)
+{
+    cp_helper_frame_t m;
+    std::memset(&m, 0, sizeof m);
+    m.ego_id = 1;
+    m.helper_id = helper;
+    m.frame_id = frame_id;
+    m.capture_utime = 1000000 + frame_id * 100000;
+    m.camera.width = 64;
+    m.camera.height = 48;
+    m.camera.fx = m.camera.fy = 50;
+    m.frag_count = 1;
+    m.jpeg_size = static_cast<int32_t>(jpeg.size());
+    m.jpeg = const_cast<std::uint8_t *>(jpeg.data());
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_helper_frame_t_encoded_size(&m)));
+    assert_true(cp_helper_frame_t_encode(buf.data(), 0, static_cast<int>(buf.size()), &m) > 0);
+    return buf;
+}
+
+/* Helpers come and go: after 10 x the table of distinct helpers, each heard
+ * once, a new helper still gets a source; live helpers are never replaced. */
+static void test_sources_evicted(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    const std::vector<std::uint8_t> j = small_jpeg(64, 48);
+    const DetectStats b = f.node.stats();
+    cp_mono_ns_t t = 1000 * CP_NS_PER_S;
+    for (int k = 0; k < 10 * CP_MAX_HELPERS; ++k) {
+        t += kSourceIdleNs / 4;              /* 4 newcomers per idle period: the table turns over */
+        const std::vector<std::uint8_t> m = helper_msg(100 + k, 1, j);
+        f.node.on_helper(m.data(), static_cast<int>(m.size()), t);
+    }
+    std::printf("sources: %lld helpers, %lld evicted, %lld refused\n", 10LL * CP_MAX_HELPERS,
+                f.node.stats().sources_evicted - b.sources_evicted, f.node.stats().sources_full - b.sources_full);
+    assert_int_equal(f.node.stats().sources_full, b.sources_full);
+    assert_true(f.node.stats().sources_evicted - b.sources_evicted >= 10 * CP_MAX_HELPERS - CP_MAX_HELPERS);
+    /* CP_MAX_HELPERS live helpers at once: the next one is refused, none replaced. */
+    t += 10 * kSourceIdleNs;
+    for (int k = 0; k <= CP_MAX_HELPERS; ++k) {
+        const std::vector<std::uint8_t> m = helper_msg(500 + k, 1, j);
+        f.node.on_helper(m.data(), static_cast<int>(m.size()), t + k);
+    }
+    assert_int_equal(f.node.stats().sources_full - b.sources_full, 1);
+    while (f.node.pending())
+        (void)f.node.step(cp_mono_now());
+}
+
+/* Truth of 10 x the store's vehicles, then a vehicle's own: its frame is
+ * evaluated (the store used to keep the first 64 vehicles for good). */
+static void test_gt_store_evicts(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    auto gt_msg = [](int vehicle, std::int64_t frame) {
+        cp_ground_truth_t g;
+        std::memset(&g, 0, sizeof g);
+        g.vehicle_id = vehicle;
+        g.frame_id = frame;
+        g.visibility_m = 100;
+        std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_ground_truth_t_encoded_size(&g)));
+        assert_true(cp_ground_truth_t_encode(buf.data(), 0, static_cast<int>(buf.size()), &g) > 0);
+        return buf;
+    };
+    for (int v = 0; v < 10 * CP_MAX_VEHICLES; ++v) {
+        const std::vector<std::uint8_t> m = gt_msg(2000 + v, 1);
+        f.node.on_gt(m.data(), static_cast<int>(m.size()));
+    }
+    const std::vector<std::uint8_t> g7 = gt_msg(7, 3);
+    f.node.on_gt(g7.data(), static_cast<int>(g7.size()));
+    const std::vector<std::uint8_t> m = helper_msg(7, 3, small_jpeg(640, 480));
+    f.node.on_helper(m.data(), static_cast<int>(m.size()), cp_mono_now());
+    while (f.node.pending())
+        (void)f.node.step(cp_mono_now());
+    const Counts *c = f.node.eval_counts(7);
+    std::printf("truth of %d vehicles, then vehicle 7's: evaluated %lld frame(s), %lld rings reused\n",
+                10 * CP_MAX_VEHICLES, c ? c->n_frames : -1LL, f.node.stats().gt_evicted);
+    assert_non_null(c);
+    assert_int_equal(c->n_frames, 1);
+}
+
 int main()
 {
     const struct CMUnitTest tests[] = {
@@ -239,6 +320,8 @@ int main()
         cmocka_unit_test(test_genuine_frame_passes),
         cmocka_unit_test(test_huge_header_refused),
         cmocka_unit_test(test_finding_12000_refused),
+        cmocka_unit_test(test_sources_evicted),
+        cmocka_unit_test(test_gt_store_evicts),
     };
     return cmocka_run_group_tests_name("detector_hostile", tests, setup, teardown);
 }
