@@ -16,6 +16,7 @@
 #include "obu_config.h"
 #include "obu_limits.h"
 #include "obu_sec.h"
+#include "plausibility.h"
 
 typedef struct {
     int64_t mono_ns;    /* CLOCK_MONOTONIC, deadlines and periods */
@@ -26,6 +27,8 @@ typedef struct {
     int64_t rx_total, rx_malformed, rx_unknown_kind, rx_bad_sender, rx_not_for_me;
     int64_t tx_packets, tx_bytes, tx_errors;
     int64_t beacons_rx;
+    int64_t implausible[PLAUS_N_REASONS];   /* beacons that failed a check, by reason */
+    int64_t own_state_bad;                  /* own vehicle states refused */
 } obu_counters_t;
 
 /* Clock for durations inside one step (phase timings, the solver's

@@ -13,3 +13,10 @@ if(TARGET cp-world AND TARGET cp-detect AND TARGET cp-select)   # the whole syst
   cp_add_script_test(NAME test_live_scenario COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_live_scenario.sh
     LABEL scenario TIMEOUT 240 SERIAL)
 endif()
+# Faults and misbehaving nodes (one test per finding of the over-the-air review).
+# Each test failed on the code it was written against; arguments, when given,
+# choose tests by name prefix.
+cp_add_test(NAME test_obu_faults SOURCES test_obu_faults.c LIBS obu_testbed LABEL unit TIMEOUT 300)
+if(TARGET cp-world AND TARGET cp-detect)   # the fault-injection harness runs the whole system
+  add_subdirectory(faults)
+endif()
