@@ -14,14 +14,16 @@
 # usage: tools/run_phase.sh --out DIR [--duration S] [--scenario FILE] [--seed N]
 #          [--channel emulated|perfect] [--algo ga|exact|random|nearest|farthest|slowest]
 #          [--no-detect] [--obu-set KEY=VALUE]... [--chemu-set KEY=VALUE]...
-#          [--detect-set KEY=VALUE]... [--rss-every S] [--quiet]
+#          [--detect-set KEY=VALUE]... [--rss-every S] [--security on|off] [--quiet]
+#   --security   signed over-the-air messages (docs/security.md; default on):
+#                tools/sec_keys.sh makes the scenario's keys in DIR/keys
 #   --rss-every  sample every daemon's resident memory each S seconds into
 #                DIR/rss.csv (seconds, daemon, VmRSS kB)
 set -uo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${CPOBU_BUILD_DIR:-$ROOT/build}/bin
 OUT="" DURATION=30 SCENARIO=$ROOT/tools/scenarios/paper_foggy.json SEED=1 CHANNEL=emulated ALGO=ga
-DETECT=1 QUIET=0 RSS_EVERY=0
+DETECT=1 QUIET=0 RSS_EVERY=0 SECURITY=on
 OBU_SETS=() CHEMU_SETS=() DETECT_SETS=()
 die() { echo "run_phase.sh: $*" >&2; exit 2; }
 need() { [ $# -ge 2 ] || die "$1 needs a value"; }
@@ -39,6 +41,7 @@ while [ $# -gt 0 ]; do
     --detect-set) need "$@"; DETECT_SETS+=(--set "$2"); shift 2 ;;
     --quiet) QUIET=1; shift ;;
     --rss-every) need "$@"; RSS_EVERY=$2; shift 2 ;;
+    --security) need "$@"; SECURITY=$2; shift 2 ;;
     -h|--help) sed -n '2,/^[^#]/{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
@@ -49,6 +52,7 @@ done
 [[ "$RSS_EVERY" =~ ^[0-9]+$ ]] || die "--rss-every must be a whole number of seconds"
 [ -f "$SCENARIO" ] || die "no such scenario file: $SCENARIO"
 case "$CHANNEL" in emulated|perfect) ;; *) die "--channel must be emulated or perfect" ;; esac
+case "$SECURITY" in on|off) ;; *) die "--security must be on or off" ;; esac
 case "$ALGO" in ga|exact|greedy|random|nearest|farthest|slowest) ;; *) die "--algo: unknown algorithm '$ALGO'" ;; esac
 [ "${CPOBU_NETNS:-}" = 1 ] || die "must run inside tools/netns.sh (LCM multicast stays on a private loopback)"
 for b in cp-world cp-chemu cp-obu; do [ -x "$BIN/$b" ] || die "$BIN/$b missing: build first"; done
@@ -72,6 +76,10 @@ PYEOF
 EGO=""
 for l in "${OBUS[@]}"; do set -- $l; [ "$2" = ego ] && EGO=$1; done
 [ -n "$EGO" ] || die "scenario $SCENARIO has no vehicle with role ego"
+if [ "$SECURITY" = on ]; then   # every OBU's key and certificate, from the project CA of this run
+  KEYS=$("$ROOT/tools/sec_keys.sh" --scenario "$SCENARIO" --out "$OUT/keys") || die "tools/sec_keys.sh failed"
+  OBU_SETS=(--set sec_enable=true --set "sec_dir=$KEYS" "${OBU_SETS[@]}")
+fi
 
 PIDS=() NAMES=()
 declare -A REAPED=()   # pid -> exit status of a daemon that died by itself

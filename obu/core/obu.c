@@ -33,12 +33,12 @@ static void deliver_fragment(void *ctx, const cp_frame_fragment_t *f)
     ego_on_fragment(&o->ego, f);
 }
 
-static void on_ota(obu_t *o, const cp_ota_packet_t *p)
+static void on_ota(obu_t *o, const cp_ota_packet_t *p, int64_t rx_wall_us)
 {
     obu_ctx_t *c = &o->ctx;
     ota_kind_t kind = ota_kind(p->data, p->len);
     int len;   /* the inner message without its security trailer */
-    if (!obu_sec_open(c, p, &len))
+    if (!obu_sec_open(c, p, rx_wall_us, &len))
         return;
     switch (kind) {
     case OTA_BEACON: {
@@ -140,7 +140,7 @@ static void on_ota_raw(const lcm_recv_buf_t *rb, const char *channel, void *user
         malformed(o, "OTA packet", channel, rb->data_size);
         return;
     }
-    on_ota(o, p);
+    on_ota(o, p, obu_sec_heard_at(&o->ctx, rb->recv_utime));
 }
 
 static void on_state_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)

@@ -70,7 +70,13 @@ static void rejected(obu_ctx_t *c, sec_verdict_t v, const char *what, int32_t sr
                 (long long)n);
 }
 
-int obu_sec_open(obu_ctx_t *c, const cp_ota_packet_t *p, int *len)
+int64_t obu_sec_heard_at(const obu_ctx_t *c, int64_t recv_utime)
+{
+    int64_t now = c->now.wall_us;
+    return recv_utime > 0 && recv_utime <= now && now - recv_utime < OBU_SEC_RX_LAG_US ? recv_utime : now;
+}
+
+int obu_sec_open(obu_ctx_t *c, const cp_ota_packet_t *p, int64_t rx_wall_us, int *len)
 {
     *len = p->len;
     if (!c->sec.on)
@@ -78,7 +84,7 @@ int obu_sec_open(obu_ctx_t *c, const cp_ota_packet_t *p, int *len)
     ota_kind_t kind = ota_kind(p->data, p->len);
     if (kind == OTA_FRAGMENT)
         return 1;
-    sec_verdict_t v = sec_verify(&c->sec.ctx, p->src_id, p->dst_id, p->data, p->len, c->now.wall_us, len);
+    sec_verdict_t v = sec_verify(&c->sec.ctx, p->src_id, p->dst_id, p->data, p->len, rx_wall_us, len);
     if (v == SEC_OK)
         return 1;
     rejected(c, v, ota_kind_name(kind), p->src_id);

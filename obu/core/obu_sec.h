@@ -52,10 +52,18 @@ void obu_sec_fini(struct obu_ctx *c);
  * Returns 0 or a negative cp_err_t. */
 int obu_sec_seal(struct obu_ctx *c, int32_t dst, const uint8_t *inner, int len, int with_cert,
                  const uint8_t **out, int *out_len);
-/* Checks a received envelope's inner message (fragments pass: they are
- * checked against manifests after decoding). 1 and the inner length without
- * its trailer in *len when it may be decoded; 0 when it was rejected. */
-int obu_sec_open(struct obu_ctx *c, const cp_ota_packet_t *p, int *len);
+/* When a packet was heard, for its freshness: LCM's receive stamp (the
+ * kernel's, SO_TIMESTAMP, wall clock, out of any sender's reach) when it lies
+ * within OBU_SEC_RX_LAG_US before the loop's clock, so a receiver that is
+ * busy does not turn honest messages stale; else the loop's clock (memq and
+ * tests, whose clock is not the kernel's). */
+#define OBU_SEC_RX_LAG_US (1000 * 1000LL)
+int64_t obu_sec_heard_at(const struct obu_ctx *c, int64_t recv_utime);
+/* Checks a received envelope's inner message heard at rx_wall_us
+ * (fragments pass: they are checked against manifests after decoding). 1
+ * and the inner length without its trailer in *len when it may be decoded;
+ * 0 when it was rejected. */
+int obu_sec_open(struct obu_ctx *c, const cp_ota_packet_t *p, int64_t rx_wall_us, int *len);
 /* Ego: a decoded fragment. 1 when its manifest covers it; 0 when it was
  * rejected or waits in the queue for its manifest. */
 int obu_sec_fragment(struct obu_ctx *c, const cp_frame_fragment_t *f);
