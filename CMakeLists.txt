@@ -28,6 +28,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(CpWarnings)
 include(CpDeps)
 include(CpTesting)
+include(CpFuzz)
 
 enable_testing()
 

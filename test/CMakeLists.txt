@@ -3,3 +3,6 @@
 foreach(dir lcmtypes common tools select sidelink detector world obu dds sec mutations)
   add_subdirectory(${dir})
 endforeach()
+if(FUZZ)
+  add_subdirectory(fuzz)
+endif()

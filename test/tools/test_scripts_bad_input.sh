@@ -33,7 +33,7 @@ check_argparse() { # description last-line-regex cmd...: Python argparse's usage
 }
 check "setup.sh unknown flag" 2 "setup\.sh: unknown option '--bogus' \(see --help\)" "$SRC/tools/setup.sh" --bogus
 check "test.sh unknown flag" 2 "test\.sh: unknown option '--bogus' \(see --help\)" "$SRC/tools/test.sh" --bogus
-check "test.sh bad leg" 2 "test\.sh: --leg must be all, main or sanitize" "$SRC/tools/test.sh" --leg nope
+check "test.sh bad leg" 2 "test\.sh: --leg must be all, main, sanitize or fuzz" "$SRC/tools/test.sh" --leg nope
 check "test.sh -j not a number" 2 "test\.sh: -j needs a number" "$SRC/tools/test.sh" -j x
 check "netns.sh no command" 2 "usage: tools/netns\.sh CMD \[ARG\.\.\.\]" "$SRC/tools/netns.sh"
 check "netns.sh unknown flag" 2 "netns\.sh: unknown option '--bogus'" "$SRC/tools/netns.sh" --bogus

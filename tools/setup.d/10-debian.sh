@@ -8,7 +8,7 @@ PKGS=(
   cyclonedds-dev cyclonedds-tools                      # DDS bridge, idlc
   libcmocka-dev libopencv-dev libeigen3-dev libcjson-dev libturbojpeg0-dev
   libssl-dev                                           # OpenSSL 3: ECDSA P-256 (obu/sec)
-  clang-14 libfuzzer-14-dev llvm-14                    # fuzz build: libFuzzer, coverage (test/fuzz)
+  clang-14 libfuzzer-14-dev libclang-rt-14-dev llvm-14 # fuzz build: libFuzzer, sanitizer runtimes, coverage
   iproute2 util-linux procps                           # netns.sh
   xvfb x11-utils xdotool imagemagick                   # headless lcm-spy checks
   chromium fonts-dejavu-core                           # the run report's browser test, its fonts
