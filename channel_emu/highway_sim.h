@@ -39,7 +39,7 @@
 #define SL_HW_CAL        256           /* calendar of pending transmissions */
 #define SL_HW_HARQ_WORDS (SL_HW_MAX_VEH / 64)
 
-_Static_assert(SL_HW_MAX_CELLS * SL_HW_CELL_M >= SL_HW_MAX_ROAD_M, "cells cover the road");
+_Static_assert(SL_HW_MAX_CELLS * (long)SL_HW_CELL_M >= (long)SL_HW_MAX_ROAD_M, "cells cover the road"); /* integer: clang wants an integer constant */
 _Static_assert(SL_HW_CAL > SL_SPS_MAX_T2 + SL_SPS_RETX_MAX_GAP, "calendar spans a window");
 
 typedef struct {

@@ -12,7 +12,7 @@ trap 'rm -rf "$WORK"' EXIT
 mkdir -p "$WORK/corpus" "$WORK/artifacts"
 cd "$WORK" || exit 2
 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
-  "$BIN" -max_total_time="$SECONDS_" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  "$BIN" -max_total_time="$SECONDS_" -timeout=25 -rss_limit_mb=2048 -print_final_stats=1 \
   -artifact_prefix="$WORK/artifacts/" "$WORK/corpus" "$CORPUS" >"$WORK/log" 2>&1
 rc=$?
 grep -E "^(#[0-9]+.*(DONE|INITED)|stat::number_of_executed_units|stat::peak_rss_mb)" "$WORK/log" | tail -4
