@@ -16,3 +16,6 @@ foreach(dir
     world)
   add_subdirectory(${dir})
 endforeach()
+if(FUZZ)
+  add_subdirectory(fuzz)
+endif()
