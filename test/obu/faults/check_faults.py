@@ -3,9 +3,9 @@ log against the fault times in events.csv. Prints one PASS/FAIL line per
 claim with the measured number, and 'N passed, M failed'; exit 1 on failure.
 
   --kill-helper H   helper H was SIGKILLed mid-stream: its partial frame
-                    closes within frame_idle_ms + 20 ms of its last delivered
-                    fragment, and the first cycle after the kill selects a
-                    full set without it
+                    closes within frame_idle_ms + 50 ms of its last delivered
+                    fragment (by the logger's clock), and the first cycle
+                    after the kill selects a full set without it
   --restarts        every restart (stop, then start of the same daemon) is
                     recovered within two cycles: a full selection and helper
                     frames flowing again
@@ -24,6 +24,7 @@ from run_log import Run, _types  # noqa: E402
 CYCLE_S = 1.0
 M = 2
 FRAME_IDLE_S = 0.250
+CLOSE_SLACK_S = 0.050
 
 
 class Checks:
@@ -89,9 +90,13 @@ def check_kill(ck, run_dir, run, helper, evs):
                   and t >= t_last - 1e-3]
         dt = (closes[0] - t_last) if closes else None
         print(f"MEASURE kill_helper partial_close_ms={dt * 1000 if dt is not None else float('nan'):.1f}")
-        ck.check(dt is not None and dt <= FRAME_IDLE_S + 0.020,
+        # The OBU closes it frame_idle_ms after it received the last fragment
+        # (+20 ms of the design); the logger's receive time is the reference
+        # here, and on the loaded 2-core machine the ego may take that
+        # fragment up to a re-encode (tens of ms) later: 50 ms of slack.
+        ck.check(dt is not None and dt <= FRAME_IDLE_S + CLOSE_SLACK_S,
                  f"partial frame {fid} of the killed helper closed {dt * 1000 if dt is not None else float('nan'):.0f} ms "
-                 f"after its last fragment (limit {FRAME_IDLE_S * 1000 + 20:.0f} ms)")
+                 f"after its last fragment reached the bus (limit {(FRAME_IDLE_S + CLOSE_SLACK_S) * 1000:.0f} ms)")
     # The first cycle whose request went out after the kill (its start is
     # the report time less the collect window and the decision).
     after = [(t, c) for t, c in cycles(run) if c.needed_help and t - (c.collect_us + c.total_us) / 1e6 > tk]

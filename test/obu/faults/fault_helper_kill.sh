@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Fault: the helper that is streaming is SIGKILLed mid-frame. Its partial
-# frame must close within frame_idle_ms + 20 ms and the next cycle must
+# frame must close within frame_idle_ms (+ 50 ms of scheduling slack on the
+# loaded machine) and the next cycle must
 # select a replacement (check_faults.py --kill-helper).
 . "$(dirname "$0")/fault_lib.sh"
 OBU_SETS+=(--set max_helpers=2)
