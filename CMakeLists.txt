@@ -28,6 +28,7 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_SOURCE_DIR}/cmake)
 include(CpWarnings)
 include(CpDeps)
 include(CpTesting)
+include(CpFuzz)
 
 enable_testing()
 
@@ -37,3 +38,7 @@ add_subdirectory(channel_emu)
 add_subdirectory(detector)
 add_subdirectory(tools)
 add_subdirectory(test)
+
+# Install rules and the Debian package (docs/deploy.md).
+include(CpInstall)
+include(CpPackage)

@@ -1,5 +1,21 @@
 # Tests, one folder per component; each registers its tests with
-# cp_add_test / cp_add_script_test (cmake/CpTesting.cmake).
-foreach(dir lcmtypes common tools select sidelink detector world obu dds sec mutations)
+# cp_add_test / cp_add_script_test (cmake/CpTesting.cmake). One folder a
+# line, in alphabetical order.
+foreach(dir
+    common
+    dds
+    detector
+    install
+    lcmtypes
+    mutations
+    obu
+    sec
+    select
+    sidelink
+    tools
+    world)
   add_subdirectory(${dir})
 endforeach()
+if(FUZZ)
+  add_subdirectory(fuzz)
+endif()

@@ -7,7 +7,7 @@ add_library(cp_obu STATIC
   binding.c obu_config.c obu_sec.c obu_tx.c ota.c plausibility.c reassembly.c stripes.c
   token_bucket.c)
 target_include_directories(cp_obu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cp_obu PUBLIC cp_common cp_lcmtypes cp_sec cp_select cp_sidelink PkgConfig::TURBOJPEG m)
+target_link_libraries(cp_obu PUBLIC cp_common cp_lcmtypes cp_sec cp_select cp_slmodel PkgConfig::TURBOJPEG m)
 cp_warnings(cp_obu)
 
 add_executable(cp-obu main.c)
