@@ -30,8 +30,9 @@ endif()
 
 # Optional: each daemon builds with just what it needs. A folder whose
 # targets need a package that is missing skips them with one message
-# (cp_requires below); cp-obu, cp-chemu and the runtime need only LCM and
-# libturbojpeg. tools/setup.sh installs everything, so the default build has
+# (cp_requires below); cp-chemu and the runtime need only LCM, cp-obu also
+# libturbojpeg and OpenSSL (its over-the-air messages are signed, obu/sec).
+# tools/setup.sh installs everything, so the default build has
 # every target. -DCMAKE_DISABLE_FIND_PACKAGE_<name>=ON (OpenCV, Eigen3,
 # CycloneDDS, cJSON, OpenSSL) leaves one out on purpose.
 find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs dnn videoio video)
@@ -71,6 +72,16 @@ macro(cp_requires what)
     return()
   endif()
 endmacro()
+
+# libsystemd: sd_notify readiness and watchdog (obu/common/cp_service.c);
+# without it the daemons run the same, only unsupervised.
+if(NOT CMAKE_DISABLE_FIND_PACKAGE_systemd)
+  pkg_check_modules(SYSTEMD QUIET IMPORTED_TARGET libsystemd)
+endif()
+set(CP_HAVE_systemd ${SYSTEMD_FOUND})
+if(NOT CP_HAVE_systemd)
+  message(STATUS "cpobu: libsystemd not found (apt-get install libsystemd-dev); no sd_notify watchdog")
+endif()
 
 find_package(Java COMPONENTS Development)
 find_package(Python3 COMPONENTS Interpreter)

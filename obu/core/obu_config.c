@@ -4,7 +4,9 @@
 #include <string.h>
 
 #include "cp_err.h"
+#include "cp_limits.h"
 #include "cp_log.h"
+#include "rri.h"
 #include "select.h"
 
 #define F(field) offsetof(obu_config_t, field)
@@ -55,6 +57,10 @@ const cp_cfg_entry_t obu_config_table[] = {
     {"sl_density", CP_CFG_DOUBLE, F(sl_density), 0.001, 1, "0.1", "prior: vehicles per metre"},
     {"sl_rate_hz", CP_CFG_DOUBLE, F(sl_rate_hz), 1, 100, "10", "prior: packets per second per vehicle"},
     {"sl_subchannels", CP_CFG_INT, F(sl_subchannels), 2, 4, "4", "prior: sub-channels (2 or 4)"},
+    {"sec_enable", CP_CFG_BOOL, F(sec_enable), 0, 0, "false", "sign every beacon, Ack, request, grant and manifest; accept only verified ones (docs/security.md)"},
+    {"sec_dir", CP_CFG_STRING, F(sec_dir), 0, 0, "", "security: folder with ca.cert, <id>.key.pem, <id>.cert (tools/sec_keys.sh)"},
+    {"sec_freshness_ms", CP_CFG_INT, F(sec_freshness_ms), 1, 200, "200", "security: a message generated further from now is stale"},
+    {"sec_cert_period_ms", CP_CFG_INT, F(sec_cert_period_ms), 0, 10000, "1000", "security: send the whole certificate at least this often (0 = always)"},
 };
 const size_t obu_config_table_len = sizeof obu_config_table / sizeof obu_config_table[0];
 
@@ -100,7 +106,7 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
         return CP_ERR_RANGE;
     }
     long long bp = c->beacon_period_ms;
-    if (!(bp == 20 || bp == 50 || (bp % 100 == 0 && bp <= 1000))) {
+    if (!sl_rri_allowed(bp)) {
         (void)snprintf(err, errlen, "beacon_period_ms: %lld is not an SPS reservation interval (20, 50, 100, 200, ... 1000)", bp);
         return CP_ERR_RANGE;
     }
@@ -111,6 +117,21 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
     }
     if (c->sl_subchannels != 2 && c->sl_subchannels != 4) {
         (void)snprintf(err, errlen, "sl_subchannels: %lld is not 2 or 4", c->sl_subchannels);
+        return CP_ERR_RANGE;
+    }
+    /* Limits across daemons: every helper's reservation must stay within
+     * what cp-chemu takes from one OBU (lcmtypes/cp_limits.h), or an honest
+     * grant gets all of the helper's packets refused. */
+    long long max_pool = c->sl_subchannels * (CP_SL_MAX_RESOURCES - 1);
+    if (c->rb_slots > max_pool) {
+        (void)snprintf(err, errlen,
+                       "rb_slots: %lld is more than the sidelink lets one helper reserve: %lld (%lld sub-channels x %d "
+                       "resources per interval, one kept for beacons)",
+                       c->rb_slots, max_pool, c->sl_subchannels, CP_SL_MAX_RESOURCES - 1);
+        return CP_ERR_RANGE;
+    }
+    if (c->sec_enable && c->sec_dir[0] == '\0') {
+        (void)snprintf(err, errlen, "sec_enable: needs sec_dir (tools/sec_keys.sh makes the keys)");
         return CP_ERR_RANGE;
     }
     if (c->solver_budget_us > c->deadline_us) {
