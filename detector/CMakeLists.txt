@@ -24,6 +24,7 @@ add_library(cp_detect STATIC
   fusion_ground.cpp
   fusion_oracle.cpp
   gt_store.cpp
+  jpeg_header.cpp
   letterbox.cpp
   metrics.cpp
   model.cpp

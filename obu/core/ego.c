@@ -145,6 +145,18 @@ void ego_on_ack(ego_t *e, const cp_beacon_t *b)
     const obu_ctx_t *o = e->o;
     if (e->phase != EGO_COLLECT || b->request_id != e->request_id || !b->volunteer)
         return;
+    if (b->ego_id != o->id) {                /* an Ack to another ego's request */
+        e->acks_other_ego++;
+        return;
+    }
+    /* An Ack counts only from a sender already established by its beacons
+     * and not in quarantine: identities that appear just to answer (Sybils)
+     * do not crowd out the vehicles the ego has been hearing. */
+    const nbr_entry_t *n = nbr_live(&o->nb, b->vehicle_id, o->now.mono_ns, obu_silent_ns(o));
+    if (!n || n->beacons <= OBU_ESTABLISHED_BEACONS || plaus_suspect(&n->track, o->now.mono_ns)) {
+        e->acks_unestablished++;
+        return;
+    }
     for (int i = 0; i < e->n_acks; i++)
         if (e->acks[i].id == b->vehicle_id) {
             e->acks[i].ack = *b;             /* a repeated Ack refreshes */
@@ -160,8 +172,43 @@ void ego_on_ack(ego_t *e, const cp_beacon_t *b)
     e->n_acks++;
 }
 
+/* A granted helper's fragments are taken for the grant's validity and one
+ * reassembly timeout after it (its last frame may still be on the air). */
+static void note_grantee(ego_t *e, int32_t id)
+{
+    const obu_ctx_t *o = e->o;
+    int64_t until = o->now.mono_ns + (o->cfg.grant_validity_ms + o->cfg.frame_timeout_ms) * CP_NS_PER_MS;
+    int slot = -1;
+    for (int i = 0; i < 2 * CP_MAX_HELPERS; i++) {
+        if (e->grantees[i].id == id) {
+            slot = i;
+            break;
+        }
+        if (slot < 0 && e->grantees[i].until_ns <= o->now.mono_ns)
+            slot = i;                          /* free or expired */
+    }
+    if (slot >= 0) {
+        e->grantees[slot].id = id;
+        e->grantees[slot].until_ns = until;
+    }
+}
+
+static int granted(const ego_t *e, int32_t id)
+{
+    for (int i = 0; i < 2 * CP_MAX_HELPERS; i++)
+        if (e->grantees[i].id == id && e->grantees[i].until_ns > e->o->now.mono_ns)
+            return 1;
+    return 0;
+}
+
 void ego_on_fragment(ego_t *e, const cp_frame_fragment_t *f)
 {
+    if (!granted(e, f->src_id)) {            /* only helpers this ego granted lately */
+        if (e->fragments_ungranted++ % 1000 == 0)
+            CP_WARN(OBU_EV_FRAGMENT_BAD, "fragment from %d, which this ego did not grant: dropped (%lld so far)",
+                    f->src_id, (long long)e->fragments_ungranted);
+        return;
+    }
     reasm_status_t st = reasm_fragment(&e->fr->reasm, f, e->o->now.mono_ns);
     if (st == REASM_INVALID || st == REASM_CORRUPT)
         CP_WARN(OBU_EV_FRAGMENT_BAD, "fragment %d/%d of frame %lld from %d rejected: %s", f->frag_index,
@@ -214,7 +261,7 @@ static void build_instance(ego_t *e)
     in->channel_aware = o->cfg.channel_aware;
     in->max_delay_ms = o->cfg.max_delay_ms;
     in->ego_lane = o->self.lane;
-    in->ego_speed_mps = o->self.speed_mps;
+    in->ego_speed_mps = plaus_speed(o->self.speed_mps);   /* noise below 0 reads as standing */
     in->rb.slots = (int32_t)o->cfg.rb_slots;
     in->rb.slot_bits = (double)o->cfg.slot_bits;
     in->rb.slot_s = 0.001;
@@ -227,13 +274,17 @@ static void build_instance(ego_t *e)
         const nbr_entry_t *n = &o->nb.e[i];
         if (n->id < 0 || o->now.mono_ns - n->last_rx_ns > o->cfg.silent_ms * CP_NS_PER_MS)
             continue;
+        /* Per vehicle, never for the whole instance: a sender in quarantine
+         * or not yet established is left out, the cycle goes on. */
+        if (n->beacons < OBU_ESTABLISHED_BEACONS || plaus_suspect(&n->track, o->now.mono_ns))
+            continue;
         const cp_beacon_t *b = &n->last;
         double dx = b->x - o->self.x, dy = b->y - o->self.y;
         sel_vehicle_t *v = &in->vehicles[in->n_vehicles++];
         sel_vehicle_defaults(v, n->id, dx * ch + dy * sh);
         v->y = -dx * sh + dy * ch;
         v->lane = b->lane;
-        v->speed_mps = b->speed_mps >= 0.0 ? b->speed_mps : 0.0;
+        v->speed_mps = plaus_speed(b->speed_mps);
         double dist = sqrt(dx * dx + dy * dy);
         v->beta = link_est_per(&o->nb.est, &n->link, sl_analytical_table_per(&e->prior, dist));
         v->mean_delay_ms = b->mean_delay_ms >= 0.0 ? b->mean_delay_ms : 0.0;
@@ -294,7 +345,13 @@ static void start_cycle(ego_t *e)
         publish_report(e);
         return;
     }
-    e->request_id++;
+    /* Request ids are random nonces (62 bits from the seeded PRNG), so no one
+     * can send the next one ahead of the ego and have it taken as answered. */
+    int64_t id;
+    do
+        id = (int64_t)(cp_rng_u64(&o->rng) >> 2);
+    while (id == e->request_id);
+    e->request_id = id;
     e->n_acks = 0;
     cp_help_request_t req;
     memset(&req, 0, sizeof req);
@@ -382,6 +439,7 @@ static void send_grant(ego_t *e)
     for (int k = 0; k < e->res.n_selected; k++) {
         g->helper_ids[k] = e->res.selected[k];
         g->slots[k] = e->res.slots[k];
+        note_grantee(e, g->helper_ids[k]);
     }
     g->slot_bits = (int32_t)o->cfg.slot_bits;
     g->period_ms = (int32_t)o->cfg.grant_period_ms;
@@ -475,4 +533,10 @@ void ego_log_counters(const ego_t *e)
             (long long)e->misses, (long long)e->slips, e->max_total_us, (long long)e->frames_published,
             (long long)e->frames_whole, (long long)e->frames_partial, (long long)r->accepted,
             (long long)r->duplicates, (long long)r->stale, (long long)r->invalid, (long long)r->corrupt);
+    CP_INFO(OBU_EV_STOP, "ego: Acks dropped %lld, unestablished %lld, for another ego %lld; fragments from "
+            "ungranted senders %lld, out of the frame-id window %lld, over the new-frame rate %lld; frame-id "
+            "resets %lld; helper entries evicted %lld",
+            (long long)e->acks_dropped, (long long)e->acks_unestablished, (long long)e->acks_other_ego,
+            (long long)e->fragments_ungranted, (long long)r->out_of_window, (long long)r->rate_limited,
+            (long long)r->resets, (long long)r->helpers_evicted);
 }

@@ -24,11 +24,14 @@ enum {
     OBU_EV_FRAGMENT_BAD,
     OBU_EV_SELECT_FAIL,
     OBU_EV_SEC_START = 150,     /* security layer up (or why not) */
-    OBU_EV_SEC_REJECT           /* a message or fragment failed a security check */
+    OBU_EV_SEC_REJECT,          /* a message or fragment failed a security check */
+    OBU_EV_IMPLAUSIBLE = 160,   /* a beacon failed a plausibility check (plausibility.h) */
+    OBU_EV_UNBOUND              /* a control message the protocol state does not bind to */
 };
 
 CP_EV_IN_RANGE(OBU_EV_START, CP_EV_OBU_FIRST);
 CP_EV_IN_RANGE(OBU_EV_SELECT_FAIL, CP_EV_OBU_FIRST);
 CP_EV_IN_RANGE(OBU_EV_SEC_REJECT, CP_EV_OBU_FIRST);
+CP_EV_IN_RANGE(OBU_EV_UNBOUND, CP_EV_OBU_FIRST);
 
 #endif

@@ -46,7 +46,7 @@ static sec_ctx_t rogue, rogue_other_ca;    /* vehicle 9 (project CA); "3" from a
 
 typedef struct {
     int n;
-    int forged_grant_obeyed;     /* a helper held the rogue's 397-slot grant right after an attack */
+    int forged_grant_obeyed;     /* a helper held the rogue's forged grant right after an attack */
     int64_t frames_whole, frames_partial;
     int32_t ids[MAX_CYCLES][CP_MAX_HELPERS];
     int32_t slots[MAX_CYCLES][CP_MAX_HELPERS];
@@ -186,14 +186,19 @@ static int encode_request(uint8_t *b, int64_t request_id)
     return cp_help_request_t_encode(b, 0, 1500, &r);
 }
 
+/* The rogue's grant in the ego's name, bound the way the protocol checks
+ * (obu/core/binding.h): the request and grant numbers it heard on the air,
+ * the next grant number, slots within the pool. Only a signature tells it
+ * from the ego's. */
+#define FORGED_SLOTS 390
 static int encode_grant(uint8_t *b, int32_t helper, int32_t slots)
 {
     cp_grant_t g;
     memset(&g, 0, sizeof g);
     g.utime = tb.wall_us;
-    g.seq = 1000;
+    g.seq = obus[0].ego.grant.seq + 1;
     g.ego_id = 0;
-    g.request_id = 1000;
+    g.request_id = obus[0].ego.request_id;
     g.n_helpers = 1;
     g.helper_ids[0] = helper;
     g.slots[0] = slots;
@@ -235,11 +240,11 @@ static void attack(void)
     inject(1, 0, b, n, SEC_REJ_UNSIGNED);
     n = sign_as(&rogue, b, encode_request(b, 999), -1);
     inject(2, 0, b, n, SEC_REJ_UNKNOWN_SIGNER);
-    /* A grant of 397 slots in the ego's name, unsigned; then with the ego's
-     * (public) certificate attached to a signature made with the rogue's key. */
-    n = encode_grant(b, 1, 397);
+    /* A grant of FORGED_SLOTS slots in the ego's name, unsigned; then with the
+     * ego's (public) certificate attached to a signature made with the rogue's key. */
+    n = encode_grant(b, 1, FORGED_SLOTS);
     inject(1, 0, b, n, SEC_REJ_UNSIGNED);
-    n = sign_as(&rogue, b, encode_grant(b, 1, 397), -1);
+    n = sign_as(&rogue, b, encode_grant(b, 1, FORGED_SLOTS), -1);
     sec_wire_t w;
     assert_int_equal(sec_wire_parse(b, (size_t)n, &w), CP_OK);
     memcpy(b + (w.signer - b), obus[0].ctx.sec.ctx.own_cert, SEC_CERT_BYTES);
@@ -342,7 +347,7 @@ static void run(decisions_t *d, int sec_on, int with_rogue)
         if (with_rogue && t >= 2000 && cap_grant_n > 0 && tb.wall_us - cap_grant_us < 100000 &&
             (cap_manifest_n > 0 || !sec_on)) {
             attack();
-            d->forged_grant_obeyed += obus[1].helper.granted && obus[1].helper.slots == 397;
+            d->forged_grant_obeyed += obus[1].helper.granted && obus[1].helper.slots == FORGED_SLOTS;
             memcpy(stale_grant, cap_grant, (size_t)cap_grant_n);
             stale_grant_n = cap_grant_n;
             stale_due = t + 300;
@@ -436,8 +441,8 @@ static void test_attacks_bite_without_security(void **state)
         differ = attacked.n_sel[c] != clean.n_sel[c] ||
                  memcmp(attacked.ids[c], clean.ids[c], sizeof clean.ids[c]) != 0 ||
                  memcmp(attacked.slots[c], clean.slots[c], sizeof clean.slots[c]) != 0;
-    printf("without security: decisions %s, helper 1 obeyed the forged 397-slot grant in %d attack rounds\n",
-           differ ? "changed" : "unchanged", attacked.forged_grant_obeyed);
+    printf("without security: decisions %s, helper 1 obeyed the forged %d-slot grant in %d attack rounds\n",
+           differ ? "changed" : "unchanged", FORGED_SLOTS, attacked.forged_grant_obeyed);
     assert_true(attacked.forged_grant_obeyed > 0);
     tb_fini(&tb);
 }
