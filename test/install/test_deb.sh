@@ -46,7 +46,7 @@ if out=$(/usr/bin/cp-select --instance "$T/instance.json" --algo exact 2>&1) && 
 else
   bad "/usr/bin/cp-select: $out"
 fi
-if [ -x /usr/bin/cp-slsim ]; then SIM=(/usr/bin/cp-slsim); else SIM=(/usr/bin/cp-chemu --simulate); fi
+SIM=(/usr/bin/cp-slsim)
 if "${SIM[@]}" --road-m 1500 --density 0.05 --duration-s 1 --warmup-s 0.5 --seed 3 --csv "$T/sim.csv" >"$T/sim.log" 2>&1 \
    && [ "$(wc -l <"$T/sim.csv")" -gt 5 ]; then
   ok "${SIM[*]}: $(($(wc -l <"$T/sim.csv") - 1)) rows"

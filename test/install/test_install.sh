@@ -72,7 +72,7 @@ else
 fi
 
 # The installed sidelink simulator, a short offline run.
-if [ -x "$P/bin/cp-slsim" ]; then SIM=(cp-slsim); else SIM=(cp-chemu --simulate); fi
+SIM=(cp-slsim)
 if "${SIM[@]}" --road-m 1500 --density 0.05 --duration-s 1 --warmup-s 0.5 --seed 3 --csv "$T/sim.csv" >"$T/sim.out" 2>&1 \
    && [ "$(head -1 "$T/sim.csv")" = "distance_m,pdr,p_hd,p_sen,p_pro,p_col" ] && [ "$(wc -l <"$T/sim.csv")" -gt 5 ]; then
   ok "installed ${SIM[*]}: $(($(wc -l <"$T/sim.csv") - 1)) distance rows"
