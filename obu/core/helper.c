@@ -20,7 +20,7 @@ static int fragment_header_bytes(helper_t *h)
 static int64_t fragment_cost_bits(const helper_t *h, int air_bytes);
 static void send_period(helper_t *h);
 static int helper_streaming(const helper_t *h);
-static void send_ack(helper_t *h, int64_t request_id);
+static void send_ack(helper_t *h, int64_t request_id, int32_t ego_id);
 
 /* The transmit path reserves for the stream while the grant holds. */
 static void set_granted(helper_t *h, int granted)
@@ -35,7 +35,11 @@ void helper_init(helper_t *h, obu_ctx_t *o, helper_frames_t *frames)
     h->o = o;
     h->fr = frames;
     h->ego_id = -1;
-    h->last_request_id = -1;
+    /* An Acked request binds grants for two of the ego's cycles and its Ack
+     * window; a grant may hand out at most what one helper can reserve on the
+     * sidelink (lcmtypes/cp_limits.h). */
+    bind_init(&h->bind, (2 * o->cfg.cycle_ms + o->cfg.ack_window_ms) * CP_NS_PER_MS,
+              (int32_t)(o->cfg.sl_subchannels * (CP_SL_MAX_RESOURCES - 1)));
     h->quality = (int)o->cfg.stream_quality;
     h->frag_header_bytes = fragment_header_bytes(h);
     h->camera_hz = 0.0;
@@ -66,31 +70,53 @@ static int helper_streaming(const helper_t *h)
            h->o->now.mono_ns - h->last_camera_ns < 2 * h->period_ns;
 }
 
-static void send_ack(helper_t *h, int64_t request_id)
+static void send_ack(helper_t *h, int64_t request_id, int32_t ego_id)
 {
     obu_ctx_t *o = h->o;
     h->ack_pending = 0;
-    if (obu_tx_ack(o, request_id, h->ego_id, helper_demand_bits(h)) == CP_OK)
+    if (obu_tx_ack(o, request_id, ego_id, helper_demand_bits(h)) == CP_OK)
         h->requests_answered++;
 }
+
+/* The ego the helper serves now (-1: none). */
+static int32_t serving(const helper_t *h) { return h->granted ? h->ego_id : -1; }
 
 void helper_on_request(helper_t *h, const cp_help_request_t *req)
 {
     obu_ctx_t *o = h->o;
-    if (!o->cfg.volunteer || !o->have_self || req->request_id == h->last_request_id)
+    if (!o->cfg.volunteer || !o->have_self)
         return;
-    h->last_request_id = req->request_id;
-    h->ego_id = req->ego_id;
+    /* Only an ego the helper has been hearing, and that is not in
+     * quarantine, gets an Ack: an invented ego id solicits nothing. */
+    const nbr_entry_t *n = nbr_live(&o->nb, req->ego_id, o->now.mono_ns, obu_silent_ns(o));
+    if (!n || n->beacons < OBU_ESTABLISHED_BEACONS || plaus_suspect(&n->track, o->now.mono_ns)) {
+        h->requests_unknown++;
+        return;
+    }
+    /* One ego at a time; each request Acked once; Acks rate-limited per ego. */
+    if (bind_on_request(&h->bind, req, serving(h), o->now.mono_ns) != BIND_ACK)
+        return;
     /* While streaming, the Ack waits for the next frame (at most a period):
      * a packet between bursts would have the sidelink reselect a resource
      * there, outside the frame's burst window. */
     if (helper_streaming(h)) {
         h->ack_pending = 1;
         h->ack_request_id = req->request_id;
+        h->ack_ego_id = req->ego_id;
         h->ack_due_ns = o->now.mono_ns + h->period_ns;
         return;
     }
-    send_ack(h, req->request_id);
+    send_ack(h, req->request_id, req->ego_id);
+}
+
+static void unbound(const helper_t *h, const cp_grant_t *g, bind_grant_verdict_t v)
+{
+    int64_t n = 0;
+    for (int i = 0; i < BIND_N_GRANT_VERDICTS; i++)
+        n += h->bind.grants_refused[i];
+    if (n <= 3 || n % 100 == 0)
+        CP_WARN(OBU_EV_UNBOUND, "grant %lld from ego %d for request %lld refused: %s (%lld so far)", (long long)g->seq,
+                g->ego_id, (long long)g->request_id, bind_grant_verdict_name(v), (long long)n);
 }
 
 void helper_on_grant(helper_t *h, const cp_grant_t *g)
@@ -101,16 +127,21 @@ void helper_on_grant(helper_t *h, const cp_grant_t *g)
     for (int i = 0; i < n; i++)
         if (g->helper_ids[i] == o->id)
             k = i;
-    if (k < 0) {
-        if (h->granted && g->ego_id == h->ego_id) {   /* a newer grant left us out */
-            set_granted(h, 0);
-            CP_INFO(OBU_EV_GRANT_END, "grant %lld from ego %d does not name us: stop streaming",
-                    (long long)g->seq, g->ego_id);
-        }
+    if (k < 0 && !(h->granted && g->ego_id == h->ego_id))
+        return;                              /* neither for us nor from the ego we serve */
+    /* Bound to a request we Acked, newer than the last grant obeyed for it,
+     * within the pool (binding.h). */
+    bind_grant_verdict_t v = bind_on_grant(&h->bind, g, k, serving(h), o->now.mono_ns);
+    if (v != BIND_OBEY) {
+        unbound(h, g, v);
         return;
     }
-    if (g->slots[k] <= 0 || g->slot_bits <= 0 || g->period_ms <= 0 || g->period_ms > 10000)
+    if (k < 0) {                             /* a newer grant of our ego left us out */
+        set_granted(h, 0);
+        CP_INFO(OBU_EV_GRANT_END, "grant %lld from ego %d does not name us: stop streaming", (long long)g->seq,
+                g->ego_id);
         return;
+    }
     int was = h->granted;
     h->ego_id = g->ego_id;
     h->grant_seq = g->seq;
@@ -123,8 +154,8 @@ void helper_on_grant(helper_t *h, const cp_grant_t *g)
     int64_t left_us = g->valid_until_utime - o->now.wall_us;
     if (left_us < 0)
         left_us = 0;
-    if (left_us > 60LL * 1000000)
-        left_us = 60LL * 1000000;
+    if (left_us > o->cfg.grant_validity_ms * 1000)   /* no grant outlives what an honest one asks */
+        left_us = o->cfg.grant_validity_ms * 1000;
     h->valid_until_ns = o->now.mono_ns + left_us * CP_NS_PER_US;
     if (!was)
         h->next_period_ns = o->now.mono_ns;
@@ -152,7 +183,7 @@ void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
      * beacon go with the frame, so everything this OBU sends falls in the
      * burst after its capture. */
     if (h->ack_pending)
-        send_ack(h, h->ack_request_id);
+        send_ack(h, h->ack_request_id, h->ack_ego_id);
     obu_tx_align_beacon(o, OBU_BEACON_ALIGN_NS);
     /* A frame in flight is finished first: a whole older frame is worth more
      * than two halves. Only when it has been in flight too long does the new
@@ -302,7 +333,7 @@ void helper_tick(helper_t *h)
 {
     const obu_ctx_t *o = h->o;
     if (h->ack_pending && (o->now.mono_ns >= h->ack_due_ns || !h->granted))
-        send_ack(h, h->ack_request_id);   /* no frame came within a period */
+        send_ack(h, h->ack_request_id, h->ack_ego_id);   /* no frame came within a period */
     if (!h->granted)
         return;
     if (o->now.mono_ns >= h->valid_until_ns) {

@@ -13,6 +13,7 @@
 #include "cp_frame_fragment_t.h"
 #include "cp_grant_t.h"
 #include "cp_help_request_t.h"
+#include "binding.h"
 #include "obu_ctx.h"
 #include "stripes.h"
 
@@ -35,9 +36,10 @@ typedef struct {
     int64_t valid_until_ns;     /* monotonic, converted from the wall-clock window */
     int64_t next_period_ns;
     int64_t budget_bits;        /* what this grant period can still carry */
-    int64_t last_request_id;
+    bind_t bind;                /* requests Acked and grants obeyed, per ego (binding.h) */
     int ack_pending;            /* an Ack waits for the next frame (streaming) */
     int64_t ack_request_id;
+    int32_t ack_ego_id;
     int64_t ack_due_ns;         /* sent by then whether a frame came or not */
     /* stream */
     int quality;                /* current JPEG quality (rate control) */
@@ -55,6 +57,7 @@ typedef struct {
     /* counters */
     int64_t grants, frames_sent, frames_dropped, frames_skipped, fragments_sent, encode_failures,
         requests_answered;
+    int64_t requests_unknown;   /* requests from an ego not established by its beacons */
     int64_t budget_exhausted;   /* periods that ended with fragments left */
     int64_t periods_at_capture; /* grant periods begun at a camera frame */
     cp_frame_fragment_t tx_frag; /* encode scratch (kilobytes: kept off the stack) */

@@ -4,7 +4,9 @@
 #include <string.h>
 
 #include "cp_err.h"
+#include "cp_limits.h"
 #include "cp_log.h"
+#include "rri.h"
 #include "select.h"
 
 #define F(field) offsetof(obu_config_t, field)
@@ -104,7 +106,7 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
         return CP_ERR_RANGE;
     }
     long long bp = c->beacon_period_ms;
-    if (!(bp == 20 || bp == 50 || (bp % 100 == 0 && bp <= 1000))) {
+    if (!sl_rri_allowed(bp)) {
         (void)snprintf(err, errlen, "beacon_period_ms: %lld is not an SPS reservation interval (20, 50, 100, 200, ... 1000)", bp);
         return CP_ERR_RANGE;
     }
@@ -115,6 +117,17 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
     }
     if (c->sl_subchannels != 2 && c->sl_subchannels != 4) {
         (void)snprintf(err, errlen, "sl_subchannels: %lld is not 2 or 4", c->sl_subchannels);
+        return CP_ERR_RANGE;
+    }
+    /* Limits across daemons: every helper's reservation must stay within
+     * what cp-chemu takes from one OBU (lcmtypes/cp_limits.h), or an honest
+     * grant gets all of the helper's packets refused. */
+    long long max_pool = c->sl_subchannels * (CP_SL_MAX_RESOURCES - 1);
+    if (c->rb_slots > max_pool) {
+        (void)snprintf(err, errlen,
+                       "rb_slots: %lld is more than the sidelink lets one helper reserve: %lld (%lld sub-channels x %d "
+                       "resources per interval, one kept for beacons)",
+                       c->rb_slots, max_pool, c->sl_subchannels, CP_SL_MAX_RESOURCES - 1);
         return CP_ERR_RANGE;
     }
     if (c->sec_enable && c->sec_dir[0] == '\0') {

@@ -12,6 +12,7 @@
 
 #include <lcm/lcm.h>
 
+#include "cp_service.h"
 #include "cp_time.h"
 
 #include <csignal>
@@ -26,6 +27,7 @@ struct RunOptions {
      * its cycle reports (EGO_CYCLE_*) name, phased apart, and the others
      * at this rate (camera_focus.h); 0 keeps the scenario's schedule. */
     double low_camera_hz = 0;
+    cp_service_t *service = nullptr;  /* fed once per tick when set (cp_service.h) */
 };
 
 struct RunStats {
