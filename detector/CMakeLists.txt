@@ -12,6 +12,7 @@ endif()
 
 cp_requires("detector/ (cp-detect, cp-eval)" OpenCV Eigen3 cJSON)
 add_library(cp_detect STATIC
+  band_detect.cpp
   box.cpp
   classes.cpp
   coco.cpp
