@@ -13,6 +13,7 @@ endif()
 cp_requires("detector/ (cp-detect, cp-eval)" OpenCV Eigen3 cJSON)
 add_library(cp_detect STATIC
   band_detect.cpp
+  band_place.cpp
   box.cpp
   classes.cpp
   coco.cpp
@@ -25,6 +26,7 @@ add_library(cp_detect STATIC
   fusion_ground.cpp
   fusion_oracle.cpp
   gt_store.cpp
+  ground_track.cpp
   jpeg_header.cpp
   letterbox.cpp
   metrics.cpp

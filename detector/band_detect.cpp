@@ -42,6 +42,7 @@ int BandDetector::load(const ModelSpec &spec, const DetectorParams &params, cons
     const int y0 = static_cast<int>(std::lround(band.y0 * static_cast<float>(frame_h)));
     const int y1 = static_cast<int>(std::lround(band.y1 * static_cast<float>(frame_h)));
     rect_ = cv::Rect(0, y0, frame_w, std::max(1, y1 - y0));
+    frame_h_ = frame_h;
     const int nw = band.net_w > 0 ? band.net_w : spec.input;
     if (nw % 32) {
         err = "band net width " + std::to_string(nw) + " is not a multiple of 32";
@@ -51,6 +52,11 @@ int BandDetector::load(const ModelSpec &spec, const DetectorParams &params, cons
     input_.create(net_, CV_8UC3);
     out_names_ = full_.net().getUnconnectedOutLayersNames();
     return 0;
+}
+
+void BandDetector::set_band_top(int y0)
+{
+    rect_.y = std::clamp(y0, 0, std::max(0, frame_h_ - rect_.height));
 }
 
 int BandDetector::detect(const cv::Mat &frame, Detections &out, StageTimes *t, std::string &err)

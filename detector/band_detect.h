@@ -41,6 +41,11 @@ public:
      * them in frame pixels, best first. Returns 0 or a negative cp_err_t. */
     int detect(const cv::Mat &frame, Detections &out, StageTimes *t, std::string &err);
 
+    /* Moves the band to start at frame row y0 (clamped so it stays inside
+     * the frame); its height and the network input stay as loaded, so a
+     * band placed per camera costs no network reshape. */
+    void set_band_top(int y0);
+
     const BandSpec &band() const { return band_; }
     cv::Rect band_rect() const { return rect_; }
     cv::Size net_size() const { return net_; }
@@ -49,6 +54,7 @@ private:
     Detector full_;
     BandSpec band_;
     cv::Rect rect_;
+    int frame_h_ = 0;
     cv::Size net_;
     cv::Mat input_, blob_;
     std::vector<cv::Mat> outs_;

@@ -60,15 +60,31 @@ int check(void *ctx, char *err, std::size_t errlen)
     return -1;
 }
 
-void log_stats(const cpd::DetectStats &s, const char *when)
+void log_stats(const cpd::DetectNode &node, const char *when)
 {
+    const cpd::DetectStats &s = node.stats();
     CP_INFO(cpd::EV_STATS,
-            "%s: cam %lld helper %lld gt %lld | detected %lld dropped %lld bad_msg %lld bad_jpeg %lld too_large %lld "
-            "bad_camera %lld detect_fail %lld sources_full %lld | fused %lld published %lld publish_fail %lld "
-            "eval_no_gt %lld | max wait %.1f ms, max latency %.1f ms",
-            when, s.cam_msgs, s.helper_msgs, s.gt_msgs, s.frames_detected, s.dropped, s.bad_msgs, s.bad_jpeg, s.too_large,
-            s.bad_camera, s.detect_fail, s.sources_full, s.fused_cycles, s.published, s.publish_fail, s.eval_no_gt,
-            s.max_wait_ms, s.max_latency_ms);
+            "%s: cam %lld helper %lld gt %lld | detected %lld (band %lld, whole %lld) dropped %lld bad_msg %lld "
+            "bad_jpeg %lld too_large %lld bad_camera %lld detect_fail %lld sources_full %lld | fused %lld outputs "
+            "%lld (no ego camera %lld, stale inputs %lld) published %lld publish_fail %lld eval_no_gt %lld | "
+            "max wait %.1f ms, max latency %.1f ms",
+            when, s.cam_msgs, s.helper_msgs, s.gt_msgs, s.frames_detected, s.band_frames, s.full_frames, s.dropped,
+            s.bad_msgs, s.bad_jpeg, s.too_large, s.bad_camera, s.detect_fail, s.sources_full, s.fused_cycles,
+            s.fused_outputs, s.fuse_no_ego, s.stale_inputs, s.published, s.publish_fail, s.eval_no_gt, s.max_wait_ms,
+            s.max_latency_ms);
+    /* Per source: frames detected / replaced while pending. */
+    int ids[cpd::kMaxSources];
+    long long det[cpd::kMaxSources], drop[cpd::kMaxSources];
+    const int n = node.source_counts(ids, det, drop, cpd::kMaxSources);
+    char line[1024];
+    std::size_t off = 0;
+    for (int k = 0; k < n && off < sizeof line; ++k) {
+        const int w = std::snprintf(line + off, sizeof line - off, " %d:%lld/%lld", ids[k], det[k], drop[k]);
+        if (w < 0)
+            break;
+        off += static_cast<std::size_t>(w);
+    }
+    CP_INFO(cpd::EV_STATS, "%s: per source detected/dropped:%s", when, n ? line : " none");
 }
 
 /* Until a signal: returns 0, or 1 when LCM receiving failed. */
@@ -94,7 +110,7 @@ int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg, cp_servi
         (void)node.step(cp_mono_now());
         cp_service_kick(&svc, cp_mono_now(), 1);   /* the loop came round: healthy */
         if (stats_period > 0 && cp_mono_now() >= next_stats) {
-            log_stats(node.stats(), "stats");
+            log_stats(node, "stats");
             next_stats += stats_period;
         }
     }
@@ -152,7 +168,7 @@ int main(int argc, char **argv)
     (void)cp_service_ready(&svc, "detecting");
     const int rc = run(node, lc, cfg, svc);
     cp_service_stopping(&svc);
-    log_stats(node.stats(), "final");
+    log_stats(node, "final");
     CP_INFO(cpd::EV_STOP, "stopped (signal %d)", static_cast<int>(cp_stop_signal));
     lcm_destroy(lc);
     return rc;

@@ -32,6 +32,10 @@ struct DetectConfig {
     char lcm_url[CP_CFG_STRING_MAX];
     char log_level[CP_CFG_STRING_MAX];
     long long fuse_max_age_ms;
+    int fuse_compensate;
+    int band;
+    double band_rows;
+    long long full_every;
     double fuse_gate_m;
     double ped_height_m;
     double ped_width_m;

@@ -31,34 +31,46 @@ void fill_detections(cp_detections_t &m, const MsgHeader &h, const FrameInfo &f,
     }
 }
 
-void fill_fused(cp_fused_objects_t &m, const MsgHeader &h, std::int64_t ego_frame_id,
-                std::int64_t oldest_capture_utime, int n_frames, const FusedList &fused)
+void fill_fused(cp_fused_objects_t &m, const MsgHeader &h, const FusedOutput &o, const FusedList &fused)
 {
     std::memset(&m, 0, sizeof m);
     m.utime = h.utime;
     m.seq = h.seq;
     m.ego_id = h.ego_id;
-    m.ego_frame_id = ego_frame_id;
-    m.oldest_capture_utime = oldest_capture_utime;
-    m.n_frames = static_cast<int16_t>(n_frames);
+    m.ego_frame_id = o.ego_frame_id;
+    m.oldest_capture_utime = o.oldest_capture_utime;
+    m.n_frames = static_cast<int16_t>(o.n_frames);
+    m.output_utime = o.output_utime;
+    m.trigger_source_id = o.trigger_source_id;
+    m.trigger_frame_id = o.trigger_frame_id;
+    m.n_inputs = static_cast<int16_t>(std::clamp(o.n_inputs, 0, static_cast<int>(CP_FUSED_OBJECTS_T_MAX_INPUTS)));
+    for (int k = 0; k < m.n_inputs; ++k) {
+        m.input_ids[k] = o.inputs[k].source_id;
+        m.input_capture_utime[k] = o.inputs[k].capture_utime;
+        m.input_stale[k] = o.inputs[k].stale;
+    }
     m.n = static_cast<int16_t>(std::min<std::size_t>(fused.n, CP_MAX_FUSED));
     for (int i = 0; i < m.n; ++i) {
-        const FusedObject &o = fused.v[static_cast<std::size_t>(i)];
+        const FusedObject &ob = fused.v[static_cast<std::size_t>(i)];
         cp_fused_object_t &f = m.objects[i];
         f.object_id = i;
-        f.x = o.ego.x();
-        f.y = o.ego.y();
-        f.world_x = o.world.x();
-        f.world_y = o.world.y();
-        f.confidence = o.confidence;
-        f.n_sources = static_cast<int8_t>(o.n_sources);
-        for (int k = 0; k < o.n_sources; ++k)
-            f.source_ids[k] = o.source_ids[static_cast<std::size_t>(k)];
-        f.in_ego_image = o.in_ego_image;
-        f.box[0] = o.box.x;
-        f.box[1] = o.box.y;
-        f.box[2] = o.box.w;
-        f.box[3] = o.box.h;
+        f.x = ob.ego.x();
+        f.y = ob.ego.y();
+        f.world_x = ob.world.x();
+        f.world_y = ob.world.y();
+        f.confidence = ob.confidence;
+        f.n_sources = static_cast<int8_t>(ob.n_sources);
+        for (int k = 0; k < ob.n_sources; ++k)
+            f.source_ids[k] = ob.source_ids[static_cast<std::size_t>(k)];
+        f.in_ego_image = ob.in_ego_image;
+        f.box[0] = ob.box.x;
+        f.box[1] = ob.box.y;
+        f.box[2] = ob.box.w;
+        f.box[3] = ob.box.h;
+        f.capture_utime = ob.capture_utime;
+        f.age_ms = static_cast<float>(static_cast<double>(o.output_utime - ob.capture_utime) / 1000.0);
+        f.vx = static_cast<float>(ob.vel.x());
+        f.vy = static_cast<float>(ob.vel.y());
     }
 }
 

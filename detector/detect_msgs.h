@@ -1,6 +1,6 @@
 /* cp-detect's outgoing messages, built from its results (pure: the node
  * stamps, numbers and publishes them): DETECTIONS_<ego> per detected frame,
- * FUSED_<ego> per fusion cycle, EVAL_<ego> per source and fusion rule. */
+ * FUSED_<ego> per fusion output, EVAL_<ego> per source and fusion rule. */
 #ifndef CP_DETECT_DETECT_MSGS_H
 #define CP_DETECT_DETECT_MSGS_H
 
@@ -32,9 +32,26 @@ struct FrameInfo {
 void fill_detections(cp_detections_t &m, const MsgHeader &h, const FrameInfo &f, const Detections &d,
                      const StageTimes &t);
 
-/* n_frames: frames fused; oldest_capture_utime: the oldest of them. */
-void fill_fused(cp_fused_objects_t &m, const MsgHeader &h, std::int64_t ego_frame_id,
-                std::int64_t oldest_capture_utime, int n_frames, const FusedList &fused);
+/* A source the fusion knew at its output time. */
+struct FusedInput {
+    int source_id;
+    std::int64_t capture_utime;   /* of its newest detected frame */
+    bool stale;                   /* too old: flagged, not fused */
+};
+
+/* What one fusion output is about. */
+struct FusedOutput {
+    std::int64_t output_utime;          /* positions are compensated to this time */
+    std::int64_t ego_frame_id;
+    std::int64_t oldest_capture_utime;  /* of the frames fused */
+    int n_frames;                       /* frames fused */
+    int trigger_source_id;              /* the newly detected frame that produced it */
+    std::int64_t trigger_frame_id;
+    const FusedInput *inputs;
+    int n_inputs;                       /* clipped to MAX_INPUTS */
+};
+
+void fill_fused(cp_fused_objects_t &m, const MsgHeader &h, const FusedOutput &o, const FusedList &fused);
 
 void fill_eval(cp_eval_metrics_t &m, const MsgHeader &h, int source_id, const Counts &c, double mean_iou);
 

@@ -18,6 +18,7 @@
 #include "cp_decode_safe.h"
 #include "cp_ground_truth_t.h"
 #include "detect_eval.h"
+#include "band_place.h"
 #include "detect_msgs.h"
 #include "jpeg_header.h"
 #include "model_resolve.h"
@@ -49,6 +50,9 @@ struct DetectNode::Source {
     bool eval_pending = false;   /* detected, its ground truth not yet seen */
     Counts counts;
     cp_mono_ns_t last_ns = 0;    /* its newest frame's arrival */
+    GroundTracks tracks;         /* its pedestrians on the ground, for compensation */
+    std::array<Eigen::Vector2d, kMaxDetections> vel{};   /* per detection in dets */
+    long long detected = 0, dropped = 0;
 };
 
 namespace {
@@ -80,19 +84,36 @@ int DetectNode::init(const DetectConfig &cfg, int ego_id, lcm_t *lc, std::string
     cfg_ = cfg;
     ego_id_ = ego_id;
     lc_ = lc;
-    ModelSpec spec;
+    ModelSpec &spec = spec_;
     int rc = resolve_model(cfg.model, cfg.models_dir, static_cast<int>(cfg.input_size), cfg.person_classes, spec, err);
     if (rc < 0)
         return rc;
-    rc = det_.load(spec, detector_params(cfg), err);
-    if (rc < 0)
-        return rc;
+    dparams_ = detector_params(cfg);
+    band_mode_ = cfg.band != 0;
+    if (band_mode_) {
+        /* The band and whole-frame networks are sized at the bus's 640x480;
+         * a frame of another size resizes them (detect_one_band). */
+        band_.reset(new BandDetector());
+        whole_.reset(new BandDetector());
+        band_frame_ = cv::Size();
+        if (spec.family != Family::DarknetYolo) {
+            err = std::string("band detection needs a Darknet YOLO model, not ") + family_name(spec.family);
+            return CP_ERR_ARG;
+        }
+        frames_per_step_ = 1;
+    } else {
+        rc = det_.load(spec, dparams_, err);
+        if (rc < 0)
+            return rc;
+        /* Frames per step: as many as one forward batch holds at the bus's
+         * 640x480 frame size (at least one). */
+        cv::Rect tiles[kMaxTiles];
+        const int nt = std::max(1, make_tiles(640, 480, det_.params().tiles, tiles));
+        frames_per_step_ = std::clamp(det_.params().batch_max / nt, 1, kMaxBatchFrames);
+    }
     fusion_ = fusion_params(cfg);
-    /* Frames per step: as many as one forward batch holds at the bus's
-     * 640x480 frame size (at least one). */
-    cv::Rect tiles[kMaxTiles];
-    const int nt = std::max(1, make_tiles(640, 480, det_.params().tiles, tiles));
-    frames_per_step_ = std::clamp(det_.params().batch_max / nt, 1, kMaxBatchFrames);
+    track_ = TrackParams();
+    track_.gate_m = cfg.fuse_gate_m;
     slots_.assign(kMaxSources, Slot());
     for (Slot &s : slots_)
         s.jpeg.resize(CP_MAX_JPEG_BYTES);
@@ -100,11 +121,23 @@ int DetectNode::init(const DetectConfig &cfg, int ego_id, lcm_t *lc, std::string
     gt_.init();
     enc_.resize(kEncBytes);
     fused_.reset(new FusedList());
+    out_fused_.reset(new FusedList());
     /* The ego is source 0. */
     sources_[0].used = true;
     sources_[0].vehicle_id = ego_id;
     CP_INFO(EV_MODEL, "model %s (%s) input %d, %s%s", spec.name.c_str(), family_name(spec.family), spec.input,
             spec.file_a.c_str(), spec.file_b.empty() ? "" : (" + " + spec.file_b).c_str());
+    if (band_mode_) {
+        rc = band_->load(spec, dparams_, BandSpec{0.0f, static_cast<float>(cfg.band_rows), 0, false}, 640, 480, err);
+        if (rc == 0)
+            rc = whole_->load(spec, dparams_, BandSpec{0.0f, 1.0f, 0, false}, 640, 480, err);
+        if (rc < 0)
+            return rc;
+        band_frame_ = cv::Size(640, 480);
+        CP_INFO(EV_MODEL, "band mode: band %dx%d px -> %dx%d, whole frame -> %dx%d every %lld frames", 640,
+                band_->band_rect().height, band_->net_size().width, band_->net_size().height,
+                whole_->net_size().width, whole_->net_size().height, cfg.full_every);
+    }
     return 0;
 }
 
@@ -184,8 +217,10 @@ void DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int
     }
     s->last_ns = now;
     Slot &slot = slots_[static_cast<std::size_t>(s - sources_.data())];
-    if (slot.full)
+    if (slot.full) {
         ++stats_.dropped;
+        ++s->dropped;
+    }
     slot.full = true;
     slot.helper = helper;
     slot.vehicle_id = vehicle_id;
@@ -300,33 +335,101 @@ void DetectNode::evaluate_source(Source &s)
     eval_frame(*g, s.dets, cfg_.eval_min_visible, static_cast<float>(cfg_.eval_iou), s.counts);
 }
 
+/* The inputs of a fusion at t_ref_us: the ego first (its camera is the
+ * output's frame; its detections only when fresh), then every helper with
+ * fresh detections and a usable camera. Fresh, by_output_age: at most
+ * fuse_max_age_ms old at t_ref; otherwise captured within fuse_max_age_ms
+ * of t_ref either way (the evaluation against an ego frame). Each input is
+ * compensated to t_ref at its tracks' velocities. known, when given, gets
+ * every source with detections and whether it was too old. Returns the
+ * inputs, 0 when there is no usable ego camera. */
+int DetectNode::fusion_inputs(std::int64_t t_ref_us, bool by_output_age, std::array<FusionInput, kMaxSources> &in,
+                              std::array<const Source *, kMaxSources> &used,
+                              std::array<FusedInput, kMaxSources> *known, int *n_known)
+{
+    const Source &ego = sources_[0];
+    const std::int64_t max_age_us = cfg_.fuse_max_age_ms * 1000;
+    auto fresh = [&](const Source &s) {
+        const std::int64_t age = t_ref_us - s.capture_utime;
+        return by_output_age ? age <= max_age_us : std::llabs(age) <= max_age_us;
+    };
+    auto input = [&](const Source &s, bool with_dets) {
+        FusionInput f{s.vehicle_id, &s.cam, with_dets ? &s.dets : &no_dets_};
+        f.capture_utime = s.capture_utime;
+        if (cfg_.fuse_compensate && with_dets) {
+            f.dt_s = static_cast<double>(t_ref_us - s.capture_utime) * 1e-6;
+            f.vel = s.vel.data();
+        }
+        return f;
+    };
+    int nk = 0;
+    if (known)
+        for (const Source &s : sources_)
+            if (s.used && s.have_dets && nk < kMaxSources)
+                (*known)[static_cast<std::size_t>(nk++)] = FusedInput{s.vehicle_id, s.capture_utime, !fresh(s)};
+    if (n_known)
+        *n_known = nk;
+    if (!ego.cam_ok)
+        return 0;
+    in[0] = input(ego, ego.have_dets && fresh(ego));
+    used[0] = &ego;
+    int n = 1;
+    for (const Source &s : sources_) {
+        if (!s.used || !s.helper || !s.have_dets || !s.cam_ok || !fresh(s))
+            continue;
+        in[static_cast<std::size_t>(n)] = input(s, true);
+        used[static_cast<std::size_t>(n++)] = &s;
+    }
+    return n;
+}
+
+/* The published fusion after each detected frame: every source's newest
+ * detections at the output time. */
+void DetectNode::fuse_and_publish(const Source &trigger, std::int64_t t_out_us)
+{
+    std::array<FusionInput, kMaxSources> in;
+    std::array<const Source *, kMaxSources> used;
+    std::array<FusedInput, kMaxSources> known;
+    int nk = 0;
+    const int n = fusion_inputs(t_out_us, true, in, used, &known, &nk);
+    if (n == 0) {
+        ++stats_.fuse_no_ego;
+        return;
+    }
+    if (fuse_ground(in.data(), n, fusion_, *out_fused_) < 0)
+        out_fused_->n = 0;
+    std::int64_t oldest = t_out_us;
+    int frames = 0;
+    for (int k = 0; k < n; ++k)
+        if (in[static_cast<std::size_t>(k)].dets != &no_dets_) {
+            oldest = std::min(oldest, in[static_cast<std::size_t>(k)].capture_utime);
+            ++frames;
+        }
+    for (int k = 0; k < nk; ++k)
+        stats_.stale_inputs += known[static_cast<std::size_t>(k)].stale;
+    ++stats_.fused_outputs;
+    if (!lc_)
+        return;
+    const FusedOutput o{t_out_us, sources_[0].frame_id, oldest, frames, trigger.vehicle_id, trigger.frame_id,
+                        known.data(), nk};
+    cp_fused_objects_t m;
+    fill_fused(m, MsgHeader{cp_wall_now(), seq_fused_++, ego_id_}, o, *out_fused_);
+    char ch[CP_CHANNEL_MAX];
+    if (CP_PUBLISH(lc_, cp_channel(ch, CP_CH_FUSED, ego_id_), cp_fused_objects_t, &m, enc_.data(), enc_.size()) < 0)
+        ++stats_.publish_fail;
+    else
+        ++stats_.published;
+}
+
+/* The evaluated fusion of an ego frame: compensated to its capture time. */
 void DetectNode::fuse_and_evaluate(Source &ego)
 {
     std::array<FusionInput, kMaxSources> in;
     std::array<const Source *, kMaxSources> used;
-    int n = 0;
-    std::int64_t oldest = ego.capture_utime;
-    if (ego.cam_ok) {
-        in[0] = FusionInput{ego.vehicle_id, &ego.cam, &ego.dets};
-        used[0] = &ego;
-        n = 1;
-        const std::int64_t max_age_us = cfg_.fuse_max_age_ms * 1000;
-        for (const Source &s : sources_) {
-            if (!s.used || !s.helper || !s.have_dets || !s.cam_ok)
-                continue;
-            if (std::llabs(s.capture_utime - ego.capture_utime) > max_age_us)
-                continue;
-            in[static_cast<std::size_t>(n)] = FusionInput{s.vehicle_id, &s.cam, &s.dets};
-            used[static_cast<std::size_t>(n++)] = &s;
-            oldest = std::min(oldest, s.capture_utime);
-        }
-        if (fuse_ground(in.data(), n, fusion_, *fused_) < 0)
-            fused_->n = 0;
-    } else {
+    const int n = fusion_inputs(ego.capture_utime, false, in, used, nullptr, nullptr);
+    if (n == 0 || fuse_ground(in.data(), n, fusion_, *fused_) < 0)
         fused_->n = 0;
-    }
     ++stats_.fused_cycles;
-    publish_fused(ego, oldest, n);
     /* Evaluation of both fusions when the ego frame's truth is known. */
     if (stats_.gt_msgs > 0 && n > 0) {
         const cp_ground_truth_t *eg = gt_.find(ego.vehicle_id, ego.frame_id);
@@ -346,19 +449,6 @@ void DetectNode::fuse_and_evaluate(Source &ego)
     ++ego_frames_;
     if (stats_.gt_msgs > 0 && ego_frames_ % cfg_.eval_every == 0)
         publish_eval();
-}
-
-void DetectNode::publish_fused(const Source &ego, std::int64_t oldest, int n)
-{
-    if (!lc_)
-        return;
-    cp_fused_objects_t m;
-    fill_fused(m, MsgHeader{cp_wall_now(), seq_fused_++, ego_id_}, ego.frame_id, oldest, n, *fused_);
-    char ch[CP_CHANNEL_MAX];
-    if (CP_PUBLISH(lc_, cp_channel(ch, CP_CH_FUSED, ego_id_), cp_fused_objects_t, &m, enc_.data(), enc_.size()) < 0)
-        ++stats_.publish_fail;
-    else
-        ++stats_.published;
 }
 
 void DetectNode::publish_eval()
@@ -434,7 +524,9 @@ int DetectNode::step(cp_mono_ns_t now)
     std::array<Detections, kMaxBatchFrames> dets;
     std::array<StageTimes, kMaxBatchFrames> times;
     std::string err;
-    if (det_.detect(frames_.data(), nb, dets.data(), times.data(), err) < 0) {
+    const int drc = band_mode_ ? detect_one_band(batch[0], dets[0], times[0], err)
+                               : det_.detect(frames_.data(), nb, dets.data(), times.data(), err);
+    if (drc < 0) {
         ++stats_.detect_fail;
         CP_ERROR(EV_DETECT_FAIL, "detection failed on %d frame(s): %s", nb, err.c_str());
         for (int k = 0; k < nb; ++k)
@@ -463,18 +555,85 @@ int DetectNode::step(cp_mono_ns_t now)
         if (!ok)
             ++stats_.bad_camera;
         s.cam_ok = ok;
+        track_source(s);
+        ++s.detected;
         publish_detections(s, slot, s.dets, times[static_cast<std::size_t>(k)]);
         evaluate_source(s);
         ++stats_.frames_detected;
         if (!s.helper)
             ego_done = &s;
         slot.full = false;
+        fuse_and_publish(s, cp_wall_now());
         const double lat = static_cast<double>(cp_mono_now() - slot.arrived) / static_cast<double>(CP_NS_PER_MS);
         stats_.max_latency_ms = std::max(stats_.max_latency_ms, lat);
     }
     if (ego_done)
         fuse_and_evaluate(*ego_done);
     return nb;
+}
+
+/* The velocity of each of the source's new detections from its ground
+ * tracks; a source without a usable camera has none. */
+void DetectNode::track_source(Source &s)
+{
+    std::array<Eigen::Vector2d, kMaxDetections> pts;
+    std::array<bool, kMaxDetections> ok{};
+    const std::size_t n = std::min(s.dets.n, kMaxDetections);
+    if (!s.cam_ok) {
+        s.tracks.reset();
+        for (std::size_t i = 0; i < n; ++i)
+            s.vel[i] = Eigen::Vector2d::Zero();
+        return;
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        double range;
+        ok[i] = foot_point(s.cam, s.dets[i], fusion_, pts[i], range);
+    }
+    s.tracks.update(pts.data(), ok.data(), n, s.capture_utime, track_, s.vel.data());
+}
+
+/* Band mode: the whole frame on a source's first frame and every
+ * full_every-th after, its camera's horizon band otherwise. The two
+ * networks follow the frame size (reloaded when it changes). */
+int DetectNode::detect_one_band(int slot_index, Detections &d, StageTimes &t, std::string &err)
+{
+    const Slot &slot = slots_[static_cast<std::size_t>(slot_index)];
+    const Source &s = sources_[static_cast<std::size_t>(slot_index)];
+    const cv::Mat &img = frames_[0];
+    if (img.size() != band_frame_) {
+        CP_INFO(EV_MODEL, "band mode: frames of %dx%d, networks resized", img.cols, img.rows);
+        band_frame_ = cv::Size();
+        int rc = band_->load(spec_, dparams_, BandSpec{0.0f, static_cast<float>(cfg_.band_rows), 0, false}, img.cols,
+                             img.rows, err);
+        if (rc == 0)
+            rc = whole_->load(spec_, dparams_, BandSpec{0.0f, 1.0f, 0, false}, img.cols, img.rows, err);
+        if (rc < 0)
+            return rc;
+        band_frame_ = img.size();
+    }
+    if (cfg_.full_every > 0 && s.detected % cfg_.full_every == 0) {
+        ++stats_.full_frames;
+        return whole_->detect(img, d, &t, err);
+    }
+    const Camera c = camera_from_msg(slot.cam);
+    const int bh = band_->band_rect().height;
+    band_->set_band_top(camera_fits(c, img.cols, img.rows) ? band_top_row(c, img.rows, bh, cfg_.ped_height_m)
+                                                           : (img.rows - bh) / 2);
+    ++stats_.band_frames;
+    return band_->detect(img, d, &t, err);
+}
+
+int DetectNode::source_counts(int *ids, long long *detected, long long *dropped, int max) const
+{
+    int n = 0;
+    for (const Source &s : sources_)
+        if (s.used && n < max) {
+            ids[n] = s.vehicle_id;
+            detected[n] = s.detected;
+            dropped[n] = s.dropped;
+            ++n;
+        }
+    return n;
 }
 
 } // namespace cpd

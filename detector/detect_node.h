@@ -2,14 +2,19 @@
  * memq:// with no daemon: takes raw LCM payloads of CAM_<ego>,
  * HELPER_FRAME_<ego> and GT_<vehicle>, keeps only the newest pending frame
  * per source (a frame overwritten before it was detected is counted as
- * dropped, so memory is bounded whatever the arrival rate), and step() runs
- * the detector on pending frames, publishes DETECTIONS_<ego> per frame,
- * FUSED_<ego> per ego frame (ground-plane fusion with the latest detections
- * of each helper captured within fuse_max_age_ms of it), and, when ground
- * truth is on the bus, EVAL_<ego> every eval_every ego frames: one report per
- * source vehicle, SOURCE_FUSED (fusion vs world positions) and SOURCE_ORACLE
- * (the paper's max-IoU rule). Every malformed input is counted and logged,
- * never fatal. Time comes in as arguments. */
+ * dropped, per source, so memory is bounded whatever the arrival rate), and
+ * step() runs the detector on pending frames and publishes DETECTIONS_<ego>
+ * per frame and FUSED_<ego> per detected frame, ego or helper: ground-plane
+ * fusion of every source's newest detections, each moved to the output time
+ * at its track's velocity (ground_track.h), sources older than
+ * fuse_max_age_ms flagged stale and left out. With band set, each frame goes
+ * through its camera's horizon band (band_place.h) and every full_every-th
+ * frame of a source through the whole frame instead. When ground truth is on
+ * the bus it evaluates per ego frame (fusion compensated to the ego frame's
+ * capture) and publishes EVAL_<ego> every eval_every ego frames: one report
+ * per source vehicle, SOURCE_FUSED (fusion vs world positions) and
+ * SOURCE_ORACLE (the paper's max-IoU rule). Every malformed input is counted
+ * and logged, never fatal. Time comes in as arguments. */
 #ifndef CP_DETECT_NODE_H
 #define CP_DETECT_NODE_H
 
@@ -22,12 +27,15 @@
 #include <lcm/lcm.h>
 #include <opencv2/core.hpp>
 
+#include "band_detect.h"
 #include "box.h"
 #include "camera.h"
 #include "cp_time.h"
 #include "detect_config.h"
 #include "detect_events.h"
 #include "fusion_ground.h"
+#include "detect_msgs.h"
+#include "ground_track.h"
 #include "gt_store.h"
 #include "metrics.h"
 #include "model.h"
@@ -49,7 +57,11 @@ struct DetectStats {
     long long gt_evicted = 0;      /* vehicles whose truth made room for another's */
     long long detect_fail = 0;
     long long frames_detected = 0;
-    long long fused_cycles = 0;
+    long long band_frames = 0, full_frames = 0;   /* band mode: which pass each frame took */
+    long long fused_cycles = 0;    /* evaluated fusions (per ego frame) */
+    long long fused_outputs = 0;   /* FUSED outputs (per detected frame) */
+    long long fuse_no_ego = 0;     /* outputs skipped: no usable ego camera yet */
+    long long stale_inputs = 0;    /* sources flagged stale in outputs (summed over outputs) */
     long long eval_no_gt = 0;      /* frames whose ground truth never came (source and fusion) */
     long long published = 0, publish_fail = 0;
     double max_wait_ms = 0;        /* arrival -> detection start, high-water mark */
@@ -87,6 +99,13 @@ public:
      * SOURCE_ORACLE); null if none. For tests and the final log. */
     const Counts *eval_counts(int source_id) const;
 
+    /* Frames detected and dropped (replaced while pending) per source, for
+     * the counters' log: fills up to max entries, returns how many. */
+    int source_counts(int *ids, long long *detected, long long *dropped, int max) const;
+
+    /* The newest fusion output (FUSED_<ego>) and its inputs, for tests. */
+    const FusedList &last_fused() const { return *out_fused_; }
+
 private:
     struct Slot;
     struct Source;
@@ -96,20 +115,33 @@ private:
     void publish_detections(const Source &s, const Slot &slot, const Detections &d, const StageTimes &t);
     void evaluate_source(Source &s);
     void fuse_and_evaluate(Source &ego);
-    void publish_fused(const Source &ego, std::int64_t oldest, int n);
+    int fusion_inputs(std::int64_t t_ref_us, bool by_output_age, std::array<FusionInput, kMaxSources> &in,
+                      std::array<const Source *, kMaxSources> &used, std::array<FusedInput, kMaxSources> *known,
+                      int *n_known);
+    void fuse_and_publish(const Source &trigger, std::int64_t t_out_us);
     void publish_eval();
+    int detect_one_band(int slot_index, Detections &d, StageTimes &t, std::string &err);
+    void track_source(Source &s);
 
     DetectConfig cfg_{};
     int ego_id_ = 0;
     lcm_t *lc_ = nullptr;
-    Detector det_;
+    Detector det_;                   /* tiled / batched path (band off) */
+    bool band_mode_ = false;
+    ModelSpec spec_;
+    DetectorParams dparams_;
+    std::unique_ptr<BandDetector> band_, whole_;   /* band mode: the horizon band, the whole frame */
+    cv::Size band_frame_;            /* the frame size they are sized for */
     FusionParams fusion_;
+    TrackParams track_;
     std::vector<Slot> slots_;        /* kMaxSources pending frames */
     std::vector<Source> sources_;    /* kMaxSources */
     GtStore gt_;
     std::vector<std::uint8_t> enc_;  /* encode buffer for publishing */
     std::array<cv::Mat, kMaxBatchFrames> frames_;
-    std::unique_ptr<FusedList> fused_;
+    std::unique_ptr<FusedList> fused_;      /* evaluation, per ego frame */
+    std::unique_ptr<FusedList> out_fused_;  /* the published output */
+    Detections no_dets_;             /* a stale ego's input: its camera only */
     Counts fused_counts_, oracle_counts_;
     long long fused_n_iou_ = 0;
     long long ego_frames_ = 0;

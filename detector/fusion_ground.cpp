@@ -24,12 +24,16 @@ struct Point {
     Eigen::Vector2d xy;
     double w;
     float score;
+    Eigen::Vector2d vel;
+    std::int64_t capture_utime;
 };
 
 void add_to(FusedObject &o, const Point &pt, int source_id)
 {
     const double wsum = o.weight + pt.w;
     o.world = (o.world * o.weight + pt.xy * pt.w) / wsum;
+    o.vel = (o.vel * o.weight + pt.vel * pt.w) / wsum;
+    o.capture_utime = std::max(o.capture_utime, pt.capture_utime);
     o.weight = wsum;
     o.confidence = 1.0f - (1.0f - o.confidence) * (1.0f - pt.score);
     if (o.n_sources < CP_MAX_SOURCES)
@@ -72,6 +76,18 @@ void reproject(const Camera &ego, const FusionParams &p, FusedObject &o)
 
 } // namespace
 
+bool foot_point(const Camera &cam, const Box &b, const FusionParams &p, Eigen::Vector2d &xy, double &range)
+{
+    Eigen::Vector3d g;
+    if (!pixel_to_ground(cam, b.x + b.w / 2.0, b.y + b.h, g))
+        return false;
+    range = (g - cam.position).head<2>().norm();
+    if (range > p.max_range_m)
+        return false;
+    xy = g.head<2>();
+    return true;
+}
+
 int fuse_ground(const FusionInput *in, int n, const FusionParams &p, FusedList &out)
 {
     out.n = 0;
@@ -92,19 +108,17 @@ int fuse_ground(const FusionInput *in, int n, const FusionParams &p, FusedList &
         const Detections &d = *in[s].dets;
         std::size_t np = 0;
         for (std::size_t i = 0; i < d.n; ++i) {
-            Eigen::Vector3d g;
+            Eigen::Vector2d g;
+            double range;
             const Box &b = d[i];
-            if (!pixel_to_ground(cam, b.x + b.w / 2.0, b.y + b.h, g)) {
+            if (!foot_point(cam, b, p, g, range)) {
                 ++out.no_ground;
                 continue;
             }
-            const double range = (g - cam.position).head<2>().norm();
-            if (range > p.max_range_m) {
-                ++out.no_ground;
-                continue;
-            }
+            const Eigen::Vector2d v = in[s].vel ? in[s].vel[i] : Eigen::Vector2d::Zero();
             const double sigma = p.sigma0_m + p.sigma_per_m * range;
-            pts[np++] = Point{g.head<2>(), std::max(1e-6, static_cast<double>(b.score)) / (sigma * sigma), b.score};
+            pts[np++] = Point{g + v * in[s].dt_s, std::max(1e-6, static_cast<double>(b.score)) / (sigma * sigma),
+                              b.score, v, in[s].capture_utime};
         }
         /* Gated pairs between this vehicle's points and the clusters so far,
          * nearest first; a cluster that already holds this vehicle is not a

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 
 #include <Eigen/Core>
 
@@ -31,11 +32,17 @@ struct FusionParams {
     double sigma_per_m = 0.03;    /* added sigma per metre of range (m/m) */
 };
 
-/* One vehicle's detections of one frame. */
+/* One vehicle's detections of one frame. With vel set (one world-frame
+ * velocity per detection, m/s) each foot point is moved dt_s seconds at its
+ * velocity before association: motion compensation from the frame's capture
+ * to the output time. */
 struct FusionInput {
     int source_id = 0;
     const Camera *camera = nullptr;
     const Detections *dets = nullptr;
+    std::int64_t capture_utime = 0;            /* of the frame (us) */
+    double dt_s = 0;                           /* output time - capture time (s) */
+    const Eigen::Vector2d *vel = nullptr;      /* dets->n entries, or null: static */
 };
 
 struct FusedObject {
@@ -46,6 +53,8 @@ struct FusedObject {
     std::array<int, CP_MAX_SOURCES> source_ids{};
     bool in_ego_image = false;
     Box box;                                           /* ego image, clipped (px) */
+    Eigen::Vector2d vel = Eigen::Vector2d::Zero();     /* weighted mean of the merged velocities (m/s) */
+    std::int64_t capture_utime = 0;                    /* newest capture among the merged (us) */
     double weight = 0;                                 /* sum of weights (internal) */
 };
 
@@ -55,6 +64,11 @@ struct FusedList {
     std::size_t overflow = 0;      /* objects that did not fit */
     std::size_t no_ground = 0;     /* boxes whose foot ray misses the ground or range */
 };
+
+/* The foot point (bottom centre) of box b on the ground, world frame; false
+ * when its ray misses the ground or lands beyond p.max_range_m. range gets
+ * its distance from the camera. */
+bool foot_point(const Camera &cam, const Box &b, const FusionParams &p, Eigen::Vector2d &xy, double &range);
 
 /* Fuses in[0..n) (in[0] is the ego). Returns 0, or CP_ERR_ARG when the ego
  * input or any camera is missing or invalid (camera_valid). */

@@ -25,6 +25,12 @@ static void fill_fused(cp_rng_t *r, cp_fused_objects_t *m)
         o->in_ego_image = b01(r);
         for (int k = 0; k < 4; k++)
             o->box[k] = f32(r) * 640.0f;
+        o->capture_utime = i64(r); o->age_ms = f32(r) * 500.0f; o->vx = f32(r); o->vy = -f32(r);
+    }
+    m->output_utime = i64(r); m->trigger_source_id = i32(r); m->trigger_frame_id = i64(r);
+    m->n_inputs = cnt(r, CP_FUSED_OBJECTS_T_MAX_INPUTS);
+    for (int k = 0; k < CP_FUSED_OBJECTS_T_MAX_INPUTS; k++) {
+        m->input_ids[k] = i32(r); m->input_capture_utime[k] = i64(r); m->input_stale[k] = b01(r);
     }
 }
 

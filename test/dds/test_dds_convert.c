@@ -137,12 +137,16 @@ static long n_compared;
 static void same_fused_objects(const cp_fused_objects_t *l, const cpobu_msgs_msg_dds__FusedObjects_ *d, const char *dir)
 {
     SAME(utime); SAME(seq); SAME(ego_id); SAME(ego_frame_id); SAME(oldest_capture_utime);
-    SAME(n_frames); SAME(n);
+    SAME(n_frames); SAME(n); SAME(output_utime); SAME(trigger_source_id); SAME(trigger_frame_id);
+    SAME(n_inputs); SAME_ARRAY(input_ids); SAME_ARRAY(input_capture_utime);
+    for (int i = 0; i < CP_FUSED_OBJECTS_T_MAX_INPUTS; i++)
+        SAME_BOOL(input_stale[i]);
     for (int i = 0; i < CP_FUSED_OBJECTS_T_MAX_OBJECTS; i++) {
         SAME(objects[i].object_id); SAME(objects[i].x); SAME(objects[i].y);
         SAME(objects[i].world_x); SAME(objects[i].world_y); SAME(objects[i].confidence);
         SAME(objects[i].n_sources); SAME_ARRAY(objects[i].source_ids);
         SAME_BOOL(objects[i].in_ego_image); SAME_ARRAY(objects[i].box);
+        SAME(objects[i].capture_utime); SAME(objects[i].age_ms); SAME(objects[i].vx); SAME(objects[i].vy);
     }
 }
 
@@ -257,8 +261,15 @@ static void test_counts_beyond_capacity_refused(void **state)
     assert_int_equal(cpb_fused_objects_to_dds(&f, &df), CP_ERR_RANGE);
     f.objects[0].n_sources = 8;
     assert_int_equal(cpb_fused_objects_to_dds(&f, &df), CP_OK);
+    f.n_inputs = 18;
+    assert_int_equal(cpb_fused_objects_to_dds(&f, &df), CP_ERR_RANGE);
+    f.n_inputs = 17;
+    assert_int_equal(cpb_fused_objects_to_dds(&f, &df), CP_OK);
     df.n = 64;
     df.objects[10].n_sources = -2;
+    assert_int_equal(cpb_fused_objects_to_lcm(&df, &f), CP_ERR_RANGE);
+    df.objects[10].n_sources = 0;
+    df.n_inputs = -1;
     assert_int_equal(cpb_fused_objects_to_lcm(&df, &f), CP_ERR_RANGE);
 
     cp_detections_t d;

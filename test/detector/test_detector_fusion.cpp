@@ -9,6 +9,8 @@
 #include "fusion_eval.h"
 #include "fusion_ground.h"
 #include "fusion_oracle.h"
+#include "band_place.h"
+#include "ground_track.h"
 
 extern "C" {
 #include <setjmp.h>
@@ -274,6 +276,99 @@ static void test_eval_fused(void **)
     assert_near(c.precision(), 0.5, 1e-9);
 }
 
+/* Motion compensation: a detection moved dt_s at its velocity before
+ * association, so a walker seen 0.4 s ago by the helper lands where the ego
+ * sees it now and the two merge; without the velocity they stay apart. The
+ * fused object keeps the newest capture and the weighted velocity. */
+static void test_fusion_compensated(void **)
+{
+    const Camera ego = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, 0);
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 35, 0.5, 1.5, kPi, 0);
+    Detections de, dh;
+    de.push(seen(ego, 15, 1.0, 0.8f));   /* now */
+    dh.push(seen(hel, 15, -1.0, 0.8f));  /* 0.4 s ago, walking +y at 5 m/s (outside the 1.5 m gate) */
+    const Eigen::Vector2d ve[1] = {Eigen::Vector2d(0, 5)}, vh[1] = {Eigen::Vector2d(0, 5)};
+    FusionInput in[2] = {{1, &ego, &de}, {7, &hel, &dh}};
+    in[0].capture_utime = 2000000;
+    in[1].capture_utime = 1600000;
+    FusionParams p;
+    FusedList out;
+    assert_int_equal(fuse_ground(in, 2, p, out), 0);
+    assert_int_equal(out.n, 2);   /* static: 2 m apart, beyond the gate */
+    in[0].vel = ve;
+    in[0].dt_s = 0.0;
+    in[1].vel = vh;
+    in[1].dt_s = 0.4;
+    assert_int_equal(fuse_ground(in, 2, p, out), 0);
+    assert_int_equal(out.n, 1);
+    assert_near(out.v[0].world.x(), 15, 1e-3);
+    assert_near(out.v[0].world.y(), 1.0, 1e-3);
+    assert_int_equal(out.v[0].n_sources, 2);
+    assert_true(out.v[0].capture_utime == 2000000);
+    assert_near(out.v[0].vel.y(), 5, 1e-9);
+    assert_near(out.v[0].vel.x(), 0, 1e-9);
+}
+
+/* One walker at 1.2 m/s along x, frames 100 ms apart: no velocity on its
+ * first frame (a new track), then the measured one; a replayed older frame
+ * teaches nothing; a speed beyond a pedestrian's is clipped; a track unseen
+ * beyond max_gap_s is dropped. */
+static void test_ground_tracks(void **)
+{
+    GroundTracks t;
+    TrackParams p;
+    Eigen::Vector2d pt[2], vel[2];
+    bool ok[2] = {true, true};
+    pt[1] = Eigen::Vector2d(40, 40);   /* a second, standing person */
+    for (int k = 0; k < 5; ++k) {
+        pt[0] = Eigen::Vector2d(10 + 0.12 * k, 2);
+        t.update(pt, ok, 2, 1000000 + 100000LL * k, p, vel);
+        if (k == 0) {
+            assert_near(vel[0].norm(), 0, 1e-12);
+        } else if (k >= p.min_hits) {
+            assert_near(vel[0].x(), 1.2, 1e-6);
+            assert_near(vel[0].y(), 0, 1e-6);
+            assert_near(vel[1].norm(), 0, 1e-6);
+        }
+    }
+    assert_int_equal(t.size(), 2);
+    t.update(pt, ok, 2, 1200000, p, vel);   /* older than the newest: ignored */
+    assert_near(vel[0].norm(), 0, 1e-12);
+    /* Jump 1 m in 0.1 s (10 m/s): clipped to max_speed_mps. */
+    pt[0].x() += 1.0;
+    ok[1] = false;
+    t.update(pt, ok, 2, 1500000, p, vel);
+    assert_near(vel[0].norm(), p.max_speed_mps, 1e-6);
+    assert_near(vel[1].norm(), 0, 1e-12);   /* not valid: zero */
+    /* Both unseen for 1 s: dropped, the walker starts a new track. */
+    t.update(pt, ok, 1, 2500000, p, vel);
+    assert_int_equal(t.size(), 1);
+    assert_near(vel[0].norm(), 0, 1e-12);
+}
+
+/* The band follows the camera's horizon: level camera, horizon at cy, band
+ * top (1.7 - 1.5) / 1.7 + 0.03 of the band above it; a camera pitched down
+ * sees the horizon higher and gets a higher band; one looking straight down
+ * gets the band centred; the band stays inside the frame. */
+static void test_band_place(void **)
+{
+    const Camera level = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0.3, 0);
+    double row = 0;
+    assert_true(horizon_row(level, row));
+    assert_near(row, 240, 1e-6);
+    const int top = band_top_row(level, 480, 240, 1.7);
+    assert_int_equal(top, static_cast<int>(std::lround(240 - ((0.2 / 1.7) + 0.03) * 240)));   /* 204 */
+    const Camera down = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, 0.1);
+    assert_true(horizon_row(down, row));
+    assert_true(row < 240 - 50);
+    assert_true(band_top_row(down, 480, 240, 1.7) < top - 50);
+    const Camera nadir = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, kPi / 2);
+    assert_false(horizon_row(nadir, row));
+    assert_int_equal(band_top_row(nadir, 480, 240, 1.7), 120);
+    const Camera up = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, -0.6);
+    assert_int_equal(band_top_row(up, 480, 240, 1.7), 240);   /* horizon below the frame: clamped */
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -281,6 +376,8 @@ int main(void)
         cmocka_unit_test(test_fusion_one_to_one),
         cmocka_unit_test(test_fusion_wrong_pose), cmocka_unit_test(test_fusion_weights),
         cmocka_unit_test(test_oracle_rule),      cmocka_unit_test(test_eval_fused),
+        cmocka_unit_test(test_fusion_compensated), cmocka_unit_test(test_ground_tracks),
+        cmocka_unit_test(test_band_place),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
 }

@@ -89,6 +89,8 @@ static int setup(void **state)
         return -1;
     char err[128];
     (void)cp_config_set_pair(tab, n, &cfg, "eval_every=1", err, sizeof err);
+    /* Generous: a forward on a loaded test machine must not make a frame stale. */
+    (void)cp_config_set_pair(tab, n, &cfg, "fuse_max_age_ms=5000", err, sizeof err);
     f->node = new DetectNode();
     std::string e;
     if (f->node->init(cfg, 1, f->lc, e) < 0) {
@@ -120,13 +122,16 @@ static int teardown(void **state)
     return 0;
 }
 
-static std::vector<std::uint8_t> cam_msg(Fixture &f, std::int64_t frame_id, const std::vector<std::uint8_t> &jpeg)
+/* Frames are stamped as on the bus, in wall-clock time (the FUSED output
+ * is compensated to the wall clock); age_us back from now. */
+static std::vector<std::uint8_t> cam_msg(Fixture &f, std::int64_t frame_id, const std::vector<std::uint8_t> &jpeg,
+                                         std::int64_t age_us = 0)
 {
     cp_camera_frame_t m;
     std::memset(&m, 0, sizeof m);
     m.vehicle_id = 1;
     m.frame_id = frame_id;
-    m.capture_utime = 1000000 + frame_id * 100000;
+    m.capture_utime = cp_wall_now() - age_us;
     camera_to_msg(f.cam, m.camera);
     m.jpeg_size = static_cast<int32_t>(jpeg.size());
     m.jpeg = const_cast<uint8_t *>(jpeg.data());
@@ -136,14 +141,15 @@ static std::vector<std::uint8_t> cam_msg(Fixture &f, std::int64_t frame_id, cons
 }
 
 static std::vector<std::uint8_t> helper_msg(Fixture &f, int ego, int helper, std::int64_t frame_id,
-                                            const std::vector<std::uint8_t> &jpeg, const Camera &c)
+                                            const std::vector<std::uint8_t> &jpeg, const Camera &c,
+                                            std::int64_t age_us = 0)
 {
     cp_helper_frame_t m;
     std::memset(&m, 0, sizeof m);
     m.ego_id = ego;
     m.helper_id = helper;
     m.frame_id = frame_id;
-    m.capture_utime = 1000000 + frame_id * 100000;
+    m.capture_utime = cp_wall_now() - age_us;
     camera_to_msg(c, m.camera);
     m.frag_count = 4;
     m.n_missing = 1;
@@ -270,15 +276,29 @@ static void test_fusion_and_eval(void **state)
     f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
     /* One frame per step (batch_max 1), round robin: the helper, never
      * served yet, goes first; then the ego, whose fusion takes it in. */
+    const int fused0 = f.sink.fused;
     assert_int_equal(f.node->step(cp_mono_now()), 1);
     drain(f.lc);
     assert_int_equal(f.sink.last_det.source_id, 5);
+    assert_int_equal(f.sink.fused, fused0 + 1);   /* FUSED per detected frame, helper ones too */
+    assert_int_equal(f.sink.last_fused.trigger_source_id, 5);
+    assert_int_equal(f.sink.last_fused.trigger_frame_id, 10);
     assert_int_equal(f.node->step(cp_mono_now()), 1);
     assert_int_equal(f.node->step(cp_mono_now()), 0);
     drain(f.lc);
     assert_int_equal(f.sink.last_det.source_id, 1);
+    assert_int_equal(f.sink.fused, fused0 + 2);
+    assert_int_equal(f.sink.last_fused.trigger_source_id, 1);
     assert_int_equal(f.sink.last_fused.ego_frame_id, 10);
     assert_int_equal(f.sink.last_fused.n_frames, 2);
+    assert_true(f.sink.last_fused.output_utime >= f.sink.last_fused.oldest_capture_utime);
+    assert_true(f.sink.last_fused.output_utime <= cp_wall_now());
+    for (int i = 0; i < f.sink.last_fused.n; ++i) {
+        const cp_fused_object_t &o = f.sink.last_fused.objects[i];
+        assert_true(o.capture_utime >= f.sink.last_fused.oldest_capture_utime);
+        assert_true(std::fabs(o.age_ms - static_cast<float>(f.sink.last_fused.output_utime - o.capture_utime) / 1000.0f) <
+                    0.01f);
+    }
     /* The same image from a camera 0.2 m to the left: most objects were seen by both. */
     int both = 0;
     for (int i = 0; i < f.sink.last_fused.n; ++i)
@@ -351,6 +371,78 @@ static void test_late_truth(void **state)
     drain(f.lc);
 }
 
+/* A helper whose newest frame is older than fuse_max_age_ms at the output
+ * time is listed stale and left out; fresh again, it is fused. */
+static void test_stale_source_flagged(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 0, 0.2, 1.5, 0, 0.02);
+    auto h = helper_msg(f, 1, 9, 60, f.jpeg, hel, 8000000);   /* captured 8 s ago */
+    f.node->on_helper(h.data(), static_cast<int>(h.size()), cp_mono_now());
+    while (f.node->step(cp_mono_now()) > 0) {
+    }
+    const long long stale0 = f.node->stats().stale_inputs;
+    auto e = cam_msg(f, 61, f.jpeg);
+    f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    drain(f.lc);
+    const cp_fused_objects_t &m = f.sink.last_fused;
+    assert_int_equal(m.trigger_source_id, 1);
+    bool listed = false;
+    for (int k = 0; k < m.n_inputs; ++k)
+        if (m.input_ids[k] == 9) {
+            listed = true;
+            assert_true(m.input_stale[k]);
+        } else if (m.input_ids[k] == 1) {
+            assert_false(m.input_stale[k]);
+        }
+    assert_true(listed);
+    for (int i = 0; i < m.n; ++i)
+        for (int k = 0; k < m.objects[i].n_sources; ++k)
+            assert_int_not_equal(m.objects[i].source_ids[k], 9);
+    assert_true(f.node->stats().stale_inputs > stale0);
+    /* A fresh frame from it: fused again. */
+    auto h2 = helper_msg(f, 1, 9, 62, f.jpeg, hel);
+    f.node->on_helper(h2.data(), static_cast<int>(h2.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    drain(f.lc);
+    assert_int_equal(f.sink.last_fused.trigger_source_id, 9);
+    int from9 = 0;
+    for (int i = 0; i < f.sink.last_fused.n; ++i)
+        for (int k = 0; k < f.sink.last_fused.objects[i].n_sources; ++k)
+            from9 += f.sink.last_fused.objects[i].source_ids[k] == 9;
+    assert_true(from9 >= 1);
+    assert_true(f.sink.last_fused.n_frames >= 2);
+}
+
+/* Band mode: a source's first frame through the whole frame, the next
+ * through its camera's horizon band; both find the bus's big men. */
+static void test_band_mode(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    std::size_t n;
+    const cp_cfg_entry_t *tab = detect_config_table(&n);
+    DetectConfig cfg;
+    assert_int_equal(cp_config_defaults(tab, n, &cfg), 0);
+    char err[128];
+    assert_int_equal(cp_config_set_pair(tab, n, &cfg, "band=1", err, sizeof err), 0);
+    assert_int_equal(cp_config_set_pair(tab, n, &cfg, "full_every=5", err, sizeof err), 0);
+    assert_int_equal(cp_config_set_pair(tab, n, &cfg, "fuse_max_age_ms=5000", err, sizeof err), 0);
+    DetectNode node;
+    std::string e;
+    assert_int_equal(node.init(cfg, 1, nullptr, e), 0);
+    for (int k = 0; k < 2; ++k) {
+        auto m = cam_msg(f, 70 + k, f.jpeg);
+        node.on_camera(m.data(), static_cast<int>(m.size()), cp_mono_now());
+        assert_int_equal(node.step(cp_mono_now()), 1);
+        assert_int_equal(node.stats().full_frames, 1);
+        assert_int_equal(node.stats().band_frames, k);
+        std::printf("# band mode frame %d: %zu fused\n", k, node.last_fused().n);
+        assert_true(node.last_fused().n >= 1);
+    }
+    assert_int_equal(node.stats().fused_outputs, 2);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -359,6 +451,8 @@ int main(void)
         cmocka_unit_test(test_fusion_and_eval),
         cmocka_unit_test(test_round_robin),
         cmocka_unit_test(test_late_truth),
+        cmocka_unit_test(test_stale_source_flagged),
+        cmocka_unit_test(test_band_mode),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
