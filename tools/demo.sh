@@ -74,7 +74,7 @@ n=$(wc -w <<<"$PHASES")
 echo "demo: $n phases of $DURATION s on $(basename "$SCENARIO"), seed $SEED -> $OUT"
 rc=0
 for p in $PHASES; do
-  args=(--out "$OUT/$p" --duration "$DURATION" --scenario "$SCENARIO" --seed "$SEED" --detect-set eval_every=1 --detect-set fuse_max_age_ms=2500)
+  args=(--out "$OUT/$p" --duration "$DURATION" --scenario "$SCENARIO" --seed "$SEED" --detect-set eval_every=1 --detect-set fuse_max_age_ms=2500 --security on)
   case "$p" in
     perfect) args+=(--channel perfect --algo ga) ;;
     emulated) args+=(--channel emulated --algo ga) ;;

@@ -121,7 +121,7 @@ for t in $TARGETS; do
       fi
     fi
   fi
-  rate=$(awk -v e="${execs:-0}" -v s="$secs" 'BEGIN {printf "%.0f", s > 0 ? e / s : 0}')
+  rate=$(awk -v e="${execs:-0}" -v s="$secs" 'BEGIN {printf "%.0f", (s > 0 ? e / s : 0)}')
   echo "| $t | ${execs:-0} | $secs | $rate | $ncorpus | $crashes | $reports | $cov (${covered:-?}/${lines:-?} lines: ${CODE[$t]}) |" >>"$OUT/report.md"
   echo "$t,${execs:-0},$secs,$rate,$ncorpus,$crashes,$reports,${covered:-},${lines:-},${cov%% *}" >>"$OUT/report.csv"
 done

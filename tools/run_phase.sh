@@ -15,15 +15,16 @@
 #          [--channel emulated|perfect] [--algo ga|exact|random|nearest|farthest|slowest]
 #          [--no-detect] [--obu-set KEY=VALUE]... [--chemu-set KEY=VALUE]...
 #          [--detect-set KEY=VALUE]... [--rss-every S] [--security on|off] [--quiet]
-#   --security   signed over-the-air messages (docs/security.md; default on):
-#                tools/sec_keys.sh makes the scenario's keys in DIR/keys
+#   --security   signed over-the-air messages (docs/security.md; default off,
+#                tools/demo.sh turns it on): tools/sec_keys.sh makes the
+#                scenario's keys in DIR/keys
 #   --rss-every  sample every daemon's resident memory each S seconds into
 #                DIR/rss.csv (seconds, daemon, VmRSS kB)
 set -uo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${CPOBU_BUILD_DIR:-$ROOT/build}/bin
 OUT="" DURATION=30 SCENARIO=$ROOT/tools/scenarios/paper_foggy.json SEED=1 CHANNEL=emulated ALGO=ga
-DETECT=1 QUIET=0 RSS_EVERY=0 SECURITY=on
+DETECT=1 QUIET=0 RSS_EVERY=0 SECURITY=off
 OBU_SETS=() CHEMU_SETS=() DETECT_SETS=()
 die() { echo "run_phase.sh: $*" >&2; exit 2; }
 need() { [ $# -ge 2 ] || die "$1 needs a value"; }

@@ -41,16 +41,7 @@ static void setup(void)
     ready = 1;
 }
 
-/* The set-up (keys, the analytical prior, 1.5 s of protocol) runs once,
- * before the first input, outside libFuzzer's per-input timeout. */
-int LLVMFuzzerInitialize(int *argc, char ***argv);
-int LLVMFuzzerInitialize(int *argc, char ***argv)
-{
-    (void)argc;
-    (void)argv;
-    setup();
-    return 0;
-}
+FZ_SETUP_ONCE(setup)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)

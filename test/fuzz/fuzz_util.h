@@ -63,6 +63,18 @@ static inline const char *fz_scratch_file(const uint8_t *data, size_t n, const c
         }                                                                     \
     } while (0)
 
+/* Runs fn once before the first input, outside libFuzzer's per-input
+ * timeout (libFuzzer calls LLVMFuzzerInitialize at start). */
+#define FZ_SETUP_ONCE(fn)                                       \
+    int LLVMFuzzerInitialize(int *argc, char ***argv);          \
+    int LLVMFuzzerInitialize(int *argc, char ***argv)           \
+    {                                                           \
+        (void)argc;                                             \
+        (void)argv;                                             \
+        fn();                                                   \
+        return 0;                                               \
+    }
+
 #ifdef __cplusplus
 }
 #endif

@@ -354,6 +354,16 @@ static void run(decisions_t *d, int sec_on, int with_rogue)
     d->frames_partial = obus[0].ego.frames_partial;
 }
 
+static void assert_same_decisions(const decisions_t *a, const decisions_t *b)
+{
+    assert_int_equal(a->n, b->n);
+    for (int c = 0; c < a->n; c++) {
+        assert_int_equal(a->n_sel[c], b->n_sel[c]);
+        assert_memory_equal(a->ids[c], b->ids[c], sizeof a->ids[c]);
+        assert_memory_equal(a->slots[c], b->slots[c], sizeof a->slots[c]);
+    }
+}
+
 static void test_secured_system_works(void **state)
 {
     (void)state;
@@ -374,13 +384,7 @@ static void test_secured_system_works(void **state)
     assert_true(obus[1].ctx.sec.manifests_sent + obus[2].ctx.sec.manifests_sent > 0);
     assert_true(on.last.sec_on);
     assert_true(on.last.sec_accepted > 0);
-    /* The same decisions as without security. */
-    assert_int_equal(on.n, off.n);
-    for (int c = 0; c < on.n; c++) {
-        assert_int_equal(on.n_sel[c], off.n_sel[c]);
-        assert_memory_equal(on.ids[c], off.ids[c], sizeof on.ids[c]);
-        assert_memory_equal(on.slots[c], off.slots[c], sizeof on.slots[c]);
-    }
+    assert_same_decisions(&on, &off);   /* the same decisions as without security */
     tb_fini(&tb);
 }
 
@@ -412,13 +416,7 @@ static void test_rogue_rejected(void **state)
     for (int v = SEC_REJ_UNSIGNED; v < SEC_N_VERDICTS; v++)
         ego_total += obus[0].ctx.sec.ctx.cnt.rejected[v];
     assert_true(at_ego > 0 && at_ego <= ego_total);
-    /* The honest decisions are unchanged. */
-    assert_int_equal(attacked.n, clean.n);
-    for (int c = 0; c < clean.n; c++) {
-        assert_int_equal(attacked.n_sel[c], clean.n_sel[c]);
-        assert_memory_equal(attacked.ids[c], clean.ids[c], sizeof clean.ids[c]);
-        assert_memory_equal(attacked.slots[c], clean.slots[c], sizeof clean.slots[c]);
-    }
+    assert_same_decisions(&attacked, &clean);   /* the honest decisions are unchanged */
     tb_fini(&tb);
 }
 
