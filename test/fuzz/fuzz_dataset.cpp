@@ -1,7 +1,8 @@
 // cp-world's dataset reader (replay mode) on arbitrary folders: the input
 // is dataset.json, poses.csv and cam_1.json separated by NUL bytes, written
 // to a scratch folder. The reader promises a Dataset or std::runtime_error
-// naming file and field; anything else is a finding.
+// naming file and field, with nothing sized by the declared tick count;
+// anything else is a finding.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -46,7 +47,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     }
     try {
         cpw::Dataset ds = cpw::load_dataset(dir);
-        FZ_CHECK(ds.ticks >= 1 && ds.states.size() == static_cast<size_t>(ds.ticks));
+        /* No vector is sized by the declared tick count (the reader's bound),
+         * and what was read stays within it. */
+        FZ_CHECK(ds.ticks >= 1 && ds.states.size() <= static_cast<size_t>(ds.ticks) &&
+                 ds.frames.size() == ds.frame_files.size());
     } catch (const std::runtime_error &) {
     }
     return 0;
