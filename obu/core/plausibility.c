@@ -50,9 +50,12 @@ static plaus_reason_t track_reason(const plaus_track_t *t, const cp_beacon_t *b,
         return PLAUS_RANGE;
     if (!t->have_prev)
         return PLAUS_OK;
-    /* dt from the receiver's clock; a floor keeps two beacons close in time
-     * from asking for impossible accelerations out of noise. */
-    double dt = (double)(now_ns - t->prev_ns) * 1e-9;
+    /* dt from the receiver's clock, since the claim last changed: a sender
+     * whose own state updates late (a stalled simulator) repeats a position
+     * and then moves the distance of the whole stall at once. A floor keeps
+     * two beacons close in time from asking for impossible accelerations out
+     * of noise. */
+    double dt = (double)(now_ns - t->changed_ns) * 1e-9;
     if (dt < 0.1)
         dt = 0.1;
     double v = plaus_speed(b->speed_mps);
@@ -71,6 +74,8 @@ plaus_reason_t plaus_beacon_track(plaus_track_t *t, const cp_beacon_t *b, int64_
         t->suspect_until_ns = now_ns + PLAUS_QUARANTINE_NS;
     /* The track follows the newest claim either way, so a sender that was
      * moved (a restart) is judged against where it is now. */
+    if (!t->have_prev || b->x != t->x || b->y != t->y || plaus_speed(b->speed_mps) != t->speed)
+        t->changed_ns = now_ns;
     t->have_prev = 1;
     t->x = b->x;
     t->y = b->y;

@@ -65,6 +65,7 @@ typedef struct {
     int have_prev;
     double x, y, speed;        /* previous accepted claim */
     int64_t prev_ns;           /* when it was received (monotonic) */
+    int64_t changed_ns;        /* when its claimed position or speed last changed */
     int64_t suspect_until_ns;  /* quarantine end; 0 = none */
     token_bucket_t rate;       /* beacon rate */
 } plaus_track_t;
