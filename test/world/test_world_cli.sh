@@ -36,10 +36,12 @@ cat > "$T/s.json" <<'J'
  "pedestrians": [{"id": 0, "path": [[30, -5]]}]}
 J
 # A valid scenario, so only the flag's value can fail: a word, below 0, above 1000.
-for v in fast -1 1001; do
+for case in "fast|cp-world: --realtime-factor: 'fast' is not a number" \
+            "-1|cp-world: --realtime-factor: -1 outside [0, 1000]" \
+            "1001|cp-world: --realtime-factor: 1001 outside [0, 1000]"; do
+  v=${case%%|*} want=${case#*|}
   "$BIN" --scenario "$T/s.json" --live --lcm memq:// --duration 0.1 --realtime-factor "$v" 2>"$T/e"; rc=$?
-  [ $rc -eq 2 ] && grep -q -- "--realtime-factor: expected a number in \[0.000000, 1000.000000\], got '$v'" "$T/e" \
-    || { cat "$T/e"; fail "--realtime-factor $v (rc $rc)"; }
+  [ $rc -eq 2 ] && [ "$(cat "$T/e")" = "$want" ] || { cat "$T/e"; fail "--realtime-factor $v (rc $rc, want '$want')"; }
 done
 ok "bad --realtime-factor (fast, -1, 1001) exits 2 naming the flag, on a valid scenario"
 "$BIN" --scenario "$T/s.json" --export "$T/ds" --frames 3 --log-level warn || fail "export"
