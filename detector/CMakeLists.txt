@@ -2,6 +2,7 @@
 # paper's oracle rule and ground-plane fusion), metrics; cp-detect and cp-eval
 # are thin mains over the cp_detect library.
 add_library(cp_detect STATIC
+  band_detect.cpp
   box.cpp
   camera.cpp
   camera_lcm.cpp

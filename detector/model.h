@@ -72,6 +72,9 @@ public:
     const DetectorParams &params() const { return params_; }
     /* Network inputs run by the last detect() call (tiles x frames). */
     int last_inputs() const { return last_inputs_; }
+    /* The loaded network, for callers that feed it inputs of their own
+     * shape (band_detect.h). */
+    cv::dnn::Net &net() { return net_; }
 
 private:
     struct Job {

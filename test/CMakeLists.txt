@@ -1,5 +1,5 @@
 # Tests, one folder per component; each registers its tests with
 # cp_add_test / cp_add_script_test (cmake/CpTesting.cmake).
-foreach(dir lcmtypes common tools select sidelink detector world obu dds)
+foreach(dir lcmtypes common tools select sidelink detector world obu dds experiments)
   add_subdirectory(${dir})
 endforeach()
