@@ -167,9 +167,9 @@ int run_episode(const RunConfig &cfg, Worker &w, int index, EpisodeResult &out, 
     scene->sc = make_episode(cfg.seed, index, scene->info);
     out.info = scene->info;
     out.n_ped = static_cast<int>(scene->sc.pedestrians.size());
-    int rc = render_scene(*scene, *w.sprites);
+    int rc = render_scene(*scene, *w.sprites, cfg.scene_dir, err);
     if (rc < 0) {
-        err = "episode " + std::to_string(index) + ": rendering failed: " + cp_strerror(rc);
+        err = "episode " + std::to_string(index) + ": rendering failed: " + err;
         return rc;
     }
     w.cache.clear();
@@ -331,9 +331,9 @@ int band_check_episode(const RunConfig &cfg, Worker &w, FrameDetector &full, int
 {
     auto scene = std::make_unique<Scene>();
     scene->sc = make_episode(cfg.seed, index, scene->info);
-    int rc = render_scene(*scene, *w.sprites);
+    int rc = render_scene(*scene, *w.sprites, cfg.scene_dir, err);
     if (rc < 0) {
-        err = "band check: rendering failed";
+        err = "band check: rendering failed: " + err;
         return rc;
     }
     for (int f = 0; f < kFrameTicks; ++f)

@@ -28,6 +28,7 @@ struct RunConfig {
     bool table1 = true;         /* the perfect-channel single-helper table */
     DetectorSetup det;
     std::string cache_dir;      /* detections on disk per episode ("" = none) */
+    std::string scene_dir;      /* cp-world dataset exports per episode ("" = render in memory) */
 };
 
 /* Table I columns (perfect channel): the paper's exact choice ordered by

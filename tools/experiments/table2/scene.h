@@ -6,6 +6,7 @@
 #define T2_SCENE_H
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -38,9 +39,13 @@ struct Scene {
     std::array<TickFrames, kFrameTicks> frames;  /* frame tick f = f * kTicksPerFrame */
 };
 
-/* Renders the episode. Returns 0, or a negative cp_err_t when a frame did
- * not come out (no camera, bad JPEG). */
-int render_scene(Scene &scene, const cpw::SpriteSet &sprites);
+/* Renders the episode. With a non-empty export_dir the frames go through
+ * cp-world's dataset export (tools/world/dataset.h) into
+ * export_dir/eNNNNN (unless that dataset is already there) and are read
+ * back from it, so a rerun of the same episodes reads instead of renders.
+ * Returns 0, or a negative cp_err_t when a frame did not come out (no
+ * camera, bad JPEG, unreadable dataset; err says which). */
+int render_scene(Scene &scene, const cpw::SpriteSet &sprites, const std::string &export_dir, std::string &err);
 
 /* Along-road distance of a world point ahead of the ego camera at frame f
  * (the road is straight along +x) and its lateral offset from the centre. */

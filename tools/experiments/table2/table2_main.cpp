@@ -25,7 +25,7 @@ void usage(std::FILE *f)
 {
     std::fprintf(f, "usage: cp-table2 --out DIR [--episodes N] [--seed S] [--threads T] [--draws R]\n"
                     "                 [--bootstrap B] [--detector band|full] [--band-check K] [--no-table1]\n"
-                    "                 [--sprites DIR] [--cache DIR]\n");
+                    "                 [--sprites DIR] [--cache DIR] [--scenes DIR] [--report-every K]\n");
 }
 
 bool parse_long(const char *s, long lo, long hi, long *out)
@@ -49,7 +49,7 @@ int main(int argc, char **argv)
 {
     t2::RunConfig cfg;
     std::string out, sprites_dir;
-    long threads = 2, resamples = 10000, band_check = 0;
+    long threads = 2, resamples = 10000, band_check = 0, report_every = 0;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
         const char *v = i + 1 < argc ? argv[i + 1] : nullptr;
@@ -70,6 +70,10 @@ int main(int argc, char **argv)
             out = v;
         } else if (a == "--cache") {
             cfg.cache_dir = v;
+        } else if (a == "--scenes") {
+            cfg.scene_dir = v;
+        } else if (a == "--report-every" && parse_long(v, 0, 100000, &x)) {
+            report_every = x;
         } else if (a == "--sprites") {
             sprites_dir = v;
         } else if (a == "--episodes" && parse_long(v, 1, 100000, &x)) {
@@ -99,6 +103,8 @@ int main(int argc, char **argv)
     (void)::mkdir(out.c_str(), 0755);
     if (!cfg.cache_dir.empty())
         (void)::mkdir(cfg.cache_dir.c_str(), 0755);
+    if (!cfg.scene_dir.empty())
+        (void)::mkdir(cfg.scene_dir.c_str(), 0755);
     if (sprites_dir.empty()) {
         const char *home = std::getenv("CPOBU_HOME");
         const char *h = std::getenv("HOME");
@@ -160,6 +166,8 @@ int main(int argc, char **argv)
 
     std::vector<t2::EpisodeResult> res(static_cast<std::size_t>(cfg.episodes));
     std::atomic<int> next{0}, done{0}, failed{0};
+    std::vector<char> ok(static_cast<std::size_t>(cfg.episodes), 0);
+    std::size_t reported = 0;
     std::mutex mu;
     std::string first_err;
     const double t1 = now_s();
@@ -177,9 +185,28 @@ int main(int argc, char **argv)
             }
             const int d = ++done;
             std::lock_guard<std::mutex> g(mu);
+            ok[static_cast<std::size_t>(e)] = 1;
             const double el = now_s() - t1;
             std::fprintf(stderr, "cp-table2: episode %d/%d done, %.0f s elapsed, about %.0f s left\n", d,
                          cfg.episodes, el, el / d * (cfg.episodes - d));
+            /* Every report_every episodes of the finished prefix, a report of
+             * that prefix (a long run leaves numbers behind as it goes). */
+            std::size_t prefix = 0;
+            while (prefix < ok.size() && ok[prefix])
+                ++prefix;
+            if (report_every > 0 && prefix >= reported + static_cast<std::size_t>(report_every) && prefix < ok.size()) {
+                reported = prefix;
+                t2::ReportInfo part;
+                part.resamples = static_cast<int>(resamples);
+                part.wall_s = now_s() - t0;
+                part.threads = static_cast<int>(threads);
+                const std::vector<t2::EpisodeResult> head(res.begin(), res.begin() + static_cast<std::ptrdiff_t>(prefix));
+                std::string why2;
+                if (t2::write_report(cfg, head, part, out, why2) < 0)
+                    std::fprintf(stderr, "cp-table2: partial report: %s\n", why2.c_str());
+                else
+                    std::fprintf(stderr, "cp-table2: partial report of the first %zu episodes in %s\n", prefix, out.c_str());
+            }
         }
     };
     std::vector<std::thread> pool;
