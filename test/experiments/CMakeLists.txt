@@ -1,5 +1,6 @@
 # Tests of the Table II experiment (tools/experiments/table2): CMocka from
 # C++ (cmocka.h last, inside extern "C"), and one small end-to-end run.
+cp_requires("test/experiments/" OpenCV Eigen3 cJSON)
 cp_add_test(NAME test_table2_episode SOURCES test_table2_episode.cpp LIBS cp_table2 LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_table2_stats SOURCES test_table2_stats.cpp LIBS cp_table2 LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_table2_channel SOURCES test_table2_channel.cpp LIBS cp_table2 LABEL unit TIMEOUT 120)

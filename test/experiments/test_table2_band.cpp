@@ -10,7 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "band_detect.h"
-#include "c_runtime.h"
+#include "cp_err.h"
+#include "cp_time.h"
 #include "model_resolve.h"
 #include "t2_test_util.h"
 

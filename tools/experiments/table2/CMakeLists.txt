@@ -2,6 +2,7 @@
 # cp_table2 (episodes, channel, detection cache, fusion and evaluation,
 # statistics, report) over the project's real libraries, and the thin main
 # cp-table2.
+cp_requires("tools/experiments/table2/ (cp-table2)" OpenCV Eigen3 cJSON)
 add_library(cp_table2 STATIC
   channel.cpp episode.cpp evaluate.cpp frame_detector.cpp methods.cpp need_select.cpp report.cpp runner.cpp
   scene.cpp stats.cpp)

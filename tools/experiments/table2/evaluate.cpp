@@ -4,7 +4,8 @@
 #include <array>
 #include <bitset>
 
-#include "c_runtime.h"
+#include "cp_err.h"
+#include "cp_time.h"
 #include "camera_lcm.h"
 #include "fusion_eval.h"
 #include "fusion_ground.h"

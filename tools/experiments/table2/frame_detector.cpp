@@ -4,7 +4,8 @@
 #include <cstdio>
 #include <memory>
 
-#include "c_runtime.h"
+#include "cp_err.h"
+#include "cp_time.h"
 #include "model_resolve.h"
 
 namespace t2 {

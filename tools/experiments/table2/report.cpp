@@ -189,8 +189,8 @@ int write_report(const RunConfig &cfg, const std::vector<EpisodeResult> &eps, co
         const BandCheck &bc = *info.band;
         std::fprintf(o, "  \"band_check\": {\"episodes\": %d, \"frames\": %lld, \"band_ms\": %s, \"full_ms\": %s, \"bins\": [",
                      info.band_episodes, static_cast<long long>(bc.frames),
-                     num(bc.frames ? bc.band_ms / static_cast<double>(bc.frames) : 0).c_str(),
-                     num(bc.frames ? bc.full_ms / static_cast<double>(bc.frames) : 0).c_str());
+                     bc.band_timed ? num(bc.band_ms / static_cast<double>(bc.band_timed)).c_str() : "null",
+                     bc.full_timed ? num(bc.full_ms / static_cast<double>(bc.full_timed)).c_str() : "null");
         for (int b = 0; b < kHeightBins; ++b)
             std::fprintf(o, "%s{\"min_px\": %s, \"max_px\": %s, \"n\": %lld, \"band_recall\": %s, \"full_recall\": %s}",
                          b ? ", " : "", num(BandCheck::edges[b]).c_str(),

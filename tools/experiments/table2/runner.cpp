@@ -7,7 +7,8 @@
 #include <cmath>
 #include <map>
 
-#include "c_runtime.h"
+#include "cp_err.h"
+#include "cp_time.h"
 #include "need_select.h"
 
 namespace t2 {
@@ -49,6 +50,25 @@ int64_t popcount(uint64_t m)
 }
 
 } // namespace
+
+std::string cache_tag(const RunConfig &cfg, int index)
+{
+    char tag[200];
+    (void)std::snprintf(tag, sizeof tag, "cpobu-table2-cache v1 seed=%llu episode=%d mode=%d band=%.4f-%.4f score=%.3f",
+                        static_cast<unsigned long long>(cfg.seed), index, static_cast<int>(cfg.det.mode),
+                        static_cast<double>(cfg.det.band_y0), static_cast<double>(cfg.det.band_y1),
+                        static_cast<double>(cfg.det.score));
+    return tag;
+}
+
+std::string cache_file(const RunConfig &cfg, int index)
+{
+    if (cfg.cache_dir.empty())
+        return "";
+    char name[32];
+    (void)std::snprintf(name, sizeof name, "/e%05d.bin", index);
+    return cfg.cache_dir + name;
+}
 
 const char *table1_name(int col)
 {
@@ -174,14 +194,9 @@ int run_episode(const RunConfig &cfg, Worker &w, int index, EpisodeResult &out, 
     }
     w.cache.clear();
     w.chan.clear();
-    char tag[200], path[64];
-    (void)std::snprintf(tag, sizeof tag, "cpobu-table2-cache v1 seed=%llu episode=%d mode=%d band=%.4f-%.4f score=%.3f",
-                        static_cast<unsigned long long>(cfg.seed), index, static_cast<int>(cfg.det.mode),
-                        static_cast<double>(cfg.det.band_y0), static_cast<double>(cfg.det.band_y1),
-                        static_cast<double>(cfg.det.score));
-    (void)std::snprintf(path, sizeof path, "/e%05d.bin", index);
-    if (!cfg.cache_dir.empty())
-        (void)w.cache.load(cfg.cache_dir + path, tag);   /* absent or stale: detect afresh */
+    const std::string tag = cache_tag(cfg, index), path = cache_file(cfg, index);
+    if (!path.empty())
+        (void)w.cache.load(path, tag);   /* absent or stale: detect afresh */
     const long long miss0 = w.cache.misses;
     const double ms0 = w.det.ms_total();
     const long long fr0 = w.det.frames();
@@ -315,8 +330,8 @@ int run_episode(const RunConfig &cfg, Worker &w, int index, EpisodeResult &out, 
             }
         }
     }
-    if (!cfg.cache_dir.empty() && w.cache.misses > miss0 && w.cache.save(cfg.cache_dir + path, tag) < 0) {
-        err = "cannot write the detection cache " + cfg.cache_dir + path;
+    if (!path.empty() && w.cache.misses > miss0 && w.cache.save(path, tag) < 0) {
+        err = "cannot write the detection cache " + path;
         return CP_ERR_IO;
     }
     out.frames_detected = w.det.frames() - fr0;
@@ -336,15 +351,39 @@ int band_check_episode(const RunConfig &cfg, Worker &w, FrameDetector &full, int
         err = "band check: rendering failed: " + err;
         return rc;
     }
+    /* The camera's own frames: quality 0 for the band, -1 for the full
+     * frame, in the episode's detection cache (reruns detect nothing). */
+    const std::string tag = cache_tag(cfg, index), path = cache_file(cfg, index);
+    w.cache.clear();
+    if (!path.empty())
+        (void)w.cache.load(path, tag);
+    const long long miss0 = w.cache.misses;
+    auto cached = [&](FrameDetector &d, int quality, const CameraFrame &c, int v, int tick, double &ms,
+                      cpd::Detections &out) {
+        FrameKey key;
+        key.vehicle = v;
+        key.tick = tick;
+        key.quality = quality;
+        if (const cpd::Detections *hit = w.cache.find(key)) {
+            out = *hit;
+            return 0;
+        }
+        ++w.cache.misses;
+        const double t0 = d.ms_total();
+        const int r = d.detect(c.bgr, out, err);
+        ms += d.ms_total() - t0;
+        ++(quality == 0 ? bc.band_timed : bc.full_timed);
+        if (r == 0)
+            (void)w.cache.put(key, out);
+        return r;
+    };
     for (int f = 0; f < kFrameTicks; ++f)
         for (int v = 0; v < kVehicles; ++v) {
             const CameraFrame &c = scene->frames[static_cast<std::size_t>(f)].cam[static_cast<std::size_t>(v)];
+            const int tick = scene->frames[static_cast<std::size_t>(f)].tick;
             cpd::Detections db, dfull;
-            const double b0 = w.det.ms_total(), f0 = full.ms_total();
-            if (w.det.detect(c.bgr, db, err) < 0 || full.detect(c.bgr, dfull, err) < 0)
+            if (cached(w.det, 0, c, v, tick, bc.band_ms, db) < 0 || cached(full, -1, c, v, tick, bc.full_ms, dfull) < 0)
                 return CP_ERR_STATE;
-            bc.band_ms += w.det.ms_total() - b0;
-            bc.full_ms += full.ms_total() - f0;
             ++bc.frames;
             bc.band_det += static_cast<int64_t>(db.n);
             bc.full_det += static_cast<int64_t>(dfull.n);
@@ -375,6 +414,10 @@ int band_check_episode(const RunConfig &cfg, Worker &w, FrameDetector &full, int
                 bc.full_tp[bin] += gf[j] >= 0;
             }
         }
+    if (!path.empty() && w.cache.misses > miss0 && w.cache.save(path, tag) < 0) {
+        err = "cannot write the detection cache " + path;
+        return CP_ERR_IO;
+    }
     return 0;
 }
 

@@ -65,6 +65,11 @@ struct Worker {
 
 int run_episode(const RunConfig &cfg, Worker &w, int index, EpisodeResult &out, std::string &err);
 
+/* The detection cache file of an episode ("" without a cache dir) and the
+ * tag that says what its detections depend on. */
+std::string cache_file(const RunConfig &cfg, int index);
+std::string cache_tag(const RunConfig &cfg, int index);
+
 /* The detections of helper `vehicle` at frame f as the ego gets them with
  * `slots` per period (perfect: no channel loss); null when nothing arrived.
  * Exposed for the tests. */
@@ -79,7 +84,8 @@ struct BandCheck {
     static constexpr double edges[kHeightBins + 1] = {0, 40, 60, 90, 130, 200, 1e9};
     int64_t n[kHeightBins] = {}, band_tp[kHeightBins] = {}, full_tp[kHeightBins] = {};
     int64_t band_det = 0, full_det = 0, frames = 0;
-    double band_ms = 0, full_ms = 0;
+    double band_ms = 0, full_ms = 0;          /* over the frames detected in this run */
+    int64_t band_timed = 0, full_timed = 0;   /* those frames (the rest came from the cache) */
 };
 int band_check_episode(const RunConfig &cfg, Worker &w, FrameDetector &full, int index, BandCheck &bc,
                        std::string &err);

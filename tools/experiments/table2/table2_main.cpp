@@ -15,7 +15,8 @@
 
 #include <opencv2/core/utility.hpp>
 
-#include "c_runtime.h"
+#include "cp_err.h"
+#include "cp_time.h"
 #include "report.h"
 #include "runner.h"
 
