@@ -292,7 +292,10 @@ int write_report(const RunConfig &cfg, const std::vector<EpisodeResult> &eps, co
                          method_name(static_cast<Method>(b)), p.mean, p.ci.lo, p.ci.hi, p.wins, p.ties, p.losses);
         }
     std::fprintf(w, "\n## Table I: the ego and the paper's three helpers over a perfect channel\n\n");
-    std::fprintf(w, "H1..H3: the helpers the paper's objective (exact) picks each cycle, H1 the farthest.\n\n");
+    std::fprintf(w, "H1..H3: the helpers the paper's objective (exact) picks each cycle, H1 the farthest; %s.\n\n",
+                 cfg.table1_episodes < 0 || cfg.table1_episodes >= n
+                     ? "every episode"
+                     : ("the first " + std::to_string(cfg.table1_episodes) + " episodes").c_str());
     std::fprintf(w, "| | ego | H3 | H2 | H1 | ego+H3 | ego+H2 | ego+H1 |\n|---|---|---|---|---|---|---|---|\n");
     std::fprintf(w, "| paper IoU | 0.42 | 0.68 | 0.74 | 0.43 | 0.76 | 0.86 | 0.59 |\n");
     std::fprintf(w, "| paper recall | 0.224 | 0.343 | 0.373 | 0.208 | 0.382 | 0.435 | 0.304 |\n");

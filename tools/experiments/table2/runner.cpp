@@ -303,7 +303,7 @@ int run_episode(const RunConfig &cfg, Worker &w, int index, EpisodeResult &out, 
                 }
         out.bound_tp += best_cycle;
         /* Table I: the paper's exact choice over a perfect channel. */
-        if (cfg.table1) {
+        if (cfg.table1 && (cfg.table1_episodes < 0 || index < cfg.table1_episodes)) {
             const Choice &pe = out.choices[static_cast<std::size_t>(Method::PaperExact)][static_cast<std::size_t>(c)];
             std::vector<int> order(pe.ids, pe.ids + pe.n);
             std::sort(order.begin(), order.end(), [&](int x, int y) {

@@ -26,6 +26,7 @@ struct RunConfig {
     int episodes = 300;
     int random_draws = 20;      /* fresh random sets per decision, averaged */
     bool table1 = true;         /* the perfect-channel single-helper table */
+    int table1_episodes = -1;   /* on the first K episodes only (-1: all) */
     DetectorSetup det;
     std::string cache_dir;      /* detections on disk per episode ("" = none) */
     std::string scene_dir;      /* cp-world dataset exports per episode ("" = render in memory) */

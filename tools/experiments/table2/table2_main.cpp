@@ -26,7 +26,8 @@ void usage(std::FILE *f)
 {
     std::fprintf(f, "usage: cp-table2 --out DIR [--episodes N] [--seed S] [--threads T] [--draws R]\n"
                     "                 [--bootstrap B] [--detector band|full] [--band-check K] [--no-table1]\n"
-                    "                 [--sprites DIR] [--cache DIR] [--scenes DIR] [--report-every K]\n");
+                    "                 [--sprites DIR] [--cache DIR] [--scenes DIR] [--report-every K]\n"
+                    "                 [--table1-episodes K]\n");
 }
 
 bool parse_long(const char *s, long lo, long hi, long *out)
@@ -71,6 +72,8 @@ int main(int argc, char **argv)
             out = v;
         } else if (a == "--cache") {
             cfg.cache_dir = v;
+        } else if (a == "--table1-episodes" && parse_long(v, 0, 100000, &x)) {
+            cfg.table1_episodes = static_cast<int>(x);
         } else if (a == "--scenes") {
             cfg.scene_dir = v;
         } else if (a == "--report-every" && parse_long(v, 0, 100000, &x)) {
