@@ -243,7 +243,22 @@ int write_report(const RunConfig &cfg, const std::vector<EpisodeResult> &eps, co
             }
             std::fprintf(e.get(), "]}");
         }
-        std::fprintf(e.get(), "}}\n");
+        std::fprintf(e.get(), "}, \"bound_sets\": [");
+        for (int c = 0; c < kCycles; ++c) {
+            const Choice &ch = r.bound_sets[static_cast<std::size_t>(c)];
+            std::fprintf(e.get(), "%s[", c ? ", " : "");
+            for (int k = 0; k < ch.n; ++k)
+                std::fprintf(e.get(), "%s%d", k ? ", " : "", ch.ids[k]);
+            std::fprintf(e.get(), "]");
+        }
+        std::fprintf(e.get(), "], \"helper_found\": [");
+        for (int c = 0; c < kCycles; ++c) {
+            std::fprintf(e.get(), "%s[", c ? ", " : "");
+            for (int h = 1; h <= kHelpers; ++h)
+                std::fprintf(e.get(), "%s%d", h > 1 ? ", " : "", r.helper_found[static_cast<std::size_t>(c)][static_cast<std::size_t>(h)]);
+            std::fprintf(e.get(), "]");
+        }
+        std::fprintf(e.get(), "]}\n");
     }
     e.reset();
 

@@ -270,6 +270,7 @@ int run_episode(const RunConfig &cfg, Worker &w, int index, EpisodeResult &out, 
             Source e{kEgoId, ego_detections(w, sc, f0 + k, err)};
             ego_mask[k] = found_mask(sc, f0 + k, e);
         }
+        int64_t best_set_tp = -1;
         for (int a = 1; a <= kHelpers; ++a)
             for (int b = a + 1; b <= kHelpers; ++b)
                 for (int d = b + 1; d <= kHelpers; ++d) {
@@ -299,9 +300,25 @@ int run_episode(const RunConfig &cfg, Worker &w, int index, EpisodeResult &out, 
                         }
                         tp += popcount(m & roi_mask(sc, f0 + k));
                     }
+                    if (tp > best_set_tp) {
+                        best_set_tp = tp;
+                        out.bound_sets[static_cast<std::size_t>(c)] = ch;
+                    }
                     best_cycle = std::max(best_cycle, tp);
                 }
         out.bound_tp += best_cycle;
+        /* What each helper alone adds to the ego (an even third of the slots). */
+        for (int h = 1; h <= kHelpers; ++h)
+            for (int k = 0; k < kFramesPerCycle; ++k) {
+                if (!has_roi_truth(sc, f0 + k, h))
+                    continue;
+                Delivery dl;
+                const cpd::Detections *dd = helper_detections(cfg, w, sc, f0 + k, h, kRbSlots / kM, false, &dl, err);
+                if (!dd && !err.empty())
+                    return CP_ERR_STATE;
+                out.helper_found[static_cast<std::size_t>(c)][static_cast<std::size_t>(h)] += static_cast<int>(
+                    popcount(found_mask(sc, f0 + k, Source{h, dd}) & ~ego_mask[k]));
+            }
         /* Table I: the paper's exact choice over a perfect channel. */
         if (cfg.table1 && (cfg.table1_episodes < 0 || index < cfg.table1_episodes)) {
             const Choice &pe = out.choices[static_cast<std::size_t>(Method::PaperExact)][static_cast<std::size_t>(c)];

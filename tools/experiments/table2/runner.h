@@ -43,6 +43,10 @@ struct EpisodeResult {
     std::array<Acc, kMethods> acc;      /* random: the sum over its draws */
     std::array<bool, kMethods> ran{};   /* false: the method is not available */
     int64_t bound_tp = 0;
+    std::array<Choice, kCycles> bound_sets;        /* the best three-set of each cycle */
+    /* Region pedestrian-frames each helper alone adds to the ego per cycle
+     * (its frames with an even third of the slots): who was worth having. */
+    std::array<std::array<int, kVehicles>, kCycles> helper_found{};
     std::array<Acc, kT1Cols> table1;
     std::array<std::array<Choice, kCycles>, kMethods> choices;
     std::array<int, kMethods> max_sources{};   /* the most sources fused into one frame */
