@@ -18,6 +18,7 @@ const char *method_name(Method m)
     case Method::Farthest: return "farthest";
     case Method::Slowest: return "slowest";
     case Method::Ego: return "ego";
+    case Method::NeedFlat: return "need_flat";
     }
     return "?";
 }
@@ -92,10 +93,10 @@ int choose(Method m, const Decision &d, uint64_t seed, sel_workspace_t *ws, Choi
         return 0;
     sel_instance_t inst;
     paper_instance(d, inst);
-    if (m == Method::Need) {
+    if (m == Method::Need || m == Method::NeedFlat) {
         int32_t ids[SEL_MAX_SELECT];
         int n = 0;
-        const int rc = need_choose(d, inst, seed, ws, ids, &n, err);
+        const int rc = need_choose(d, inst, seed, m == Method::NeedFlat, ws, ids, &n, err);
         if (rc < 0)
             return rc;
         return allocate(inst, ids, n, ws, out);

@@ -10,7 +10,10 @@
  * - need: the need-aware grid objective (need_select.h);
  * - random: M candidates uniformly at random (a fresh draw per decision);
  * - nearest, farthest, slowest: the paper's baselines;
- * - ego: no helper.
+ * - ego: no helper;
+ * - need_flat: a diagnosis, not a method under test: the need objective with
+ *   flat urgency (every cell of the region weighs the same, as the region of
+ *   interest's recall does), to show what the default urgency costs here.
  * Every method's slots come from cp_select's exact allocator on the paper's
  * instance, so methods differ only in whom they pick. */
 #ifndef T2_METHODS_H
@@ -27,8 +30,8 @@
 
 namespace t2 {
 
-enum class Method { PaperGa = 0, PaperExact, Need, Random, Nearest, Farthest, Slowest, Ego };
-constexpr int kMethods = 8;
+enum class Method { PaperGa = 0, PaperExact, Need, Random, Nearest, Farthest, Slowest, Ego, NeedFlat };
+constexpr int kMethods = 9;
 constexpr int kM = 3;
 
 const char *method_name(Method m);

@@ -39,8 +39,8 @@ constexpr double kStripDensity = 0.25 * kMeanPeds / (kSpanM * 2 * 1.5);
 
 } // namespace
 
-int need_choose(const Decision &d, const sel_instance_t &paper, uint64_t seed, sel_workspace_t *ws, int32_t *ids,
-                int *n, std::string &err)
+int need_choose(const Decision &d, const sel_instance_t &paper, uint64_t seed, bool flat_urgency, sel_workspace_t *ws,
+                int32_t *ids, int *n, std::string &err)
 {
     *n = 0;
     sel_instance_t in = paper;
@@ -55,6 +55,10 @@ int need_choose(const Decision &d, const sel_instance_t &paper, uint64_t seed, s
     g.y_max_m = kHalfCorridorM - ego.y;
     g.cell_x_m = 2.0;
     g.cell_y_m = 2.0;
+    if (flat_urgency) {
+        g.urgency = SEL_URGENCY_DISTANCE;
+        in.decay_per_m = 0.0;
+    }
     g.ego_hfov_deg = 45;
     g.ego_length_m = 4.5;
     g.ego_width_m = 1.8;
@@ -113,7 +117,7 @@ bool need_available()
     return false;
 }
 
-int need_choose(const Decision &, const sel_instance_t &, uint64_t, sel_workspace_t *, int32_t *, int *n,
+int need_choose(const Decision &, const sel_instance_t &, uint64_t, bool, sel_workspace_t *, int32_t *, int *n,
                 std::string &err)
 {
     *n = 0;

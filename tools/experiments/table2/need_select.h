@@ -18,9 +18,11 @@ struct Decision;
 bool need_available();
 
 /* Chooses at most M helper ids for the decision; paper is the paper's
- * instance of the same decision (positions, links, demands). */
-int need_choose(const Decision &d, const sel_instance_t &paper, uint64_t seed, sel_workspace_t *ws, int32_t *ids,
-                int *n, std::string &err);
+ * instance of the same decision (positions, links, demands). flat_urgency:
+ * every cell's urgency 1 (distance urgency with no decay) instead of the
+ * selector's default (time to reach). */
+int need_choose(const Decision &d, const sel_instance_t &paper, uint64_t seed, bool flat_urgency, sel_workspace_t *ws,
+                int32_t *ids, int *n, std::string &err);
 
 } // namespace t2
 

@@ -10,7 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 PAPER = {"paper_ga": 0.40, "random": 0.27, "nearest": 0.15, "farthest": 0.24}
-ORDER = ["need", "paper_ga", "paper_exact", "random", "nearest", "farthest", "slowest", "ego"]
+ORDER = ["need", "need_flat", "paper_ga", "paper_exact", "random", "nearest", "farthest", "slowest", "ego"]
 
 
 def main(src, dst):

@@ -206,7 +206,9 @@ int write_report(const RunConfig &cfg, const std::vector<EpisodeResult> &eps, co
         if (!avail[static_cast<std::size_t>(m)]) {
             std::string why = "not available";
             for (const std::string &s : notes)
-                if (s.rfind(method_name(static_cast<Method>(m)), 0) == 0)
+                if (s.rfind("need", 0) == 0 && (m == static_cast<int>(Method::Need) || m == static_cast<int>(Method::NeedFlat)))
+                    why = s;
+                else if (s.rfind(method_name(static_cast<Method>(m)), 0) == 0)
                     why = s;
             std::fprintf(o, "%s\"%s\": \"%s\"", first ? "" : ", ", method_name(static_cast<Method>(m)), why.c_str());
             first = false;
@@ -294,12 +296,15 @@ int write_report(const RunConfig &cfg, const std::vector<EpisodeResult> &eps, co
     std::fprintf(w, "| hindsight best M-set | %s | | | | | | | 1.000 |\n\n", f3(bound).c_str());
     std::fprintf(w, "Paired recall differences (per episode, %zu episodes with region pedestrians):\n\n", rec[0].size());
     std::fprintf(w, "| A vs B | mean | 95 %% CI | wins / ties / losses |\n|---|---|---|---|\n");
-    for (Method a : {Method::Need, Method::PaperGa, Method::PaperExact})
+    for (Method a : {Method::Need, Method::PaperGa, Method::PaperExact, Method::NeedFlat})
         for (int b = 0; b < kMethods; ++b) {
             const int ai = static_cast<int>(a);
             if (ai == b || !avail[static_cast<std::size_t>(ai)] || !avail[static_cast<std::size_t>(b)])
                 continue;
             if (a == Method::PaperExact && b != static_cast<int>(Method::Random))
+                continue;
+            if (a == Method::NeedFlat && b != static_cast<int>(Method::Random) && b != static_cast<int>(Method::Need) &&
+                b != static_cast<int>(Method::PaperGa))
                 continue;
             const Paired p = paired(rec[static_cast<std::size_t>(ai)], rec[static_cast<std::size_t>(b)], info.resamples,
                                     cfg.seed * 1009 + static_cast<uint64_t>(ai * kMethods + b));

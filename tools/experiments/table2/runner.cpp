@@ -231,7 +231,7 @@ int run_episode(const RunConfig &cfg, Worker &w, int index, EpisodeResult &out, 
                 std::string why;
                 rc = choose(m, dec, decision_seed(cfg.seed, index, c, mi * 1000 + r), w.ws.get(), ch, why);
                 if (rc < 0) {
-                    if (m != Method::Need) {
+                    if (m != Method::Need && m != Method::NeedFlat) {
                         err = "episode " + std::to_string(index) + ": " + why;
                         return rc;
                     }
