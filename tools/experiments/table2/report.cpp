@@ -170,7 +170,8 @@ int write_report(const RunConfig &cfg, const std::vector<EpisodeResult> &eps, co
         std::fprintf(o, "%s    \"%s\": %s", first ? "" : ",\n", method_name(static_cast<Method>(m)), num(g).c_str());
         first = false;
     }
-    std::fprintf(o, "\n  },\n  \"table1\": {\n");
+    std::fprintf(o, "\n  },\n  \"table1_episodes\": %d,\n  \"table1\": {\n",
+                 cfg.table1_episodes < 0 || cfg.table1_episodes >= n ? n : cfg.table1_episodes);
     for (int k = 0; k < kT1Cols; ++k) {
         const Metrics x = metrics_of(t1[static_cast<std::size_t>(k)]);
         std::fprintf(o, "    \"%s\": {\"recall\": %s, \"precision\": %s, \"f1\": %s, \"iou_tp\": %s, \"iou_paper\": %s}%s\n",

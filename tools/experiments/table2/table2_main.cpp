@@ -204,6 +204,8 @@ int main(int argc, char **argv)
                 part.resamples = static_cast<int>(resamples);
                 part.wall_s = now_s() - t0;
                 part.threads = static_cast<int>(threads);
+                part.band = bc_eps > 0 ? &bc : nullptr;
+                part.band_episodes = bc_eps;
                 const std::vector<t2::EpisodeResult> head(res.begin(), res.begin() + static_cast<std::ptrdiff_t>(prefix));
                 std::string why2;
                 if (t2::write_report(cfg, head, part, out, why2) < 0)
