@@ -1,5 +1,5 @@
 /* Reception of one packet at one receiver with the error attribution of
- * specs/sidelink.md section 1.4 (mutually exclusive, eq. 6 order):
+ * docs/sidelink.md section 3 (mutually exclusive, eq. 6 order):
  * HD (the receiver transmits in that subframe) -> SEN (P_r = P_t - PL - X,
  * X ~ N(0, sigma^2), below P_sen) -> PRO (fails at BLER(SNR)) -> COL (fails
  * at BLER(SINR) with the interference of every other transmission in the
@@ -49,6 +49,16 @@ typedef struct {
 sl_rx_outcome_t sl_rx_decide(const sl_rx_cfg_t *cfg, const sl_tx_t *txs, int n_tx, int k,
                              const double *dist_m, int rx_transmitting, cp_rng_t *rng,
                              sl_rx_info_t *info);
+
+/* The same decision once the powers are known: rx_dbm is the wanted
+ * packet's shadowed received power, interf_mw the interference summed over
+ * its sub-channels (0: none), u the packet's uniform draw. SEN if rx_dbm is
+ * below P_sen, PRO if u < BLER(SNR), COL if u < BLER(SINR). The offline
+ * highway uses it with one shadowing draw per transmitter and receiver
+ * shared by every packet that receiver decodes in the subframe. info may
+ * be NULL. */
+sl_rx_outcome_t sl_rx_decide_sinr(const sl_rx_cfg_t *cfg, double rx_dbm, double noise_dbm,
+                                  double interf_mw, double u, sl_rx_info_t *info);
 
 /* Short name: "ok", "hd", "sen", "pro", "col". */
 const char *sl_rx_outcome_name(sl_rx_outcome_t o);

@@ -1,5 +1,5 @@
 /* What one UE sensed in its last 1000 subframes, rebuilt on demand from the
- * other UEs' transmission logs (specs/sidelink.md 1.3 step 2): every logged
+ * other UEs' transmission logs (docs/sidelink.md section 2.1 step 2): every logged
  * transmission in the window gives a received power with a fresh shadowing
  * draw (independent per link and packet, section 2.1); its SCI counts as
  * decoded at or above P_sen. Building it only when a UE (re)selects keeps the
@@ -56,5 +56,11 @@ double sl_distance(double x1, double y1, double x2, double y2, double wrap_m);
  * returns the count (truncated at cap). */
 int sl_sensing_collect(const sl_sensing_cfg_t *cfg, const sl_ue_t *ues, int n_ues, int self,
                        int64_t now, cp_rng_t *rng, sl_sense_t *out, int cap);
+
+/* The same over the UEs listed in cand[0..n_cand) only (the caller's
+ * neighbourhood: every UE that can reach the floor must be listed). */
+int sl_sensing_collect_from(const sl_sensing_cfg_t *cfg, const sl_ue_t *ues, const int *cand,
+                            int n_cand, int self, int64_t now, cp_rng_t *rng, sl_sense_t *out,
+                            int cap);
 
 #endif /* SL_SENSING_H */

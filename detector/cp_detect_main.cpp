@@ -16,6 +16,7 @@
 #include "cp_err.h"
 #include "cp_lcm.h"
 #include "cp_log.h"
+#include "cp_service.h"
 #include "cp_signal.h"
 #include "cp_time.h"
 #include "detect_config.h"
@@ -62,16 +63,16 @@ int check(void *ctx, char *err, std::size_t errlen)
 void log_stats(const cpd::DetectStats &s, const char *when)
 {
     CP_INFO(cpd::EV_STATS,
-            "%s: cam %lld helper %lld gt %lld | detected %lld dropped %lld bad_msg %lld bad_jpeg %lld "
+            "%s: cam %lld helper %lld gt %lld | detected %lld dropped %lld bad_msg %lld bad_jpeg %lld too_large %lld "
             "bad_camera %lld detect_fail %lld sources_full %lld | fused %lld published %lld publish_fail %lld "
             "eval_no_gt %lld | max wait %.1f ms, max latency %.1f ms",
-            when, s.cam_msgs, s.helper_msgs, s.gt_msgs, s.frames_detected, s.dropped, s.bad_msgs, s.bad_jpeg,
+            when, s.cam_msgs, s.helper_msgs, s.gt_msgs, s.frames_detected, s.dropped, s.bad_msgs, s.bad_jpeg, s.too_large,
             s.bad_camera, s.detect_fail, s.sources_full, s.fused_cycles, s.published, s.publish_fail, s.eval_no_gt,
             s.max_wait_ms, s.max_latency_ms);
 }
 
 /* Until a signal: returns 0, or 1 when LCM receiving failed. */
-int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg)
+int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg, cp_service_t &svc)
 {
     const cp_mono_ns_t stats_period = static_cast<cp_mono_ns_t>(cfg.stats_every_s) * CP_NS_PER_S;
     cp_mono_ns_t next_stats = cp_mono_now() + stats_period;
@@ -91,6 +92,7 @@ int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg)
             break;
         }
         (void)node.step(cp_mono_now());
+        cp_service_kick(&svc, cp_mono_now(), 1);   /* the loop came round: healthy */
         if (stats_period > 0 && cp_mono_now() >= next_stats) {
             log_stats(node.stats(), "stats");
             next_stats += stats_period;
@@ -145,7 +147,11 @@ int main(int argc, char **argv)
     }
     CP_INFO(cpd::EV_START, "ego %ld: detecting CAM_%ld and HELPER_FRAME_%ld", ego, ego, ego);
 
-    const int rc = run(node, lc, cfg);
+    cp_service_t svc;
+    cp_service_init(&svc, cp_mono_now());
+    (void)cp_service_ready(&svc, "detecting");
+    const int rc = run(node, lc, cfg, svc);
+    cp_service_stopping(&svc);
     log_stats(node.stats(), "final");
     CP_INFO(cpd::EV_STOP, "stopped (signal %d)", static_cast<int>(cp_stop_signal));
     lcm_destroy(lc);

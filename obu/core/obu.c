@@ -10,6 +10,7 @@
 #include "cp_frame_fragment_t.h"
 #include "cp_grant_t.h"
 #include "cp_ground_truth_t.h"
+#include "cp_frame_manifest_t.h"
 #include "cp_help_request_t.h"
 #include "cp_lcm.h"
 #include "cp_log.h"
@@ -24,14 +25,61 @@ const nbr_entry_t *obu_neighbour(const obu_t *o, int32_t id)
 
 /* ---- receive path ------------------------------------------------------ */
 
-static void on_ota(obu_t *o, const cp_ota_packet_t *p)
+static void implausible(obu_ctx_t *c, const cp_beacon_t *b, plaus_reason_t r)
+{
+    int64_t n = c->cnt.implausible[r]++;
+    if (n < 3 || n % 100 == 0)   /* a flood must not flood the log */
+        CP_WARN(OBU_EV_IMPLAUSIBLE, "beacon of %d implausible (%s), %lld so far: %s", b->vehicle_id,
+                plaus_reason_name(r), (long long)n + 1,
+                r == PLAUS_RATE ? "dropped" : r >= PLAUS_ACCELERATION ? "in quarantine" : "excluded");
+}
+
+/* A beacon passes the field checks before anything is recorded; a sender
+ * over the beacon rate is dropped unrecorded; the track checks then judge
+ * it against the sender's previous claims (plausibility.h). */
+static void on_beacon(obu_t *o, const cp_beacon_t *b)
+{
+    obu_ctx_t *c = &o->ctx;
+    plaus_reason_t r = plaus_beacon_fields(b);
+    if (r != PLAUS_OK) {
+        implausible(c, b, r);
+        return;
+    }
+    nbr_entry_t *n = nbr_find(&c->nb, b->vehicle_id);
+    if (n && !plaus_rate_ok(&n->track, c->now.mono_ns)) {
+        implausible(c, b, PLAUS_RATE);
+        return;
+    }
+    n = nbr_observe(&c->nb, b, c->now.mono_ns);
+    if (!n)
+        return;
+    double self_xy[2] = {c->self.x, c->self.y};
+    r = plaus_beacon_track(&n->track, b, c->now.mono_ns, c->have_self ? self_xy : NULL);
+    if (r != PLAUS_OK)
+        implausible(c, b, r);
+    if (c->role == OBU_ROLE_EGO && b->request_id >= 0)
+        ego_on_ack(&o->ego, b);
+}
+
+/* A fragment the security layer let through (at once, or from the queue
+ * of fragments that waited for their manifest). */
+static void deliver_fragment(void *ctx, const cp_frame_fragment_t *f)
+{
+    obu_t *o = ctx;
+    ego_on_fragment(&o->ego, f);
+}
+
+static void on_ota(obu_t *o, const cp_ota_packet_t *p, int64_t rx_wall_us)
 {
     obu_ctx_t *c = &o->ctx;
     ota_kind_t kind = ota_kind(p->data, p->len);
+    int len;   /* the inner message without its security trailer */
+    if (!obu_sec_open(c, p, rx_wall_us, &len))
+        return;
     switch (kind) {
     case OTA_BEACON: {
         cp_beacon_t b;
-        if (cp_beacon_t_decode(p->data, 0, p->len, &b) < 0)
+        if (cp_beacon_t_decode(p->data, 0, len, &b) < 0)
             break;
         if (b.vehicle_id != p->src_id) {
             c->cnt.rx_bad_sender++;
@@ -41,14 +89,12 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
         if (b.vehicle_id == c->id)
             return;
         c->cnt.beacons_rx++;
-        (void)nbr_observe(&c->nb, &b, c->now.mono_ns);
-        if (c->role == OBU_ROLE_EGO && b.request_id >= 0)
-            ego_on_ack(&o->ego, &b);
+        on_beacon(o, &b);
         return;
     }
     case OTA_HELP_REQUEST: {
         cp_help_request_t r;
-        if (cp_help_request_t_decode(p->data, 0, p->len, &r) < 0)
+        if (cp_help_request_t_decode(p->data, 0, len, &r) < 0)
             break;
         if (r.ego_id != p->src_id) {
             c->cnt.rx_bad_sender++;
@@ -60,7 +106,7 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
     }
     case OTA_GRANT: {
         cp_grant_t g;
-        if (cp_grant_t_decode(p->data, 0, p->len, &g) < 0)
+        if (cp_grant_t_decode(p->data, 0, len, &g) < 0)
             break;
         if (g.ego_id != p->src_id) {
             c->cnt.rx_bad_sender++;
@@ -72,7 +118,7 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
     }
     case OTA_FRAGMENT: {
         cp_frame_fragment_t *f = &o->rx_frag;
-        if (cp_frame_fragment_t_decode(p->data, 0, p->len, f) < 0)
+        if (cp_frame_fragment_t_decode(p->data, 0, len, f) < 0)
             break;
         if (f->src_id != p->src_id) {
             c->cnt.rx_bad_sender++;
@@ -82,7 +128,23 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p)
             c->cnt.rx_not_for_me++;
             return;
         }
-        ego_on_fragment(&o->ego, f);
+        if (obu_sec_fragment(c, f))
+            ego_on_fragment(&o->ego, f);
+        return;
+    }
+    case OTA_MANIFEST: {
+        cp_frame_manifest_t *m = &c->sec.manifest;
+        if (cp_frame_manifest_t_decode(p->data, 0, len, m) < 0)
+            break;
+        if (m->src_id != p->src_id) {
+            c->cnt.rx_bad_sender++;
+            return;
+        }
+        if (m->dst_id != c->id || c->role != OBU_ROLE_EGO || !c->sec.on) {
+            c->cnt.rx_not_for_me++;
+            return;
+        }
+        obu_sec_manifest(c, m, deliver_fragment, o);
         return;
     }
     case OTA_UNKNOWN:
@@ -112,7 +174,7 @@ static void on_ota_raw(const lcm_recv_buf_t *rb, const char *channel, void *user
         malformed(o, "OTA packet", channel, rb->data_size);
         return;
     }
-    on_ota(o, p);
+    on_ota(o, p, obu_sec_heard_at(&o->ctx, rb->recv_utime));
 }
 
 static void on_state_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)
@@ -122,6 +184,12 @@ static void on_state_raw(const lcm_recv_buf_t *rb, const char *channel, void *us
     o->ctx.cnt.rx_total++;
     if (cp_vehicle_state_t_decode(rb->data, 0, (int)rb->data_size, &s) < 0 || s.vehicle_id != o->ctx.id) {
         malformed(o, "vehicle state", channel, rb->data_size);
+        return;
+    }
+    if (!plaus_own_state(s.x, s.y, s.heading_rad, s.speed_mps)) {
+        if (o->ctx.cnt.own_state_bad++ < 3)
+            CP_WARN(OBU_EV_IMPLAUSIBLE, "own vehicle state on %s not finite or out of range: kept the last one",
+                    channel);
         return;
     }
     o->ctx.self = s;
@@ -216,8 +284,11 @@ int obu_init(obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg, lcm
     ota_init();
     cp_rng_seed(&c->rng, (uint64_t)cfg->seed ^ ((uint64_t)(uint32_t)id * UINT64_C(0x9E3779B97F4A7C15)));
     nbr_init(&c->nb, cfg->prior_weight, cfg->link_memory);
+    nbr_set_evict_after(&c->nb, obu_silent_ns(c));   /* live vehicles are never pushed out */
     rc = jpeg_codec_init(&c->codec);
     if (rc != CP_OK)
+        return rc;
+    if ((rc = obu_sec_init(c)) != CP_OK)
         return rc;
     obu_tx_init(c);
     if ((rc = subscribe(o, CP_CH_OTA_RX, on_ota_raw)) != CP_OK ||
@@ -245,6 +316,7 @@ void obu_fini(obu_t *o)
         (void)lcm_unsubscribe(o->ctx.lc, o->subs[i]);
     o->n_subs = 0;
     jpeg_codec_fini(&o->ctx.codec);
+    obu_sec_fini(&o->ctx);
 }
 
 void obu_set_time(obu_t *o, obu_time_t now) { o->ctx.now = now; }
@@ -260,10 +332,12 @@ void obu_tick(obu_t *o)
     obu_ctx_t *c = &o->ctx;
     if (obu_tx_beacon_due(c) && c->have_self)
         (void)obu_tx_beacon(c, c->role == OBU_ROLE_HELPER ? helper_demand_bits(&o->helper) : 0);
-    if (c->role == OBU_ROLE_HELPER)
+    if (c->role == OBU_ROLE_HELPER) {
         helper_tick(&o->helper);
-    else
+    } else {
+        obu_sec_poll(c);
         ego_tick(&o->ego);
+    }
 }
 
 int64_t obu_next_wakeup(const obu_t *o)
@@ -281,6 +355,19 @@ void obu_log_counters(const obu_t *o, int signal, int64_t lcm_errors)
             signal, (long long)c->rx_total, (long long)c->rx_malformed, (long long)c->rx_unknown_kind,
             (long long)c->rx_bad_sender, (long long)c->tx_packets, (long long)c->tx_bytes,
             (long long)c->tx_errors, (long long)lcm_errors);
+    const nbr_table_t *nb = &o->ctx.nb;
+    CP_INFO(OBU_EV_STOP, "beacons: %lld received; implausible: %lld not finite, %lld position, %lld speed, "
+            "%lld lane, %lld tx power, %lld delay, %lld visual range, %lld demand, %lld ratio, %lld acceleration, "
+            "%lld jump, %lld rate, %lld range; own state refused %lld; neighbours: %lld evicted, %lld refused, "
+            "%lld restarts",
+            (long long)c->beacons_rx, (long long)c->implausible[PLAUS_NOT_FINITE],
+            (long long)c->implausible[PLAUS_POSITION], (long long)c->implausible[PLAUS_SPEED],
+            (long long)c->implausible[PLAUS_LANE], (long long)c->implausible[PLAUS_TX_POWER],
+            (long long)c->implausible[PLAUS_DELAY], (long long)c->implausible[PLAUS_VISUAL_RANGE],
+            (long long)c->implausible[PLAUS_DEMAND], (long long)c->implausible[PLAUS_RATIO],
+            (long long)c->implausible[PLAUS_ACCELERATION], (long long)c->implausible[PLAUS_JUMP],
+            (long long)c->implausible[PLAUS_RATE], (long long)c->implausible[PLAUS_RANGE],
+            (long long)c->own_state_bad, (long long)nb->evictions, (long long)nb->refused, (long long)nb->restarts);
     if (o->ctx.role == OBU_ROLE_EGO)
         ego_log_counters(&o->ego);
     else

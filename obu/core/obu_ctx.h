@@ -15,6 +15,8 @@
 #include "neighbours.h"
 #include "obu_config.h"
 #include "obu_limits.h"
+#include "obu_sec.h"
+#include "plausibility.h"
 
 typedef struct {
     int64_t mono_ns;    /* CLOCK_MONOTONIC, deadlines and periods */
@@ -25,6 +27,8 @@ typedef struct {
     int64_t rx_total, rx_malformed, rx_unknown_kind, rx_bad_sender, rx_not_for_me;
     int64_t tx_packets, tx_bytes, tx_errors;
     int64_t beacons_rx;
+    int64_t implausible[PLAUS_N_REASONS];   /* beacons that failed a check, by reason */
+    int64_t own_state_bad;                  /* own vehicle states refused */
 } obu_counters_t;
 
 /* Clock for durations inside one step (phase timings, the solver's
@@ -43,7 +47,7 @@ typedef struct {
     uint8_t buf[CP_OTA_MAX_BYTES + 256];    /* encoded envelope */
 } obu_tx_t;
 
-typedef struct {
+typedef struct obu_ctx {
     int32_t id;
     obu_role_t role;
     obu_config_t cfg;
@@ -62,6 +66,7 @@ typedef struct {
     nbr_table_t nb;
     obu_tx_t tx;
     obu_counters_t cnt;
+    obu_sec_t sec;              /* signatures and manifests (obu_sec.h) */
 } obu_ctx_t;
 
 /* The OBU's own visual range estimate (m). */

@@ -1,5 +1,5 @@
-# Detector tests (issue 5 item 7): CMocka from C++ (cmocka.h included last,
-# inside extern "C"; notes/ecosystem.md 6.3).
+# Detector tests: CMocka from C++ (cmocka.h included last,
+# inside extern "C", since cmocka.h has no C++ guards).
 cp_requires("test/detector/" OpenCV Eigen3 cJSON)
 cp_add_test(NAME test_detector_decode SOURCES test_detector_decode.cpp LIBS cp_detect LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_detector_fusion SOURCES test_detector_fusion.cpp LIBS cp_detect LABEL unit TIMEOUT 30)
@@ -11,3 +11,5 @@ add_dependencies(test_detector_eval cp-eval)
 cp_add_script_test(NAME test_detector_live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/live_detect.sh LABEL scenario TIMEOUT 90 NETNS)
 # The benchmark, label bench: run by tools/bench/detector.sh, not by tools/test.sh.
 cp_add_script_test(NAME bench_detector COMMAND ${CMAKE_SOURCE_DIR}/tools/bench/detector.sh --quick LABEL bench TIMEOUT 900)
+# Hostile frames (pixel cap before decoding); its own file, next to the node tests.
+cp_add_test(NAME test_detector_hostile SOURCES test_detector_hostile.cpp LIBS cp_detect LABEL unit TIMEOUT 120)

@@ -7,7 +7,7 @@ add_library(cp_table2 STATIC
   channel.cpp episode.cpp evaluate.cpp frame_detector.cpp methods.cpp need_select.cpp report.cpp runner.cpp
   scene.cpp stats.cpp)
 target_include_directories(cp_table2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cp_table2 PUBLIC cp_world cp_detect cp_obu cp_select cp_sidelink cp_common cp_lcmtypes)
+target_link_libraries(cp_table2 PUBLIC cp_world cp_detect cp_obu cp_select cp_slmodel cp_common cp_lcmtypes)
 cp_warnings(cp_table2)
 # The need objective comes with the selector's grid mode (obu/select/select_need.h).
 if(EXISTS ${CMAKE_SOURCE_DIR}/obu/select/select_need.h)

@@ -1,7 +1,7 @@
 /* The channel of the Table II experiment: what a helper's frame looks like
  * at the ego after the sidelink, with common random numbers.
  *
- * - Loss: the project's analytical Mode 4 model (channel_emu/sl_analytical.h)
+ * - Loss: the project's analytical Mode 4 model (channel_emu/model/sl_analytical.h)
  *   gives the packet error rate PER(d) of one sub-channel slot at the link
  *   distance d and the episode's background density. A fragment of air
  *   bytes A occupies n = ceil(8 A / slot_bits) slots and, like a multi-part

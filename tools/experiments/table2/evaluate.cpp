@@ -6,7 +6,6 @@
 
 #include "cp_err.h"
 #include "cp_time.h"
-#include "camera_lcm.h"
 #include "fusion_eval.h"
 #include "fusion_ground.h"
 #include "fusion_oracle.h"
@@ -39,15 +38,11 @@ void gt_of(const CameraFrame &c, std::vector<cpd::GtBox> &out)
     }
 }
 
-/* The world's camera model as the detector's fusion takes it, through the
- * message both sides already convert (tools/world camera.h, detector camera_lcm.h). */
-cpd::Camera camera_of(const cpw::CameraModel &m)
+/* The world's camera model is the detector's camera type (tools/world
+ * vehicle_camera.h). */
+const cpd::Camera &camera_of(const cpw::CameraModel &m)
 {
-    cp_camera_model_t msg{};
-    cpw::fill_camera_model(m, &msg);
-    cpd::Camera c;
-    (void)cpd::camera_from_msg(msg, m.width, m.height, c);
-    return c;
+    return m;
 }
 
 /* Scenario index of the pedestrian with this id (ids are 0..n-1 by

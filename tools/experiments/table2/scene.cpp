@@ -59,7 +59,7 @@ int from_dataset(Scene &scene, const std::string &dir, std::string &err)
                 continue;
             std::vector<std::vector<unsigned char>> jpegs;
             for (const std::string &file : ds.frame_files[static_cast<std::size_t>(t)])
-                jpegs.push_back(cpw::read_file_bytes(file));
+                jpegs.push_back(cpw::read_file_bytes(file, CP_MAX_JPEG_BYTES));
             const int rc = fill_tick(scene.frames[static_cast<std::size_t>(f++)], t, ds.states[static_cast<std::size_t>(t)],
                                      ds.frames[static_cast<std::size_t>(t)], jpegs);
             if (rc < 0) {
@@ -126,7 +126,7 @@ int render_scene(Scene &scene, const cpw::SpriteSet &sprites, const std::string 
 
 double ahead_of_ego(const Scene &s, int f, double x)
 {
-    return x - s.frames[static_cast<std::size_t>(f)].cam[kEgoId].cam.centre.x();
+    return x - s.frames[static_cast<std::size_t>(f)].cam[kEgoId].cam.position.x();
 }
 
 bool in_roi(const Scene &s, int f, int ped)
