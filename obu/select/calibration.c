@@ -80,7 +80,7 @@ void sel_reach_row(double visibility_m, sel_reach_row_t *row)
     const double far = last < 0 ? 0.0 : reach_d[last + 1 < N_D ? last + 1 : N_D - 1];
     row->range_m = isfinite(row->dscale) ? far / row->dscale : 0.0;
     /* seg[b]: the last measured distance at or below the bucket's start */
-    _Static_assert(SEL_REACH_BUCKETS > 40.0 * SEL_REACH_BUCKETS_PER_M, "buckets cover the last distance");
+    _Static_assert(SEL_REACH_BUCKETS > 40 * SEL_REACH_BUCKETS_PER_M, "buckets cover the last distance");
     int j = 0;
     for (int b = 0; b < SEL_REACH_BUCKETS; b++) {
         while (j + 2 < N_D && reach_d[j + 1] <= (double)b / SEL_REACH_BUCKETS_PER_M)
