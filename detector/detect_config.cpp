@@ -51,6 +51,8 @@ const cp_cfg_entry_t kTable[] = {
      "a fused object within this ground distance of a pedestrian is a hit (m)"},
     {"eval_every", CP_CFG_INT, F(eval_every), 1, 100000, "10", "publish EVAL every N ego frames"},
     {"stats_every_s", CP_CFG_INT, F(stats_every_s), 0, 3600, "10", "log counters every N s (0: never)"},
+    {"deadline_ms", CP_CFG_INT, F(deadline_ms), 1, 10000, "150",
+     "an output later than this after its frame's capture is counted late (deadline accounting)"},
 };
 #undef F
 

@@ -44,6 +44,7 @@ struct DetectConfig {
     double eval_fused_gate_m;
     long long eval_every;
     long long stats_every_s;
+    long long deadline_ms;
 };
 
 const cp_cfg_entry_t *detect_config_table(std::size_t *n);

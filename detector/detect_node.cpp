@@ -408,6 +408,11 @@ void DetectNode::fuse_and_publish(const Source &trigger, std::int64_t t_out_us)
     for (int k = 0; k < nk; ++k)
         stats_.stale_inputs += known[static_cast<std::size_t>(k)].stale;
     ++stats_.fused_outputs;
+    /* Deadline accounting: the output's age against its frame's capture. */
+    const double age_ms = static_cast<double>(t_out_us - trigger.capture_utime) / 1000.0;
+    stats_.max_output_age_ms = std::max(stats_.max_output_age_ms, age_ms);
+    if (age_ms > static_cast<double>(cfg_.deadline_ms))
+        ++stats_.late_outputs;
     if (!lc_)
         return;
     const FusedOutput o{t_out_us, sources_[0].frame_id, oldest, frames, trigger.vehicle_id, trigger.frame_id,

@@ -62,6 +62,8 @@ struct DetectStats {
     long long fused_outputs = 0;   /* FUSED outputs (per detected frame) */
     long long fuse_no_ego = 0;     /* outputs skipped: no usable ego camera yet */
     long long stale_inputs = 0;    /* sources flagged stale in outputs (summed over outputs) */
+    long long late_outputs = 0;    /* outputs more than deadline_ms after their frame's capture */
+    double max_output_age_ms = 0;  /* output time - its frame's capture, high-water mark */
     long long eval_no_gt = 0;      /* frames whose ground truth never came (source and fusion) */
     long long published = 0, publish_fail = 0;
     double max_wait_ms = 0;        /* arrival -> detection start, high-water mark */
@@ -91,6 +93,7 @@ public:
 
     bool pending() const;
     const DetectStats &stats() const { return stats_; }
+    const DetectConfig &config() const { return cfg_; }
     int ego_id() const { return ego_id_; }
     /* Subscribes the three inputs on lc (raw lcm_subscribe). */
     int subscribe(std::string &err);

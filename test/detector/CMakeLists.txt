@@ -13,3 +13,6 @@ cp_add_script_test(NAME test_detector_live COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/l
 cp_add_script_test(NAME bench_detector COMMAND ${CMAKE_SOURCE_DIR}/tools/bench/detector.sh --quick LABEL bench TIMEOUT 900)
 # Hostile frames (pixel cap before decoding); its own file, next to the node tests.
 cp_add_test(NAME test_detector_hostile SOURCES test_detector_hostile.cpp LIBS cp_detect LABEL unit TIMEOUT 120)
+# Deadline accounting of cp-detect live (ego + three helpers at 10 Hz, then
+# under a CPU hog on both cores); label timing, run by tools/test.sh.
+cp_add_script_test(NAME test_timing_detect COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/timing_detect.sh LABEL timing TIMEOUT 180 NETNS)

@@ -428,6 +428,7 @@ static void test_band_mode(void **state)
     assert_int_equal(cp_config_set_pair(tab, n, &cfg, "band=1", err, sizeof err), 0);
     assert_int_equal(cp_config_set_pair(tab, n, &cfg, "full_every=5", err, sizeof err), 0);
     assert_int_equal(cp_config_set_pair(tab, n, &cfg, "fuse_max_age_ms=5000", err, sizeof err), 0);
+    assert_int_equal(cp_config_set_pair(tab, n, &cfg, "deadline_ms=3000", err, sizeof err), 0);
     DetectNode node;
     std::string e;
     assert_int_equal(node.init(cfg, 1, nullptr, e), 0);
@@ -441,6 +442,13 @@ static void test_band_mode(void **state)
         assert_true(node.last_fused().n >= 1);
     }
     assert_int_equal(node.stats().fused_outputs, 2);
+    /* Deadline accounting: fresh frames are on time, one captured 4 s ago is late. */
+    assert_int_equal(node.stats().late_outputs, 0);
+    auto old_frame = cam_msg(f, 72, f.jpeg, 4000000);
+    node.on_camera(old_frame.data(), static_cast<int>(old_frame.size()), cp_mono_now());
+    assert_int_equal(node.step(cp_mono_now()), 1);
+    assert_int_equal(node.stats().late_outputs, 1);
+    assert_true(node.stats().max_output_age_ms >= 4000.0);
 }
 
 int main(void)

@@ -23,7 +23,12 @@ def pct(v, q):
 
 
 def stats_ms(v):
-    return {"n": len(v), "p50_ms": pct(v, 50), "p95_ms": pct(v, 95), "max_ms": max(v) if v else None}
+    return {"n": len(v), "p50_ms": pct(v, 50), "p95_ms": pct(v, 95), "p99_ms": pct(v, 99),
+            "max_ms": max(v) if v else None}
+
+
+def summary(v):
+    return {"n": len(v), "p50": pct(v, 50), "p95": pct(v, 95), "p99": pct(v, 99)}
 
 
 def main():
@@ -38,10 +43,14 @@ def main():
     frag_fp = cls["frame_fragment_t"]._get_packed_fingerprint()
     first_tx, last_rx, capture = {}, {}, {}
     frame_done, det_done = {}, {}
-    fused_ts, cycles = [], []
+    fused_ts, cycles, cycle_ts = [], [], []
+    fused_by_trigger = {}   # (source, frame) -> first FUSED it triggered (logger time)
+    ego_cams, t_first, t_last = [], None, None
     for ev in lcm.EventLog(os.path.join(a.run_dir, "run.lcmlog"), "r"):
         name = fp.get(bytes(ev.data[:8]))
         t = ev.timestamp
+        t_first = t if t_first is None else t_first
+        t_last = t
         if name == "ota_packet_t" and (ev.channel == "OTA_TX" or ev.channel == f"OTA_RX_{a.ego_id}"):
             p = cls["ota_packet_t"].decode(bytes(ev.data))
             inner = bytes(p.data[: p.len])
@@ -64,11 +73,27 @@ def main():
             det_done.setdefault((m.source_id, m.frame_id), (t, m.capture_utime, m.forward_ms))
         elif name == "fused_objects_t" and ev.channel == f"FUSED_{a.ego_id}":
             fused_ts.append(t)
+            m = cls["fused_objects_t"].decode(bytes(ev.data))
+            fused_by_trigger.setdefault((m.trigger_source_id, m.trigger_frame_id), t)
+        elif name == "camera_frame_t" and ev.channel == f"CAM_{a.ego_id}":
+            m = cls["camera_frame_t"].decode(bytes(ev.data))
+            ego_cams.append((m.frame_id, t))
         elif name == "ego_cycle_t":
             m = cls["ego_cycle_t"].decode(bytes(ev.data))
-            if m.ego_id == a.ego_id and m.needed_help:
-                cycles.append(m.total_us)
+            if m.ego_id == a.ego_id:
+                cycle_ts.append(t)
+                if m.needed_help:
+                    cycles.append(m.total_us)
     fused_ts.sort()
+
+    def fused_after(key, td):
+        """The FUSED output the frame's detection triggered (every detected
+        frame triggers one), else the first one after its detection."""
+        if key in fused_by_trigger:
+            return fused_by_trigger[key]
+        i = bisect.bisect_left(fused_ts, td)
+        return fused_ts[i] if i < len(fused_ts) else None
+
     st = defaultdict(list)
     for k, t_done in frame_done.items():
         if k not in first_tx or k not in last_rx or k not in capture:
@@ -79,17 +104,34 @@ def main():
         if k in det_done:
             td = det_done[k][0]
             st["detection"].append((td - t_done) / 1e3)
-            i = bisect.bisect_left(fused_ts, td)
-            if i < len(fused_ts):
-                st["fusion"].append((fused_ts[i] - td) / 1e3)
-                st["helper_capture_to_fused"].append((fused_ts[i] - capture[k]) / 1e3)
+            tf = fused_after(k, td)
+            if tf is not None:
+                st["fusion"].append((tf - td) / 1e3)
+                st["helper_capture_to_fused"].append((tf - capture[k]) / 1e3)
     for (src, fid), (td, cap, fwd) in det_done.items():
         st["forward"].append(fwd)
         if src == a.ego_id:
-            i = bisect.bisect_left(fused_ts, td)
-            if i < len(fused_ts):
-                st["ego_capture_to_fused"].append((fused_ts[i] - cap) / 1e3)
-    report = {name: stats_ms(v) for name, v in st.items()}
+            tf = fused_after((src, fid), td)
+            if tf is not None:
+                st["ego_capture_to_fused"].append((tf - cap) / 1e3)
+    span_s = (t_last - t_first) / 1e6 if t_first is not None and t_last > t_first else 0.0
+    # Frames that reached cp-detect and never got detections: replaced while
+    # pending (cp-detect keeps the newest per source), per source.
+    dropped = defaultdict(int)
+    for k in frame_done:
+        dropped[str(k[0])] += k not in det_done
+    for fid, _ in ego_cams:
+        dropped[str(a.ego_id)] += (a.ego_id, fid) not in det_done
+    report = {"stages": {name: stats_ms(v) for name, v in st.items()}}
+    report["helper_to_fused_ms"] = summary(st["helper_capture_to_fused"])
+    report["ego_to_fused_ms"] = summary(st["ego_capture_to_fused"])
+    report["run_s"] = round(span_s, 1)
+    report["detected_fps"] = round(len(det_done) / span_s, 2) if span_s else None
+    report["ego_camera_hz"] = round(len(ego_cams) / span_s, 2) if span_s else None
+    report["ego_cycle_hz"] = round(len(cycle_ts) / span_s, 2) if span_s else None
+    report["fused_hz"] = round(len(fused_ts) / span_s, 2) if span_s else None
+    report["dropped"] = dict(sorted(dropped.items()))
+    report["frames_to_detector"] = len(frame_done) + len(ego_cams)
     report["decision_us"] = {"n": len(cycles), "p50": pct(cycles, 50), "p99": pct(cycles, 99),
                              "max": max(cycles) if cycles else None}
     rss_path = os.path.join(a.run_dir, "rss.csv")
@@ -114,9 +156,13 @@ def main():
     order = ["encode", "air", "reassembly", "detection", "fusion", "helper_capture_to_fused",
              "ego_capture_to_fused", "forward"]
     for name in order:
-        s = report.get(name)
+        s = report["stages"].get(name)
         if s and s["n"]:
-            print(f"  {name:>24}: p50 {s['p50_ms']:8.1f}  p95 {s['p95_ms']:8.1f}  max {s['max_ms']:8.1f}  (n {s['n']})")
+            print(f"  {name:>24}: p50 {s['p50_ms']:8.1f}  p95 {s['p95_ms']:8.1f}  p99 {s['p99_ms']:8.1f}  "
+                  f"max {s['max_ms']:8.1f}  (n {s['n']})")
+    print(f"  over {report['run_s']} s: detected {report['detected_fps']} frames/s, FUSED {report['fused_hz']} /s, "
+          f"ego camera {report['ego_camera_hz']} Hz, ego cycles {report['ego_cycle_hz']} Hz; "
+          f"dropped per source {report['dropped']} of {report['frames_to_detector']} frames")
     d = report["decision_us"]
     print(f"  ego decision: p50 {d['p50']} us, p99 {d['p99']} us, max {d['max']} us over {d['n']} cycles")
     for name, r in report.get("rss", {}).items():

@@ -11,6 +11,7 @@ PKGS=(
   libsystemd-dev                                       # sd_notify readiness + watchdog (obu/common/cp_service.c)
   clang-14 libfuzzer-14-dev libclang-rt-14-dev llvm-14 # fuzz build: libFuzzer, sanitizer runtimes, coverage
   iproute2 util-linux procps                           # netns.sh
+  stress-ng                                            # the timing tests' CPU hog
   xvfb x11-utils xdotool imagemagick                   # headless lcm-spy checks
   chromium fonts-dejavu-core                           # the run report's browser test, its fonts
   socat                                                # foxglove.sh: the WebSocket out of the namespace
