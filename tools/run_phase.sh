@@ -12,7 +12,7 @@
 # names the daemon, when and why; DIR/pids.txt lists each daemon's pid.
 #
 # usage: tools/run_phase.sh --out DIR [--duration S] [--scenario FILE] [--seed N]
-#          [--channel emulated|perfect] [--algo ga|exact|random|nearest|farthest|slowest]
+#          [--channel emulated|perfect] [--algo auto|ga|exact|random|nearest|farthest|slowest]
 #          [--no-detect] [--obu-set KEY=VALUE]... [--chemu-set KEY=VALUE]...
 #          [--detect-set KEY=VALUE]... [--rss-every S] [--security on|off] [--quiet]
 #   --security   signed over-the-air messages (docs/security.md; default on):
@@ -53,7 +53,7 @@ done
 [ -f "$SCENARIO" ] || die "no such scenario file: $SCENARIO"
 case "$CHANNEL" in emulated|perfect) ;; *) die "--channel must be emulated or perfect" ;; esac
 case "$SECURITY" in on|off) ;; *) die "--security must be on or off" ;; esac
-case "$ALGO" in ga|exact|greedy|random|nearest|farthest|slowest) ;; *) die "--algo: unknown algorithm '$ALGO'" ;; esac
+case "$ALGO" in auto|ga|exact|greedy|random|nearest|farthest|slowest) ;; *) die "--algo: unknown algorithm '$ALGO'" ;; esac
 [ "${CPOBU_NETNS:-}" = 1 ] || die "must run inside tools/netns.sh (LCM multicast stays on a private loopback)"
 for b in cp-world cp-chemu cp-obu; do [ -x "$BIN/$b" ] || die "$BIN/$b missing: build first"; done
 [ $DETECT = 0 ] || [ -x "$BIN/cp-detect" ] || die "$BIN/cp-detect missing: build first"

@@ -3,7 +3,7 @@
 cp_requires("obu/core (cp_obu, cp-obu: its messages are signed with obu/sec)" OpenSSL)
 pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 add_library(cp_obu STATIC
-  beacon.c ego.c helper.c instance_dump.c jpeg_abbrev.c jpeg_codec.c link_est.c neighbours.c obu.c
+  beacon.c ego.c helper.c instance_dump.c jpeg_abbrev.c jpeg_codec.c link_est.c need_inputs.c neighbours.c obu.c
   binding.c obu_config.c obu_sec.c obu_tx.c ota.c plausibility.c reassembly.c stripes.c
   token_bucket.c)
 target_include_directories(cp_obu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

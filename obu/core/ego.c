@@ -56,7 +56,7 @@ static void on_frame_done(void *ctx, const reasm_frame_t *f, int64_t now_ns)
 {
     ego_t *e = ctx;
     obu_ctx_t *o = e->o;
-    (void)now_ns;
+    need_inputs_frame(&e->need, f->helper_id, 1.0 - reasm_missing_fraction(f), now_ns);
     cp_helper_frame_t *hf = &e->hf;
     memset(hf, 0, offsetof(cp_helper_frame_t, jpeg));
     hf->utime = o->now.wall_us;
@@ -111,6 +111,7 @@ int ego_init(ego_t *e, obu_ctx_t *o, ego_frames_t *frames)
     e->next_cycle_ns = o->now.mono_ns + o->cfg.cycle_ms * CP_NS_PER_MS;
     e->n_acks = 0;
     e->own_persons = -1;
+    need_inputs_init(&e->need);
     reasm_init(&frames->reasm, &o->codec, o->cfg.frame_timeout_ms * CP_NS_PER_MS,
                o->cfg.frame_idle_ms * CP_NS_PER_MS, on_frame_done, e);
 
@@ -133,9 +134,10 @@ int ego_init(ego_t *e, obu_ctx_t *o, ego_frames_t *frames)
     e->params.generations = (int)o->cfg.ga_generations;
     e->params.now_ns = solver_clock;
     e->params.clock_ctx = o;
-    CP_INFO(OBU_EV_START, "ego: cycle %lld ms, window %lld ms, deadline %lld us, M %lld, %s/%s, PER prior at 100/300 m %.3f/%.3f",
-            o->cfg.cycle_ms, o->cfg.ack_window_ms, o->cfg.deadline_us, o->cfg.max_helpers,
-            sel_algo_name(e->params.algo), sel_alloc_name(e->params.alloc),
+    CP_INFO(OBU_EV_START, "ego: cycle %lld ms, window %lld ms, deadline %lld us, M %lld, objective %s, %s/%s, "
+            "run seed %lld, PER prior at 100/300 m %.3f/%.3f",
+            o->cfg.cycle_ms, o->cfg.ack_window_ms, o->cfg.deadline_us, o->cfg.max_helpers, o->cfg.objective,
+            o->rs.auto_algo ? "auto" : sel_algo_name(e->params.algo), sel_alloc_name(e->params.alloc), o->cfg.seed,
             sl_analytical_table_per(&e->prior, 100.0), sl_analytical_table_per(&e->prior, 300.0));
     return CP_OK;
 }
@@ -222,6 +224,12 @@ void ego_on_own_persons(ego_t *e, int persons)
     e->own_det_ns = e->o->now.mono_ns;
 }
 
+void ego_on_fused(ego_t *e, const cp_fused_objects_t *m)
+{
+    const obu_ctx_t *o = e->o;
+    need_inputs_fused(&e->need, m, o->id, o->self.x, o->self.y, o->now.wall_us);
+}
+
 static int needs_help(const ego_t *e)
 {
     const obu_ctx_t *o = e->o;
@@ -246,6 +254,58 @@ static int acked(const ego_t *e, int32_t id)
     return 0;
 }
 
+/* Heading of b relative to the ego's, degrees in (-180, 180]. */
+static double relative_heading_deg(double heading_rad, double self_rad)
+{
+    const double pi = 3.14159265358979323846;
+    double d = remainder(heading_rad - self_rad, 2.0 * pi);
+    return d * 180.0 / pi;
+}
+
+/* The need mode's grid and prior (docs/selection.md section 11): the road
+ * ahead of the ego camera and across the configured half-width of a
+ * straight road along world x (cp-world's; a map would give them in the
+ * ego's frame), bands moved from world into the ego's frame, the fused
+ * sightings, and the camera defaults beacons do not carry. */
+static void fill_need(ego_t *e, sel_instance_t *in)
+{
+    const obu_ctx_t *o = e->o;
+    sel_need_t *g = &in->need;
+    in->objective = SEL_OBJECTIVE_NEED;
+    g->x_min_m = g->mount_x_m;
+    g->x_max_m = g->mount_x_m + o->cfg.need_ahead_m;
+    g->y_min_m = -o->cfg.need_road_half_m - o->self.y;
+    g->y_max_m = o->cfg.need_road_half_m - o->self.y;
+    g->cell_x_m = g->cell_y_m = o->cfg.need_cell_m;
+    g->ego_hfov_deg = o->cfg.need_hfov_deg;
+    g->base_density_per_m2 = o->cfg.need_base_density;
+    g->n_sidewalks = o->rs.n_sidewalks;
+    for (int k = 0; k < g->n_sidewalks; k++) {
+        g->sidewalks[k] = o->rs.sidewalks[k];
+        g->sidewalks[k].lo_m -= o->self.y;
+        g->sidewalks[k].hi_m -= o->self.y;
+    }
+    g->n_crossings = o->rs.n_crossings;
+    for (int k = 0; k < g->n_crossings; k++) {
+        g->crossings[k] = o->rs.crossings[k];
+        g->crossings[k].lo_m -= o->self.x;
+        g->crossings[k].hi_m -= o->self.x;
+    }
+    need_inputs_sightings(&e->need, g, o->self.x, o->self.y, o->self.heading_rad, o->now.wall_us,
+                          o->cfg.need_sighting_max_age_ms * 1000);
+}
+
+/* A vehicle's need-mode inputs: its camera's heading from the beacon, the
+ * field of view from the configuration, the measured frame delivery. */
+static void fill_need_vehicle(const ego_t *e, sel_vehicle_t *v, const cp_beacon_t *b)
+{
+    const obu_ctx_t *o = e->o;
+    v->heading_deg = relative_heading_deg(b->heading_rad, o->self.heading_rad);
+    v->hfov_deg = o->cfg.need_hfov_deg;
+    need_inputs_delivery(&e->need, v->id, o->now.mono_ns, o->cfg.need_delivery_window_ms * CP_NS_PER_MS,
+                         &v->frame_delivery, &v->frame_count);
+}
+
 /* Builds the selection instance from what the ego heard: every live
  * neighbour occludes; the volunteers that answered this request are the
  * candidates. Positions are projected on the ego's heading. */
@@ -254,6 +314,9 @@ static void build_instance(ego_t *e)
     const obu_ctx_t *o = e->o;
     sel_instance_t *in = &e->inst;
     sel_instance_defaults(in);
+    const int need = o->rs.objective == SEL_OBJECTIVE_NEED;
+    if (need)
+        fill_need(e, in);
     in->M = (int)o->cfg.max_helpers;
     in->visibility_m = obu_visual_range(o);
     in->decay_per_m = o->cfg.decay_per_m;
@@ -295,6 +358,8 @@ static void build_instance(ego_t *e)
             v->has_visibility = 1;
             v->visibility_m = b->visual_range_m;
         }
+        if (need)
+            fill_need_vehicle(e, v, b);
         if (v->candidate && r->n_candidates < CP_MAX_CANDIDATES) {
             r->candidate_ids[r->n_candidates] = n->id;
             r->per_est[r->n_candidates] = (float)v->beta;
@@ -403,6 +468,18 @@ static void keep_previous_if_close(ego_t *e)
     }
 }
 
+/* algo "auto": the need mode's branch and bound is cheaper than its GA
+ * and proves its answer at small N (obu/select/README.md: 363 k against
+ * 855 k instructions at N = 10); beyond OBU_AUTO_EXACT_MAX candidates,
+ * and in the paper mode, the GA. */
+static sel_algo_t choose_auto_algo(const sel_instance_t *in)
+{
+    int n = 0;
+    for (int i = 0; i < in->n_vehicles; i++)
+        n += in->vehicles[i].candidate != 0;
+    return in->objective == SEL_OBJECTIVE_NEED && n <= OBU_AUTO_EXACT_MAX ? SEL_ALGO_EXACT : SEL_ALGO_GA;
+}
+
 /* Solve: the instance from what the ego heard, the solver within its
  * budget, the hysteresis. Leaves the decision in e->res (empty on failure). */
 static void decide_solve(ego_t *e, int64_t t0, int64_t *t_built)
@@ -411,6 +488,10 @@ static void decide_solve(ego_t *e, int64_t t0, int64_t *t_built)
     build_instance(e);
     *t_built = obu_clock_now(o);
     e->params.deadline_ns = t0 + o->cfg.solver_budget_us * CP_NS_PER_US;
+    /* Every decision draws afresh (GA, random), reproducibly from the logged run seed. */
+    e->params.seed = sel_cycle_seed((uint64_t)o->cfg.seed, (uint64_t)e->cycle);
+    if (o->rs.auto_algo)
+        e->params.algo = choose_auto_algo(&e->inst);
     int rc = sel_solve(&e->inst, &e->params, &e->ws, &e->res);
     e->solver_res = e->res;
     e->kept_previous = 0;
@@ -482,8 +563,9 @@ static void report_decision(ego_t *e, int64_t t0, int64_t t1, int64_t t2, int64_
     memcpy(e->prev_ids, e->res.selected, sizeof e->prev_ids);
     e->cycles_helped++;
     publish_report(e);
-    CP_INFO(OBU_EV_DECISION, "cycle %lld: %d Acks of %d vehicles, selected %d (F1 %.4f F2 %.4f, %d us%s%s)",
-            (long long)e->cycle, e->n_acks, e->inst.n_vehicles, e->res.n_selected, e->res.F1, e->res.F2,
+    CP_INFO(OBU_EV_DECISION, "cycle %lld: %d Acks of %d vehicles, selected %d (%s, F1 %.4f F2 %.4f, %d us%s%s)",
+            (long long)e->cycle, e->n_acks, e->inst.n_vehicles, e->res.n_selected, sel_algo_name(e->params.algo),
+            e->res.F1, e->res.F2,
             r->total_us, e->res.deadline_hit ? ", solver budget hit" : "",
             e->kept_previous ? ", kept last cycle's helpers" : "");
     if (o->cfg.instance_dir[0])
@@ -539,4 +621,9 @@ void ego_log_counters(const ego_t *e)
             (long long)e->acks_dropped, (long long)e->acks_unestablished, (long long)e->acks_other_ego,
             (long long)e->fragments_ungranted, (long long)r->out_of_window, (long long)r->rate_limited,
             (long long)r->resets, (long long)r->helpers_evicted);
+    const need_inputs_t *ni = &e->need;
+    CP_INFO(OBU_EV_STOP, "ego: FUSED %lld (for another ego %lld, from the future %lld), objects left out %lld; "
+            "frames measured for delivery %lld, delivery entries evicted %lld",
+            (long long)ni->fused_msgs, (long long)ni->fused_other_ego, (long long)ni->fused_future,
+            (long long)ni->objects_bad, (long long)ni->frames_measured, (long long)ni->delivery_evicted);
 }

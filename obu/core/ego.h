@@ -10,10 +10,12 @@
 #include <stdint.h>
 
 #include "cp_beacon_t.h"
+#include "cp_fused_objects_t.h"
 #include "cp_ego_cycle_t.h"
 #include "cp_frame_fragment_t.h"
 #include "cp_grant_t.h"
 #include "cp_helper_frame_t.h"
+#include "need_inputs.h"
 #include "obu_ctx.h"
 #include "reassembly.h"
 #include "select.h"
@@ -67,6 +69,7 @@ typedef struct {
     int32_t prev_ids[SEL_MAX_SELECT];
     int64_t decisions_kept;
     sl_analytical_table_t prior;
+    need_inputs_t need;         /* sightings and frame delivery for the need objective */
 
     cp_grant_t grant;
     cp_ego_cycle_t report;
@@ -90,6 +93,8 @@ int ego_init(ego_t *e, obu_ctx_t *o, ego_frames_t *frames);
 void ego_on_ack(ego_t *e, const cp_beacon_t *b);
 void ego_on_fragment(ego_t *e, const cp_frame_fragment_t *f);
 void ego_on_own_persons(ego_t *e, int persons);
+/* FUSED_<ego>: the fused pedestrians become the need objective's sightings. */
+void ego_on_fused(ego_t *e, const cp_fused_objects_t *m);
 void ego_tick(ego_t *e);
 int64_t ego_next_wakeup(const ego_t *e);
 /* Logs the ego's counters and the reassembly's (at shutdown). */

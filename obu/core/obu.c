@@ -11,6 +11,7 @@
 #include "cp_grant_t.h"
 #include "cp_ground_truth_t.h"
 #include "cp_frame_manifest_t.h"
+#include "cp_fused_objects_t.h"
 #include "cp_help_request_t.h"
 #include "cp_lcm.h"
 #include "cp_log.h"
@@ -243,6 +244,19 @@ static void on_detections_raw(const lcm_recv_buf_t *rb, const char *channel, voi
     ego_on_own_persons(&o->ego, persons);
 }
 
+/* FUSED_<id>: the pedestrians the ego's fusion found, for the need objective. */
+static void on_fused_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)
+{
+    obu_t *o = user;
+    cp_fused_objects_t *m = &o->rx_fused;
+    o->ctx.cnt.rx_total++;
+    if (cp_fused_objects_t_decode(rb->data, 0, (int)rb->data_size, m) < 0 || m->n < 0 || m->n > CP_MAX_FUSED) {
+        malformed(o, "fused objects", channel, rb->data_size);
+        return;
+    }
+    ego_on_fused(&o->ego, m);
+}
+
 static int subscribe(obu_t *o, const char *prefix, lcm_msg_handler_t handler)
 {
     char ch[CP_CHANNEL_MAX];
@@ -300,6 +314,9 @@ int obu_init(obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg, lcm
         return rc;
     if (role == OBU_ROLE_EGO && c->rs.help_mode == OBU_HELP_DETECTIONS &&
         (rc = subscribe(o, CP_CH_DETECTIONS, on_detections_raw)) != CP_OK)
+        return rc;
+    if (role == OBU_ROLE_EGO && c->rs.objective == SEL_OBJECTIVE_NEED &&
+        (rc = subscribe(o, CP_CH_FUSED, on_fused_raw)) != CP_OK)
         return rc;
     if (role == OBU_ROLE_HELPER)
         helper_init(&o->helper, c, &frames->helper);

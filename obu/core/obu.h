@@ -43,6 +43,7 @@ typedef struct obu {
     cp_frame_fragment_t rx_frag;
     cp_ground_truth_t rx_gt;
     cp_detections_t rx_dets;
+    cp_fused_objects_t rx_fused;
     /* The role played; the other stays zero. */
     helper_t helper;
     ego_t ego;

@@ -1,5 +1,6 @@
 #include "obu_config.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -36,7 +37,7 @@ const cp_cfg_entry_t obu_config_table[] = {
     {"help_mode", CP_CFG_STRING, F(help_mode), 0, 0, "always", "ego: always, visibility or detections"},
     {"help_visibility_m", CP_CFG_DOUBLE, F(help_visibility_m), 0, 1000, "100", "ego: ask when the own range is below this"},
     {"help_min_detections", CP_CFG_INT, F(help_min_detections), 0, 64, "1", "ego: ask when the own frames show fewer persons"},
-    {"algo", CP_CFG_STRING, F(algo), 0, 0, "ga", "ego: ga, exact, greedy, random, nearest, farthest, slowest"},
+    {"algo", CP_CFG_STRING, F(algo), 0, 0, "auto", "ego: auto (need mode: exact up to 16 candidates, else ga), ga, exact, greedy, random, nearest, farthest, slowest"},
     {"alloc", CP_CFG_STRING, F(alloc), 0, 0, "exact", "ego: exact, ga, uniform, random"},
     {"ga_pop", CP_CFG_INT, F(ga_pop), 2, SEL_MAX_POP, "32", "ego: GA population"},
     {"ga_generations", CP_CFG_INT, F(ga_generations), 1, 100000, "40", "ego: GA generations"},
@@ -54,6 +55,16 @@ const cp_cfg_entry_t obu_config_table[] = {
     {"frame_idle_ms", CP_CFG_INT, F(frame_idle_ms), 10, 10000, "250", "ego: close a frame no fragment reached for this long"},
     {"out_jpeg_quality", CP_CFG_INT, F(out_jpeg_quality), 10, 100, "90", "ego: quality of reassembled frames"},
     {"instance_dir", CP_CFG_STRING, F(instance_dir), 0, 0, "", "ego: write each cycle's instance and decision (JSON) here"},
+    {"objective", CP_CFG_STRING, F(objective), 0, 0, "need", "ego: need (where the ego needs eyes, docs/selection.md section 4) or paper (the paper's road coverage)"},
+    {"need_ahead_m", CP_CFG_DOUBLE, F(need_ahead_m), 10, 500, "100", "ego, need: the grid reaches this far ahead of the ego camera"},
+    {"need_road_half_m", CP_CFG_DOUBLE, F(need_road_half_m), 1, 30, "7.25", "ego, need: the grid spans this far either side of the road centre line (world y = 0, road along x)"},
+    {"need_cell_m", CP_CFG_DOUBLE, F(need_cell_m), 0.5, 20, "2", "ego, need: grid cell side"},
+    {"need_base_density", CP_CFG_DOUBLE, F(need_base_density), 0, 1, "0.0032", "ego, need: pedestrians per m^2 anywhere on the road"},
+    {"need_sidewalks", CP_CFG_STRING, F(need_sidewalks), 0, 0, "5.5:7:0.0052,-7:-5.5:0.0052", "ego, need: walking strips, lo:hi:density per m^2 in world y, comma-separated (at most 4)"},
+    {"need_crossings", CP_CFG_STRING, F(need_crossings), 0, 0, "", "ego, need: crossings, lo:hi:density per m^2 in world x, comma-separated (at most 8)"},
+    {"need_hfov_deg", CP_CFG_DOUBLE, F(need_hfov_deg), 1, 179, "45", "ego, need: every camera's horizontal field of view (beacons do not carry it; the demo's cameras)"},
+    {"need_sighting_max_age_ms", CP_CFG_INT, F(need_sighting_max_age_ms), 0, 600000, "15000", "ego, need: fused objects captured longer ago are no sightings"},
+    {"need_delivery_window_ms", CP_CFG_INT, F(need_delivery_window_ms), 100, 600000, "5000", "ego, need: a helper's frames closed this recently give its measured delivery"},
     {"sl_density", CP_CFG_DOUBLE, F(sl_density), 0.001, 1, "0.1", "prior: vehicles per metre"},
     {"sl_rate_hz", CP_CFG_DOUBLE, F(sl_rate_hz), 1, 100, "10", "prior: packets per second per vehicle"},
     {"sl_subchannels", CP_CFG_INT, F(sl_subchannels), 2, 4, "4", "prior: sub-channels (2 or 4)"},
@@ -63,6 +74,38 @@ const cp_cfg_entry_t obu_config_table[] = {
     {"sec_cert_period_ms", CP_CFG_INT, F(sec_cert_period_ms), 0, 10000, "1000", "security: send the whole certificate at least this often (0 = always)"},
 };
 const size_t obu_config_table_len = sizeof obu_config_table / sizeof obu_config_table[0];
+
+/* "lo:hi:density,lo:hi:density": each hi above lo, density in [0, 1]
+ * pedestrians per m^2; "" is no band. */
+static int parse_bands(const char *key, const char *text, sel_band_t *out, int cap, int *n, char *err,
+                       size_t errlen)
+{
+    *n = 0;
+    const char *p = text;
+    while (*p) {
+        double lo, hi, d;
+        int used = 0;
+        if (sscanf(p, "%lf:%lf:%lf%n", &lo, &hi, &d, &used) != 3 || (p[used] != ',' && p[used] != '\0')) {
+            (void)snprintf(err, errlen, "%s: '%s' is not lo:hi:density[,lo:hi:density...]", key, text);
+            return CP_ERR_RANGE;
+        }
+        if (!(hi > lo) || !(d >= 0.0 && d <= 1.0) || fabs(lo) > 1e4 || fabs(hi) > 1e4) {
+            (void)snprintf(err, errlen, "%s: band %d (%g:%g:%g) needs lo < hi within 10 km and density in [0, 1]",
+                           key, *n, lo, hi, d);
+            return CP_ERR_RANGE;
+        }
+        if (*n >= cap) {
+            (void)snprintf(err, errlen, "%s: more than %d bands", key, cap);
+            return CP_ERR_RANGE;
+        }
+        out[*n].lo_m = lo;
+        out[*n].hi_m = hi;
+        out[*n].density_per_m2 = d;
+        (*n)++;
+        p += used + (p[used] == ',');
+    }
+    return CP_OK;
+}
 
 int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size_t errlen)
 {
@@ -81,8 +124,9 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
         (void)snprintf(err, errlen, "help_mode: '%s' is not always, visibility or detections", c->help_mode);
         return CP_ERR_RANGE;
     }
-    sel_algo_t a;
-    if (sel_algo_parse(c->algo, &a) != 0) {
+    sel_algo_t a = SEL_ALGO_GA;
+    r->auto_algo = !strcmp(c->algo, "auto");
+    if (!r->auto_algo && sel_algo_parse(c->algo, &a) != 0) {
         (void)snprintf(err, errlen, "algo: unknown algorithm '%s'", c->algo);
         return CP_ERR_RANGE;
     }
@@ -101,6 +145,22 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
         (void)snprintf(err, errlen, "coverage: '%s' is not union or sum", c->coverage);
         return CP_ERR_RANGE;
     }
+    if (!strcmp(c->objective, "need"))
+        r->objective = SEL_OBJECTIVE_NEED;
+    else if (!strcmp(c->objective, "paper"))
+        r->objective = SEL_OBJECTIVE_PAPER;
+    else {
+        (void)snprintf(err, errlen, "objective: '%s' is not need or paper", c->objective);
+        return CP_ERR_RANGE;
+    }
+    int rc = parse_bands("need_sidewalks", c->need_sidewalks, r->sidewalks, SEL_MAX_SIDEWALKS, &r->n_sidewalks, err,
+                         errlen);
+    if (rc != CP_OK)
+        return rc;
+    rc = parse_bands("need_crossings", c->need_crossings, r->crossings, SEL_MAX_CROSSINGS, &r->n_crossings, err,
+                     errlen);
+    if (rc != CP_OK)
+        return rc;
     if (c->stream_scale != 1 && c->stream_scale != 2 && c->stream_scale != 4) {
         (void)snprintf(err, errlen, "stream_scale: %lld is not 1, 2 or 4", c->stream_scale);
         return CP_ERR_RANGE;

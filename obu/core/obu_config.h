@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "cp_config.h"
+#include "select.h"
 
 typedef enum { OBU_ROLE_HELPER = 0, OBU_ROLE_EGO = 1 } obu_role_t;
 typedef enum { OBU_HELP_ALWAYS = 0, OBU_HELP_VISIBILITY, OBU_HELP_DETECTIONS } obu_help_mode_t;
@@ -58,6 +59,17 @@ typedef struct {
     long long frame_idle_ms;     /* close a frame no fragment reached for this long */
     long long out_jpeg_quality;  /* re-encoding of reassembled frames */
     char instance_dir[CP_CFG_STRING_MAX]; /* dump each cycle's instance here ("" = off) */
+    /* selection objective and the need mode's inputs (docs/selection.md section 11) */
+    char objective[CP_CFG_STRING_MAX];    /* need or paper */
+    double need_ahead_m;         /* grid length ahead of the ego camera */
+    double need_road_half_m;     /* grid half-width about the road's centre line */
+    double need_cell_m;          /* grid cell side */
+    double need_base_density;    /* pedestrians per m^2 anywhere on the grid */
+    char need_sidewalks[CP_CFG_STRING_MAX]; /* "lo:hi:density,...": bands in world y */
+    char need_crossings[CP_CFG_STRING_MAX]; /* "lo:hi:density,...": bands in world x */
+    double need_hfov_deg;        /* every camera's field of view (beacons do not carry it) */
+    long long need_sighting_max_age_ms; /* fused objects older are not sightings */
+    long long need_delivery_window_ms;  /* frames closed this recently give the delivery */
     /* sidelink prior (analytical Mode 4 model) */
     double sl_density;           /* vehicles per metre */
     double sl_rate_hz;
@@ -79,7 +91,16 @@ typedef struct {
     int algo;      /* sel_algo_t */
     int alloc;     /* sel_alloc_t */
     int coverage;  /* sel_coverage_t */
+    int objective; /* sel_objective_t */
+    int auto_algo; /* algo "auto": exact in need mode up to OBU_AUTO_EXACT_MAX candidates, else GA */
+    int n_sidewalks, n_crossings;
+    sel_band_t sidewalks[SEL_MAX_SIDEWALKS];  /* world y */
+    sel_band_t crossings[SEL_MAX_CROSSINGS];  /* world x */
 } obu_resolved_t;
+
+/* Feasible candidates up to which "auto" solves the need mode exactly
+ * (branch and bound; docs/selection.md section 7, obu/README.md). */
+#define OBU_AUTO_EXACT_MAX 16
 
 /* Returns 0, or a negative cp_err_t with a one-line reason in err. */
 int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size_t errlen);

@@ -8,6 +8,7 @@ cp_add_test(NAME test_obu_reassembly SOURCES test_obu_reassembly.c LIBS obu_test
 cp_add_test(NAME test_obu_link_est SOURCES test_obu_link_est.c LIBS obu_testbed LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_obu_neighbours SOURCES test_obu_neighbours.c LIBS obu_testbed LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_obu_beacon SOURCES test_obu_beacon.c LIBS obu_testbed LABEL unit TIMEOUT 30)
+cp_add_test(NAME test_obu_need SOURCES test_obu_need.c LIBS obu_testbed LABEL unit TIMEOUT 120)
 cp_add_test(NAME test_obu_bad_input SOURCES test_obu_bad_input.c LIBS obu_testbed LABEL unit TIMEOUT 120)
 if(TARGET cp-world AND TARGET cp-detect AND TARGET cp-select)   # the whole system
   cp_add_script_test(NAME test_live_scenario COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_live_scenario.sh

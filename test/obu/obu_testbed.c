@@ -93,13 +93,26 @@ static void drain(testbed_t *tb)
 
 void tb_publish_state(testbed_t *tb, int32_t id, double x, int lane, double speed, int8_t role)
 {
+    tb_publish_pose(tb, id, x, 3.5 * lane, 0.0, lane, speed, role);
+}
+
+void tb_publish_raw(testbed_t *tb, const char *channel, const void *data, int len)
+{
+    (void)lcm_publish(tb->lc, channel, data, (unsigned)len);
+    drain(tb);
+}
+
+void tb_publish_pose(testbed_t *tb, int32_t id, double x, double y, double heading_rad, int lane, double speed,
+                     int8_t role)
+{
     cp_vehicle_state_t s;
     memset(&s, 0, sizeof s);
     s.utime = tb->wall_us;
     s.vehicle_id = id;
     s.role = role;
     s.x = x;
-    s.y = 3.5 * lane;
+    s.y = y;
+    s.heading_rad = heading_rad;
     s.lane = lane;
     s.speed_mps = speed;
     s.length_m = 4.5;

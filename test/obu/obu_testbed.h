@@ -43,6 +43,11 @@ void tb_fini(testbed_t *tb);
  * result. */
 int tb_start(testbed_t *tb, obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg);
 void tb_publish_state(testbed_t *tb, int32_t id, double x, int lane, double speed, int8_t role);
+/* The same with a free pose: world y and heading (rad). */
+void tb_publish_pose(testbed_t *tb, int32_t id, double x, double y, double heading_rad, int lane, double speed,
+                     int8_t role);
+/* Publishes len raw bytes on a channel and dispatches them at the bench's time. */
+void tb_publish_raw(testbed_t *tb, const char *channel, const void *data, int len);
 /* Publishes a camera frame of a synthetic w x h image (pattern by seed). */
 void tb_publish_camera(testbed_t *tb, int32_t id, int64_t frame_id, int w, int h, int seed);
 /* Advances fake time by dt_ms in 1 ms steps, dispatching and ticking. */

@@ -159,6 +159,9 @@ static void bed_up(int two_egos)
     cfg.ack_window_ms = 200;
     cfg.grant_validity_ms = 1500;
     cfg.silent_ms = 400;
+    /* the protocol under the paper objective, which always fills M (the need
+     * objective leaves out a helper that adds nothing: test_obu_need.c) */
+    (void)snprintf(cfg.objective, sizeof cfg.objective, "paper");
     memset(last_cycle, 0, sizeof last_cycle);
     memset(n_cycles, 0, sizeof n_cycles);
     memset(frames_at, 0, sizeof frames_at);

@@ -132,6 +132,9 @@ static void base_config(void)
     cfg.ack_window_ms = 200;
     cfg.grant_validity_ms = 1500;
     cfg.silent_ms = 400;
+    /* the protocol under the paper objective, which always fills M (the need
+     * objective leaves out a helper that adds nothing: test_obu_need.c) */
+    (void)snprintf(cfg.objective, sizeof cfg.objective, "paper");
 }
 
 /* The bench with the configuration in cfg: ego 0, helpers 1-3, states sent. */
