@@ -23,6 +23,7 @@ add_library(cp_detect STATIC
   fusion_eval.cpp
   fusion_ground.cpp
   fusion_oracle.cpp
+  grant_filter.cpp
   gt_store.cpp
   jpeg_header.cpp
   letterbox.cpp

@@ -64,11 +64,11 @@ void log_stats(const cpd::DetectStats &s, const char *when)
 {
     CP_INFO(cpd::EV_STATS,
             "%s: cam %lld helper %lld gt %lld | detected %lld dropped %lld bad_msg %lld bad_jpeg %lld too_large %lld "
-            "bad_camera %lld detect_fail %lld sources_full %lld | fused %lld published %lld publish_fail %lld "
-            "eval_no_gt %lld | max wait %.1f ms, max latency %.1f ms",
+            "bad_camera %lld detect_fail %lld sources_full %lld | fused %lld (helper frames not granted %lld) "
+            "published %lld publish_fail %lld eval_no_gt %lld | max wait %.1f ms, max latency %.1f ms",
             when, s.cam_msgs, s.helper_msgs, s.gt_msgs, s.frames_detected, s.dropped, s.bad_msgs, s.bad_jpeg, s.too_large,
-            s.bad_camera, s.detect_fail, s.sources_full, s.fused_cycles, s.published, s.publish_fail, s.eval_no_gt,
-            s.max_wait_ms, s.max_latency_ms);
+            s.bad_camera, s.detect_fail, s.sources_full, s.fused_cycles, s.not_granted, s.published, s.publish_fail,
+            s.eval_no_gt, s.max_wait_ms, s.max_latency_ms);
 }
 
 /* Until a signal: returns 0, or 1 when LCM receiving failed. */

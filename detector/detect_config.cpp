@@ -34,6 +34,8 @@ const cp_cfg_entry_t kTable[] = {
     {"log_level", CP_CFG_STRING, F(log_level), 0, 0, "info", "error, warn, info or debug"},
     {"fuse_max_age_ms", CP_CFG_INT, F(fuse_max_age_ms), 0, 10000, "500",
      "helper detections older than this (capture time vs the ego frame) are not fused"},
+    {"fuse_granted_only", CP_CFG_BOOL, F(fuse_granted_only), 0, 1, "1",
+     "fuse only the helpers of the ego's newest grant (EGO_CYCLE_<ego>); off: every helper heard"},
     {"fuse_gate_m", CP_CFG_DOUBLE, F(fuse_gate_m), 0.1, 20.0, "1.5", "association gate on the ground (m)"},
     {"ped_height_m", CP_CFG_DOUBLE, F(ped_height_m), 0.5, 3.0, "1.7", "pedestrian height for re-projection (m)"},
     {"ped_width_m", CP_CFG_DOUBLE, F(ped_width_m), 0.1, 2.0, "0.5", "pedestrian width for re-projection (m)"},

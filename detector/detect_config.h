@@ -32,6 +32,7 @@ struct DetectConfig {
     char lcm_url[CP_CFG_STRING_MAX];
     char log_level[CP_CFG_STRING_MAX];
     long long fuse_max_age_ms;
+    int fuse_granted_only;
     double fuse_gate_m;
     double ped_height_m;
     double ped_width_m;

@@ -65,6 +65,11 @@ void helper_cb(const lcm_recv_buf_t *rb, const char *, void *user)
     static_cast<DetectNode *>(user)->on_helper(rb->data, static_cast<int>(rb->data_size), cp_mono_now());
 }
 
+void cycle_cb(const lcm_recv_buf_t *rb, const char *, void *user)
+{
+    static_cast<DetectNode *>(user)->on_cycle(rb->data, static_cast<int>(rb->data_size), cp_mono_now());
+}
+
 void gt_cb(const lcm_recv_buf_t *rb, const char *, void *user)
 {
     static_cast<DetectNode *>(user)->on_gt(rb->data, static_cast<int>(rb->data_size));
@@ -117,7 +122,8 @@ int DetectNode::subscribe(std::string &err)
     char ch[CP_CHANNEL_MAX];
     if (!lcm_subscribe(lc_, cp_channel(ch, CP_CH_CAM, ego_id_), cam_cb, this) ||
         !lcm_subscribe(lc_, cp_channel(ch, CP_CH_HELPER_FRAME, ego_id_), helper_cb, this) ||
-        !lcm_subscribe(lc_, CP_CH_GT ".*", gt_cb, this)) {
+        !lcm_subscribe(lc_, CP_CH_GT ".*", gt_cb, this) ||
+        !lcm_subscribe(lc_, cp_channel(ch, CP_CH_EGO_CYCLE, ego_id_), cycle_cb, this)) {
         err = "lcm_subscribe failed";
         return CP_ERR_IO;
     }
@@ -253,6 +259,12 @@ void DetectNode::on_gt(const void *buf, int len)
         evaluate_source(*s);
 }
 
+void DetectNode::on_cycle(const void *buf, int len, cp_mono_ns_t now)
+{
+    if (!grant_.on_cycle(buf, len, ego_id_, now))
+        ++stats_.bad_msgs;
+}
+
 bool DetectNode::pending() const
 {
     for (const Slot &s : slots_)
@@ -300,7 +312,7 @@ void DetectNode::evaluate_source(Source &s)
     eval_frame(*g, s.dets, cfg_.eval_min_visible, static_cast<float>(cfg_.eval_iou), s.counts);
 }
 
-void DetectNode::fuse_and_evaluate(Source &ego)
+void DetectNode::fuse_and_evaluate(Source &ego, cp_mono_ns_t now)
 {
     std::array<FusionInput, kMaxSources> in;
     std::array<const Source *, kMaxSources> used;
@@ -316,6 +328,10 @@ void DetectNode::fuse_and_evaluate(Source &ego)
                 continue;
             if (std::llabs(s.capture_utime - ego.capture_utime) > max_age_us)
                 continue;
+            if (cfg_.fuse_granted_only && !grant_.allows(s.vehicle_id, now)) {
+                ++stats_.not_granted;
+                continue;
+            }
             in[static_cast<std::size_t>(n)] = FusionInput{s.vehicle_id, &s.cam, &s.dets};
             used[static_cast<std::size_t>(n++)] = &s;
             oldest = std::min(oldest, s.capture_utime);
@@ -473,7 +489,7 @@ int DetectNode::step(cp_mono_ns_t now)
         stats_.max_latency_ms = std::max(stats_.max_latency_ms, lat);
     }
     if (ego_done)
-        fuse_and_evaluate(*ego_done);
+        fuse_and_evaluate(*ego_done, now);
     return nb;
 }
 

@@ -5,7 +5,8 @@
  * dropped, so memory is bounded whatever the arrival rate), and step() runs
  * the detector on pending frames, publishes DETECTIONS_<ego> per frame,
  * FUSED_<ego> per ego frame (ground-plane fusion with the latest detections
- * of each helper captured within fuse_max_age_ms of it), and, when ground
+ * of each helper captured within fuse_max_age_ms of it, only helpers of the
+ * ego's newest grant: grant_filter.h), and, when ground
  * truth is on the bus, EVAL_<ego> every eval_every ego frames: one report per
  * source vehicle, SOURCE_FUSED (fusion vs world positions) and SOURCE_ORACLE
  * (the paper's max-IoU rule). Every malformed input is counted and logged,
@@ -28,6 +29,7 @@
 #include "detect_config.h"
 #include "detect_events.h"
 #include "fusion_ground.h"
+#include "grant_filter.h"
 #include "gt_store.h"
 #include "metrics.h"
 #include "model.h"
@@ -50,6 +52,7 @@ struct DetectStats {
     long long detect_fail = 0;
     long long frames_detected = 0;
     long long fused_cycles = 0;
+    long long not_granted = 0;     /* helper frames left out of a fusion: not in the current grant */
     long long eval_no_gt = 0;      /* frames whose ground truth never came (source and fusion) */
     long long published = 0, publish_fail = 0;
     double max_wait_ms = 0;        /* arrival -> detection start, high-water mark */
@@ -71,6 +74,8 @@ public:
     void on_camera(const void *buf, int len, cp_mono_ns_t now);
     void on_helper(const void *buf, int len, cp_mono_ns_t now);
     void on_gt(const void *buf, int len);
+    /* EGO_CYCLE_<ego>: the grant whose helpers may be fused. */
+    void on_cycle(const void *buf, int len, cp_mono_ns_t now);
 
     /* Detects pending frames (one forward batch: batch_max / tiles per frame,
      * 1..kMaxBatchFrames frames; sources in round-robin order) and publishes
@@ -95,7 +100,7 @@ private:
                       std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now);
     void publish_detections(const Source &s, const Slot &slot, const Detections &d, const StageTimes &t);
     void evaluate_source(Source &s);
-    void fuse_and_evaluate(Source &ego);
+    void fuse_and_evaluate(Source &ego, cp_mono_ns_t now);
     void publish_fused(const Source &ego, std::int64_t oldest, int n);
     void publish_eval();
 
@@ -107,6 +112,7 @@ private:
     std::vector<Slot> slots_;        /* kMaxSources pending frames */
     std::vector<Source> sources_;    /* kMaxSources */
     GtStore gt_;
+    GrantFilter grant_;
     std::vector<std::uint8_t> enc_;  /* encode buffer for publishing */
     std::array<cv::Mat, kMaxBatchFrames> frames_;
     std::unique_ptr<FusedList> fused_;

@@ -17,6 +17,7 @@
 #include "cp_channels.h"
 #include "cp_detections_t.h"
 #include "cp_eval_metrics_t.h"
+#include "cp_ego_cycle_t.h"
 #include "cp_fused_objects_t.h"
 #include "cp_ground_truth_t.h"
 #include "cp_camera_frame_t.h"
@@ -157,6 +158,21 @@ static std::vector<std::uint8_t> helper_msg(Fixture &f, int ego, int helper, std
     return buf;
 }
 
+/* The ego's cycle report naming the helpers it granted. */
+static std::vector<std::uint8_t> cycle_msg(int ego, std::int64_t seq, std::initializer_list<int> ids)
+{
+    cp_ego_cycle_t m;
+    std::memset(&m, 0, sizeof m);
+    m.ego_id = ego;
+    m.seq = seq;
+    m.needed_help = ids.size() > 0;
+    for (int id : ids)
+        m.selected_ids[m.n_selected++] = id;
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_ego_cycle_t_encoded_size(&m)));
+    assert_true(cp_ego_cycle_t_encode(buf.data(), 0, static_cast<int>(buf.size()), &m) > 0);
+    return buf;
+}
+
 /* Truth of one pedestrian: the 640x480 bus frame's left man, scaled from the
  * regression box (45,400,164,488) in 810x1080 by (0.790, 0.444). */
 static cp_ground_truth_t left_man_truth(int vehicle, std::int64_t frame_id, int ped_id)
@@ -264,6 +280,8 @@ static void test_fusion_and_eval(void **state)
         assert_true(len > 0);
         f.node->on_gt(buf, len);
     }
+    auto c = cycle_msg(1, 1, {5});   /* the ego granted helper 5 */
+    f.node->on_cycle(c.data(), static_cast<int>(c.size()), cp_mono_now());
     auto h = helper_msg(f, 1, 5, 10, f.jpeg, hel);
     f.node->on_helper(h.data(), static_cast<int>(h.size()), cp_mono_now());
     auto e = cam_msg(f, 10, f.jpeg);
@@ -351,6 +369,88 @@ static void test_late_truth(void **state)
     drain(f.lc);
 }
 
+/* Detects the ego frame fid with the given helpers' frames of the same
+ * capture, all arriving at now; returns the FUSED message of that frame. */
+static cp_fused_objects_t fuse_round(Fixture &f, std::int64_t fid, std::initializer_list<int> helpers,
+                                     cp_mono_ns_t now)
+{
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 0, 0.2, 1.5, 0, 0.02);
+    for (int h : helpers) {
+        auto m = helper_msg(f, 1, h, fid, f.jpeg, hel);
+        f.node->on_helper(m.data(), static_cast<int>(m.size()), now);
+    }
+    auto e = cam_msg(f, fid, f.jpeg);
+    f.node->on_camera(e.data(), static_cast<int>(e.size()), now);
+    while (f.node->step(now) > 0) {
+    }
+    drain(f.lc);
+    assert_int_equal(f.sink.last_fused.ego_frame_id, fid);
+    return f.sink.last_fused;
+}
+
+/* Sources of a fused message lie within the ego and the allowed helpers. */
+static void assert_sources_within(const cp_fused_objects_t &m, std::initializer_list<int> allowed)
+{
+    assert_true(m.n > 0);
+    for (int i = 0; i < m.n; ++i)
+        for (int k = 0; k < m.objects[i].n_sources; ++k) {
+            const int id = m.objects[i].source_ids[k];
+            bool ok = id == 1;
+            for (int a : allowed)
+                ok |= id == a;
+            if (!ok)
+                fail_msg("fused object %d has source %d outside the grant", i, id);
+        }
+}
+
+/* cp-detect fuses only the helpers of the ego's newest grant: a helper
+ * heard but not granted, a helper of the previous grant whose detections
+ * are still fresh, and every helper once the reports stop are left out;
+ * hostile reports change nothing. */
+static void test_fuses_only_granted(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    const cp_mono_ns_t t0 = cp_mono_now();
+    const long long not_granted = f.node->stats().not_granted;
+    auto g1 = cycle_msg(1, 10, {21});
+    f.node->on_cycle(g1.data(), static_cast<int>(g1.size()), t0);
+    cp_fused_objects_t m = fuse_round(f, 60, {21, 22}, t0);
+    assert_int_equal(m.n_frames, 2);                       /* the ego and 21; 22 was never granted */
+    assert_sources_within(m, {21});
+    assert_int_equal(f.node->stats().not_granted, not_granted + 1);
+    /* The grant moves to 22: 21's detections of frame 60 (100 ms older, within
+     * fuse_max_age_ms) are no longer fused. */
+    auto g2 = cycle_msg(1, 11, {22});
+    f.node->on_cycle(g2.data(), static_cast<int>(g2.size()), t0);
+    m = fuse_round(f, 61, {22}, t0);
+    assert_int_equal(m.n_frames, 2);
+    assert_sources_within(m, {22});
+    /* Hostile reports: another ego's, one naming 17 helpers, a truncated one. */
+    const long long bad = f.node->stats().bad_msgs;
+    auto other = cycle_msg(9, 12, {21});
+    f.node->on_cycle(other.data(), static_cast<int>(other.size()), t0);
+    auto many = cycle_msg(1, 12, {22});
+    cp_ego_cycle_t big;
+    assert_true(cp_ego_cycle_t_decode(many.data(), 0, static_cast<int>(many.size()), &big) > 0);
+    big.n_selected = CP_MAX_HELPERS + 1;
+    assert_true(cp_ego_cycle_t_encode(many.data(), 0, static_cast<int>(many.size()), &big) > 0);
+    f.node->on_cycle(many.data(), static_cast<int>(many.size()), t0);
+    f.node->on_cycle(g1.data(), static_cast<int>(g1.size()) / 2, t0);
+    assert_int_equal(f.node->stats().bad_msgs, bad + 3);
+    m = fuse_round(f, 62, {21, 22}, t0);
+    assert_int_equal(m.n_frames, 2);
+    assert_sources_within(m, {22});
+    /* An empty grant (the ego needed no help): the ego alone. */
+    auto none = cycle_msg(1, 13, {});
+    f.node->on_cycle(none.data(), static_cast<int>(none.size()), t0);
+    m = fuse_round(f, 63, {21, 22}, t0);
+    assert_int_equal(m.n_frames, 1);
+    /* No report for longer than kGrantHoldNs: the last grant lapses. */
+    f.node->on_cycle(g2.data(), static_cast<int>(g2.size()), t0);
+    m = fuse_round(f, 64, {22}, t0 + kGrantHoldNs + CP_NS_PER_S);
+    assert_int_equal(m.n_frames, 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -359,6 +459,7 @@ int main(void)
         cmocka_unit_test(test_fusion_and_eval),
         cmocka_unit_test(test_round_robin),
         cmocka_unit_test(test_late_truth),
+        cmocka_unit_test(test_fuses_only_granted),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
