@@ -6,10 +6,11 @@
 # the summary (helpers chosen and why, per-link delivery, frames whole and
 # partial, detection metrics, the paper's Tables I and II side by side,
 # deadline statistics). Phases: perfect channel, then the emulated channel with
-# our selection, random, nearest and farthest.
+# our selection (the need objective, cp-obu's default), random, nearest and
+# farthest; on request also the paper's own objective (phase "paper").
 #
 # usage: tools/demo.sh [--duration SECONDS] [--scenario FILE] [--seed N] [--out DIR]
-#                      [--phases "perfect emulated random nearest farthest"]
+#                      [--phases "perfect emulated random nearest farthest [paper]"]
 #                      [--experiment DIR] [--no-build]
 #   --duration  seconds per phase (default 30)
 #   --out       the run folder (default runs/demo-<time>); each phase's LCM log
@@ -47,7 +48,7 @@ done
 [[ "$SEED" =~ ^[0-9]+$ ]] || die "--seed must be a non-negative integer"
 [ -f "$SCENARIO" ] || die "no such scenario file: $SCENARIO"
 for p in $PHASES; do
-  case "$p" in perfect|emulated|random|nearest|farthest) ;; *) die "--phases: unknown phase '$p'" ;; esac
+  case "$p" in perfect|emulated|random|nearest|farthest|paper) ;; *) die "--phases: unknown phase '$p'" ;; esac
 done
 SCENARIO=$(cd "$(dirname "$SCENARIO")" && pwd)/$(basename "$SCENARIO")
 [ -n "$OUT" ] || OUT=$ROOT/runs/demo-$(date +%Y%m%d-%H%M%S)
@@ -76,8 +77,9 @@ rc=0
 for p in $PHASES; do
   args=(--out "$OUT/$p" --duration "$DURATION" --scenario "$SCENARIO" --seed "$SEED" --detect-set eval_every=1 --detect-set fuse_max_age_ms=2500)
   case "$p" in
-    perfect) args+=(--channel perfect --algo ga) ;;
-    emulated) args+=(--channel emulated --algo ga) ;;
+    perfect) args+=(--channel perfect --algo auto) ;;
+    emulated) args+=(--channel emulated --algo auto) ;;
+    paper) args+=(--channel emulated --algo ga --obu-set objective=paper) ;;
     *) args+=(--channel emulated --algo "$p") ;;
   esac
   echo "demo: phase '$p'"

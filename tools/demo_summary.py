@@ -4,14 +4,26 @@ output), written as summary.json plus plots, printed as text.
 Per phase: the helpers chosen per cycle and why, per-link delivery, frames
 received whole and partial, deadline statistics, and detection metrics for
 the ego alone, each helper, the ego with each helper (the paper's oracle
-rule, Table I) and the fused result; across phases the paper's Tables I and
-II side by side (perfect vs emulated channel; our selection vs random,
-nearest and farthest)."""
+rule, Table I) and the ego with the helpers it had granted (Table II, the
+oracle rule and the ground-plane fusion); across phases the paper's Tables I
+and II side by side (perfect vs emulated channel; our selection vs random,
+nearest and farthest).
+
+Every number of Tables I and II has the same fixed denominator as the
+offline experiment (tools/experiments/table2/README.md): at each evaluated
+ego frame, the pedestrians of the ego's region of interest, whose foot point
+is on the road or its shoulders (|y| <= ROI_HALF_WIDTH_M, a straight road
+along world x centred on y = 0) and 0..ROI_AHEAD_M ahead of the ego camera,
+whether any camera sees them or not. It does not depend on which sources were
+fused, so methods compare on the same pedestrian-frames. Each table says how
+many episodes (a live phase is one scene), ego frames, pedestrians and
+pedestrian-frames stand behind it."""
 import argparse
 import json
 import math
 import os
 import sys
+from bisect import bisect_right
 from collections import Counter, defaultdict
 
 sys.path.insert(0, os.path.dirname(__file__))
@@ -21,6 +33,10 @@ SOURCE_FUSED, SOURCE_ORACLE = -1, -2
 IOU_THR = 0.5
 MIN_VISIBLE = 0.3
 AGE_FRAMES = 5       # helper frames up to 5 camera periods (2.5 s at 2 Hz) older are fused
+ROI_AHEAD_M = 100.0        # the region of interest: 0..100 m ahead of the ego camera,
+ROI_HALF_WIDTH_M = 7.25    # the demo road's three 3.5 m lanes and 2 m shoulders either side
+EGO_CAMERA_MOUNT_M = 1.2   # cp-world's camera ahead of the vehicle centre
+FUSED_GATE_M = 1.5         # a fused object within this of a foot point found that pedestrian
 
 
 def pct(values, q):
@@ -62,11 +78,14 @@ class Oracle:
     of each source's visible ground truth) the best matched IoU."""
 
     def __init__(self):
-        self.n_gt = self.tp = self.n_det = 0
+        self.n_gt = self.tp = self.tp_all = self.n_det = self.frames = 0
         self.iou_sum = 0.0
-        self.per_frame = []  # [n_gt, tp, n_det, iou_sum] per add(): the report's bootstrap
+        self.peds = set()
+        self.per_frame = []  # [n_gt, tp, n_det, iou_sum, tp_all] per add(): the report's bootstrap
 
-    def add(self, per_source):  # per_source: list of (dets, gts)
+    def add(self, per_source, roi=None):
+        """per_source: list of (dets, gts); roi: the frame's fixed denominator
+        (ped ids), or None for the union of the sources' visible truth."""
         peds, best, fp = set(), {}, 0
         for dets, gts in per_source:
             peds.update(p for p, _ in gts)
@@ -74,19 +93,90 @@ class Oracle:
             fp += len(dets) - len(m)
             for p, v in m.items():
                 best[p] = max(best.get(p, 0.0), v)
-        self.n_gt += len(peds)
-        self.tp += len(best)
+        denom = peds if roi is None else roi
+        found = {p: v for p, v in best.items() if p in denom}
+        self.n_gt += len(denom)
+        self.tp += len(found)
+        self.tp_all += len(best)
         self.n_det += len(best) + fp
-        self.iou_sum += sum(best.values())
-        self.per_frame.append([len(peds), len(best), len(best) + fp, round(sum(best.values()), 4)])
+        self.iou_sum += sum(found.values())
+        self.peds.update(denom)
+        self.frames += 1
+        self.per_frame.append([len(denom), len(found), len(best) + fp, round(sum(found.values()), 4), len(best)])
 
     def metrics(self):
-        p = self.tp / self.n_det if self.n_det else 0.0
+        """Precision counts a detection of any real pedestrian (in the region or not)."""
+        p = self.tp_all / self.n_det if self.n_det else 0.0
         r = self.tp / self.n_gt if self.n_gt else 0.0
         f1 = 2 * p * r / (p + r) if p + r else 0.0
         return {"precision": p, "recall": r, "f1": f1,
                 "mean_iou": self.iou_sum / self.tp if self.tp else 0.0,
-                "n_gt": self.n_gt, "n_det": self.n_det, "tp": self.tp}
+                "n_gt": self.n_gt, "n_det": self.n_det, "tp": self.tp,
+                "episodes": 1 if self.frames else 0, "frames": self.frames, "pedestrians": len(self.peds)}
+
+
+def region_of_interest(run, ego_id):
+    """{ego frame id: (ROI ped ids, {ped id: (x, y)} of every pedestrian)}: the
+    ego's truth of that frame against the ego's newest state logged before it."""
+    states = [(t, m) for t, _, m in run.by_type.get("vehicle_state_t", []) if m.vehicle_id == ego_id]
+    ts = [t for t, _ in states]
+    out = {}
+    for t, _, g in run.by_type.get("ground_truth_t", []):
+        if g.vehicle_id != ego_id:
+            continue
+        i = bisect_right(ts, t) - 1
+        if i < 0:
+            continue
+        s = states[i][1]
+        cam_x = s.x + EGO_CAMERA_MOUNT_M * math.cos(s.heading_rad)
+        pos = {p.ped_id: (p.world[0], p.world[1]) for p in g.pedestrians[: g.n]}
+        roi = {pid for pid, (x, y) in pos.items()
+               if 0.0 <= x - cam_x <= ROI_AHEAD_M and abs(y) <= ROI_HALF_WIDTH_M}
+        out[g.frame_id] = (roi, pos)
+    return out
+
+
+def grants_over_time(run, ego_id):
+    """(log times, granted helper lists) of the ego's cycle reports, in log order."""
+    ts, sets = [], []
+    for t, _, c in run.by_type.get("ego_cycle_t", []):
+        if c.ego_id == ego_id:
+            ts.append(t)
+            sets.append(list(c.selected_ids[: c.n_selected]))
+    return ts, sets
+
+
+def ground_fusion(run, ego_id, roi):
+    """cp-detect's FUSED objects against the ROI pedestrians' foot points
+    (greedy one-to-one, nearest first, within FUSED_GATE_M)."""
+    acc = {"n_gt": 0, "tp": 0, "tp_all": 0, "n_det": 0, "frames": 0, "peds": set(), "per_frame": []}
+    for m in run.msgs("fused_objects_t"):
+        if m.ego_id != ego_id or m.ego_frame_id not in roi:
+            continue
+        region, pos = roi[m.ego_frame_id]
+        pairs = sorted((math.hypot(o.world_x - x, o.world_y - y), k, pid)
+                       for k, o in enumerate(m.objects[: m.n]) for pid, (x, y) in pos.items())
+        used_o, hit = set(), set()
+        for d, k, pid in pairs:
+            if d > FUSED_GATE_M:
+                break
+            if k not in used_o and pid not in hit:
+                used_o.add(k)
+                hit.add(pid)
+        tp = len(hit & region)
+        acc["n_gt"] += len(region)
+        acc["tp"] += tp
+        acc["tp_all"] += len(hit)
+        acc["n_det"] += m.n
+        acc["frames"] += 1
+        acc["peds"].update(region)
+        acc["per_frame"].append([len(region), tp, m.n, 0.0, len(hit)])
+    p = acc["tp_all"] / acc["n_det"] if acc["n_det"] else 0.0
+    r = acc["tp"] / acc["n_gt"] if acc["n_gt"] else 0.0
+    return {"precision": p, "recall": r, "f1": 2 * p * r / (p + r) if p + r else 0.0,
+            "n_gt": acc["n_gt"], "tp": acc["tp"], "n_det": acc["n_det"],
+            "episodes": 1 if acc["frames"] else 0, "frames": acc["frames"], "pedestrians": len(acc["peds"])}, \
+        acc["per_frame"]
 
 
 def summarize_phase(run_dir, ego_id):
@@ -185,31 +275,42 @@ def summarize_phase(run_dir, ego_id):
             dets[(d.source_id, d.frame_id)] = [
                 (x.x, x.y, x.w, x.h, x.score) for x in d.dets[: d.n] if x.class_id == 0]
     helpers = sorted({int(h) for h in s["frames"]})
-    ego_frames = sorted(f for (v, f) in dets if v == ego_id and (ego_id, f) in gt)
+    roi = region_of_interest(run, ego_id)
+    ego_frames = sorted(f for (v, f) in dets if v == ego_id and (ego_id, f) in gt and f in roi)
+    det_time = {(d.source_id, d.frame_id): t for t, _, d in run.by_type.get("detections_t", []) if d.ego_id == ego_id}
+    g_ts, g_sets = grants_over_time(run, ego_id)
     table = {}
     alone = {ego_id: Oracle()}
     alone.update({h: Oracle() for h in helpers})
     pairs = {h: Oracle() for h in helpers}
+    granted = Oracle()
     # As cp-detect fuses: each ego frame with the newest frame of the helper
     # that was detected and is at most AGE_FRAMES older; a helper frame that
-    # never arrived leaves its pedestrians (its own ground truth) unfound.
+    # never arrived leaves its pedestrians unfound. Every row's denominator
+    # is the frame's region of interest.
     detected = defaultdict(list)
     for (v, fid) in dets:
         detected[v].append(fid)
     for v in detected:
         detected[v].sort()
+
+    def source(h, f):
+        cand = [x for x in detected.get(h, []) if f - AGE_FRAMES <= x <= f]
+        if cand:
+            return (dets[(h, cand[-1])], gt.get((h, cand[-1]), []))
+        return ([], gt.get((h, f), []))
+
     for f in ego_frames:
+        region = roi[f][0]
         e = (dets[(ego_id, f)], gt[(ego_id, f)])
-        alone[ego_id].add([e])
+        alone[ego_id].add([e], region)
         for h in helpers:
-            cand = [x for x in detected.get(h, []) if f - AGE_FRAMES <= x <= f]
-            if cand:
-                hf = cand[-1]
-                src = (dets[(h, hf)], gt.get((h, hf), []))
-            else:
-                src = ([], gt.get((h, f), []))
-            alone[h].add([src])
-            pairs[h].add([e, src])
+            src = source(h, f)
+            alone[h].add([src], region)
+            pairs[h].add([e, src], region)
+        # Table II: the ego with the helpers of the grant in force when cp-detect saw the ego frame
+        i = bisect_right(g_ts, det_time.get((ego_id, f), -1)) - 1
+        granted.add([e] + [source(h, f) for h in (g_sets[i] if i >= 0 else [])], region)
     table["ego"] = alone[ego_id].metrics()
     per_frame = {"ego": alone[ego_id].per_frame}
     for h in helpers:
@@ -219,6 +320,12 @@ def summarize_phase(run_dir, ego_id):
         per_frame[f"ego+H{h}"] = pairs[h].per_frame
     s["table1"] = table
     s["table1_per_frame"] = per_frame
+    ground, ground_rows = ground_fusion(run, ego_id, roi)
+    s["table2"] = {"oracle": granted.metrics(), "ground": ground}
+    s["table2_per_frame"] = {"oracle": granted.per_frame, "ground": ground_rows}
+    s["roi"] = {"ahead_m": ROI_AHEAD_M, "half_width_m": ROI_HALF_WIDTH_M, "ego_frames": len(roi),
+                "pedestrian_frames": sum(len(r) for r, _ in roi.values()),
+                "pedestrians": len(set().union(*[r for r, _ in roi.values()])) if roi else 0}
     s["ego_frames_evaluated"] = len(ego_frames)
     return s
 
@@ -247,6 +354,12 @@ def signal_name(n):
 
 
 NO_FRAMES = "no frames evaluated"
+
+
+def sample_size(m):
+    """What stands behind a number: episodes, ego frames, pedestrians, pedestrian-frames."""
+    return (f"{m['episodes']} episode, {m['frames']} ego frames, {m['pedestrians']} pedestrians, "
+            f"{m['n_gt']} pedestrian-frames in the region")
 
 
 def fmt(v, nd=3):
@@ -286,12 +399,20 @@ def print_phase(name, s, out):
         print("detection: no ego frame was evaluated in this phase (no detections of an ego frame that has "
               "ground truth): no detection metrics", file=out)
         return
-    print(f"detection (paper's oracle rule, {s['ego_frames_evaluated']} ego frames): source: IoU / recall / F1", file=out)
+    print(f"detection (paper's oracle rule; denominator: {sample_size(s['table1']['ego'])}): "
+          "source: IoU / recall / F1", file=out)
     for k, m in s["table1"].items():
-        print(f"  {k:>10}: {m['mean_iou']:.2f} / {m['recall']:.3f} / {m['f1']:.3f}  (gt {m['n_gt']}, det {m['n_det']})", file=out)
+        print(f"  {k:>10}: {m['mean_iou']:.2f} / {m['recall']:.3f} / {m['f1']:.3f}  (found {m['tp']} of {m['n_gt']}, "
+              f"det {m['n_det']})", file=out)
+    t2 = s["table2"]
+    for k, label in (("oracle", "ego + granted, oracle rule"), ("ground", "ego + granted, ground-plane fusion")):
+        m = t2[k]
+        print(f"  {label}: recall {m['recall']:.3f} precision {m['precision']:.3f} F1 {m['f1']:.3f} "
+              f"(found {m['tp']} of {m['n_gt']}; {sample_size(m)})", file=out)
     for k, m in s["eval"].items():
-        print(f"  cp-detect {k:>10}: IoU {m['mean_iou']:.2f} recall {m['recall']:.3f} F1 {m['f1']:.3f} "
-              f"(gt {m['n_gt']}, det {m['n_det']}, frames {m['frames']})", file=out)
+        print(f"  cp-detect's own {k:>10} (denominator: the fused sources' truth): IoU {m['mean_iou']:.2f} "
+              f"recall {m['recall']:.3f} F1 {m['f1']:.3f} (gt {m['n_gt']}, det {m['n_det']}, frames {m['frames']})",
+              file=out)
 
 
 def plots(summary, out_dir):
@@ -307,18 +428,18 @@ def plots(summary, out_dir):
     fig, ax = plt.subplots(figsize=(8, 4))
     names = list(phases)
     ego_r = [phases[n]["table1"].get("ego", {}).get("recall", 0) for n in names]
-    fus_r = [phases[n]["eval"].get("fused", {}).get("recall", 0) for n in names]
-    orc_r = [phases[n]["eval"].get("oracle_all", {}).get("recall", 0) for n in names]
+    fus_r = [phases[n]["table2"]["ground"]["recall"] for n in names]
+    orc_r = [phases[n]["table2"]["oracle"]["recall"] for n in names]
     x = range(len(names))
     ax.bar([i - 0.27 for i in x], ego_r, 0.27, label="ego alone")
-    ax.bar(list(x), orc_r, 0.27, label="ego + selected (oracle rule)")
+    ax.bar(list(x), orc_r, 0.27, label="ego + granted (oracle rule)")
     ax.bar([i + 0.27 for i in x], fus_r, 0.27, label="ground-plane fusion")
     ax.set_xticks(list(x))
     ax.set_xticklabels(names, rotation=15)
     ax.set_ylabel("recall at IoU 0.5")
     ax.set_ylim(0, 1)
     ax.legend()
-    ax.set_title("Pedestrian recall per phase (measured live)")
+    ax.set_title(f"Pedestrian recall per phase (measured live; region 0-{ROI_AHEAD_M:.0f} m ahead)")
     fig.tight_layout()
     p = os.path.join(out_dir, "recall_per_phase.png")
     fig.savefig(p, dpi=110)
@@ -359,26 +480,33 @@ def main():
     for name, s in summary["phases"].items():
         print_phase(name, s, out)
     ph = summary["phases"]
+    print(f"\nTables I and II: the paper's rule with a fixed denominator, the pedestrians 0-{ROI_AHEAD_M:.0f} m "
+          f"ahead of the ego camera on the road or its shoulders (|y| <= {ROI_HALF_WIDTH_M} m), seen or not", file=out)
     if "perfect" in ph:
+        p = ph["perfect"]
         print("\nTable I (perfect channel, paper's oracle rule): IoU / recall / F1", file=out)
-        if not ph["perfect"]["ego_frames_evaluated"]:
+        if not p["ego_frames_evaluated"]:
             print(f"  {NO_FRAMES} in the perfect-channel phase", file=out)
-        for k, m in ph["perfect"]["table1"].items() if ph["perfect"]["ego_frames_evaluated"] else []:
-            print(f"  {k:>10}: {m['mean_iou']:.2f} / {m['recall']:.3f} / {m['f1']:.3f}", file=out)
-    cols = [n for n in ("emulated", "random", "nearest", "farthest") if n in ph]
+        else:
+            print(f"  ({sample_size(p['table1']['ego'])})", file=out)
+            for k, m in p["table1"].items():
+                print(f"  {k:>10}: {m['mean_iou']:.2f} / {m['recall']:.3f} / {m['f1']:.3f}", file=out)
+    cols = [n for n in ("emulated", "paper", "random", "nearest", "farthest") if n in ph]
     if cols:
-        print("\nTable II (emulated channel): ego + selected helpers, oracle rule (ground-plane fusion)", file=out)
+        print("\nTable II (emulated channel): ego + granted helpers, oracle rule (ground-plane fusion)", file=out)
         print("            " + "".join(f"{c:>22}" for c in cols), file=out)
         for key in ("mean_iou", "recall", "f1"):
             row = ""
             for c in cols:
-                if not ph[c]["eval"].get("oracle_all", {}).get("frames"):
+                o, g = ph[c]["table2"]["oracle"], ph[c]["table2"]["ground"]
+                if not o["frames"]:
                     row += f"{NO_FRAMES:>22}"
                     continue
-                o = ph[c]["eval"].get("oracle_all", {}).get(key)
-                f = ph[c]["eval"].get("fused", {}).get(key)
-                row += f"{fmt(o):>13} ({fmt(f)})"
+                row += f"{fmt(o.get(key)):>13} ({fmt(g.get(key)) if g['frames'] else '-'})"
             print(f"  {key:>9} " + row, file=out)
+        for c in cols:
+            o, g = ph[c]["table2"]["oracle"], ph[c]["table2"]["ground"]
+            print(f"  {c}: oracle rule over {sample_size(o)}; ground-plane fusion over {sample_size(g)}", file=out)
     summary["plots"] = plots(summary, a.run_dir)
     with open(os.path.join(a.run_dir, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1, default=str)

@@ -71,15 +71,16 @@ def required_keys(summary):
         p = ph["perfect"]
         if p["ego_frames_evaluated"]:
             for k in p["table1"]:
-                need |= {f"perfect/table1/{k}/{m}" for m in ("mean_iou", "recall", "f1", "n_gt", "tp")}
+                need |= {f"perfect/table1/{k}/{m}" for m in ("mean_iou", "recall", "f1", "n_gt", "tp", "episodes",
+                                                               "frames", "pedestrians")}
         else:
             need.add("perfect/table1/none")
-    for c in ("emulated", "random", "nearest", "farthest"):
+    for c in ("emulated", "paper", "random", "nearest", "farthest"):
         if c in ph:
-            for src in ("oracle_all", "fused"):
-                e = ph[c]["eval"].get(src)
-                need |= ({f"{c}/eval/{src}/{m}" for m in ("mean_iou", "recall", "f1", "n_gt", "frames")}
-                         if e and e.get("frames") else {f"{c}/eval/{src}/none"})
+            for src in ("oracle", "ground"):
+                e = ph[c]["table2"][src]
+                need |= ({f"{c}/table2/{src}/{m}" for m in ("recall", "f1", "n_gt", "frames", "pedestrians")}
+                         if e["frames"] else {f"{c}/table2/{src}/none"})
     for n, s in ph.items():
         for tx in s["links_to_ego"]:
             need |= {f"{n}/links/{tx}/{m}" for m in ("sent", "delivered", "pdr")}

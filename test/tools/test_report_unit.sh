@@ -37,31 +37,48 @@ grep -q 'PHASE INCOMPLETE: cp-detect killed by signal SIGKILL during mid-run at 
 grep -q 'cp-detect killed by signal SIGKILL during mid-run' "$T/died/report.html" || fail "death not in the report"
 ok "a daemon that died is named with its signal"
 
-# 3. With frames: the numbers and their sample sizes reach summary.json.
+# 3. With frames: the numbers and their sample sizes reach summary.json, over
+# the fixed denominator (make_synthetic_run.py's PEDS: per frame the region
+# holds pedestrians 1, 2 and 6 whoever is fused; 3 and 4 are outside it).
 "$PY" - "$T/died/summary.json" <<'EOF' || fail "summary numbers"
 import json, sys
 s = json.load(open(sys.argv[1]))["phases"]["perfect"]
 assert s["ego_frames_evaluated"] == 6, s["ego_frames_evaluated"]
-t = s["table1"]["ego+H3"]
-assert (t["n_gt"], t["tp"]) == (6, 6), t
-assert len(s["table1_per_frame"]["ego+H3"]) == 6 and s["table1_per_frame"]["ego"][0][:3] == [1, 1, 1]
+assert s["roi"]["pedestrian_frames"] == 18 and s["roi"]["pedestrians"] == 3, s["roi"]
+t1 = s["table1"]
+for k, tp in (("ego", 6), ("H3", 6), ("ego+H3", 6), ("H5", 12), ("ego+H5", 12)):
+    assert (t1[k]["n_gt"], t1[k]["tp"]) == (18, tp), (k, t1[k])
+    assert (t1[k]["episodes"], t1[k]["frames"], t1[k]["pedestrians"]) == (1, 6, 3), (k, t1[k])
+assert abs(t1["ego"]["precision"] - 0.5) < 1e-9, t1["ego"]          # one hit, one false positive per frame
+assert abs(t1["H5"]["precision"] - 1.0) < 1e-9, t1["H5"]            # pedestrian 3 is a real one, outside the region
+assert len(s["table1_per_frame"]["ego+H3"]) == 6 and s["table1_per_frame"]["ego"][0][:3] == [3, 1, 2]
+# Table II: the ego with the helpers granted at each frame (3 in cycles 0-2, 3 and 5 after)
+o = s["table2"]["oracle"]
+assert (o["n_gt"], o["tp"], o["n_det"]) == (18, 9, 24), o
+assert abs(o["recall"] - 0.5) < 1e-9 and abs(o["precision"] - 0.75) < 1e-9, o
+assert [r[1] for r in s["table2_per_frame"]["oracle"]] == [1, 1, 1, 2, 2, 2], s["table2_per_frame"]["oracle"]
+g = s["table2"]["ground"]                                            # FUSED: pedestrian 1 found, 3 outside, one miss
+assert (g["n_gt"], g["tp"], g["n_det"], g["frames"]) == (18, 6, 18, 6), g
+assert abs(g["precision"] - 12 / 18) < 1e-9, g
 steps = s["eval_steps"]["oracle_all"]
 assert len(steps) == 6 and all(x[:4] == [1, 1, 1, 1] for x in steps), steps
 EOF
-ok "per-frame counts for the bootstrap in summary.json"
+ok "fixed denominator and per-frame counts for the bootstrap in summary.json"
 
 # 4. The bootstrap: recall of 50 found out of 100 one-pedestrian frames.
 "$PY" - "$SRC/tools/report" <<'EOF' || fail "bootstrap"
 import sys
 sys.path.insert(0, sys.argv[1])
 from make_report import bootstrap, T1_COLS
-rows = [[1, 1, 2, 0.8]] * 50 + [[1, 0, 1, 0.0]] * 50      # n_gt, tp, n_det, iou_sum
+# n_gt, tp, n_det, iou_sum, tp_all: the second kind of frame detects a real
+# pedestrian outside the region (not found, yet not a false positive)
+rows = [[1, 1, 2, 0.8, 1]] * 50 + [[1, 0, 1, 0.0, 1]] * 50
 ci, n = bootstrap(rows, T1_COLS)
 assert n == 100
 lo, hi = ci["recall"]
 assert 0.38 < lo < 0.44 and 0.56 < hi < 0.62, ci["recall"]     # binomial: 0.5 +- 0.098
-lo, hi = ci["precision"]                                       # 50 of 150 detections
-assert 0.27 < lo < 0.31 and 0.35 < hi < 0.40, ci["precision"]
+lo, hi = ci["precision"]                                       # 100 of 150 detections are real pedestrians
+assert 0.62 < lo < 0.65 and 0.69 < hi < 0.72, ci["precision"]
 assert abs(ci["mean_iou"][0] - 0.8) < 1e-9 and abs(ci["mean_iou"][1] - 0.8) < 1e-9, ci["mean_iou"]
 assert bootstrap(rows[:1], T1_COLS) == ({}, 1)                 # one frame: no interval
 print("recall CI", ci["recall"], "precision CI", ci["precision"])

@@ -31,7 +31,7 @@ HELPER_AGE_US = 2_500_000    # a helper frame this much older than the ego frame
 BOOT_RESAMPLES = 2000
 BOOT_SEED = 1
 GT_RGB, DET_RGB, LOST_RGB = (30, 230, 60), (255, 140, 0), (230, 25, 25)
-TABLE2_PHASES = ("emulated", "random", "nearest", "farthest")
+TABLE2_PHASES = ("emulated", "paper", "random", "nearest", "farthest")
 
 
 def esc(v):
@@ -55,7 +55,8 @@ def img_tag(raw, mime, alt, cls=""):
 # --------------------------------------------------------------- statistics
 def bootstrap(rows, cols, seed=BOOT_SEED, resamples=BOOT_RESAMPLES):
     """95 % percentile CIs of recall, precision, F1 and mean IoU from per-unit
-    counts; `cols` names the positions of n_gt, tp, n_det, iou_sum in a row.
+    counts; `cols` names the positions of n_gt, tp, n_det, iou_sum (and
+    tp_all, the detections of any real pedestrian, for precision) in a row.
     Returns {metric: (lo, hi)} and the number of units, or ({}, n) when n < 2."""
     import numpy as np
 
@@ -64,12 +65,13 @@ def bootstrap(rows, cols, seed=BOOT_SEED, resamples=BOOT_RESAMPLES):
         return {}, n
     a = np.asarray(rows, dtype=float)
     g, t, d, s = (a[:, cols[k]] for k in ("n_gt", "tp", "n_det", "iou_sum"))
+    ta = a[:, cols["tp_all"]] if "tp_all" in cols else t   # detections of any real pedestrian
     rng = np.random.default_rng(seed)
     idx = rng.integers(0, n, size=(resamples, n))
-    G, T, D, S = g[idx].sum(1), t[idx].sum(1), d[idx].sum(1), s[idx].sum(1)
+    G, T, D, S, TA = g[idx].sum(1), t[idx].sum(1), d[idx].sum(1), s[idx].sum(1), ta[idx].sum(1)
     with np.errstate(divide="ignore", invalid="ignore"):
         rec = np.where(G > 0, T / G, 0.0)
-        pre = np.where(D > 0, T / D, 0.0)
+        pre = np.where(D > 0, TA / D, 0.0)
         f1 = np.where(rec + pre > 0, 2 * rec * pre / (rec + pre), 0.0)
         iou = np.where(T > 0, S / T, np.nan)
     out = {}
@@ -80,8 +82,7 @@ def bootstrap(rows, cols, seed=BOOT_SEED, resamples=BOOT_RESAMPLES):
     return out, n
 
 
-T1_COLS = {"n_gt": 0, "tp": 1, "n_det": 2, "iou_sum": 3}
-T2_COLS = {"n_gt": 1, "tp": 2, "n_det": 3, "iou_sum": 4}
+T1_COLS = {"n_gt": 0, "tp": 1, "n_det": 2, "iou_sum": 3, "tp_all": 4}   # demo_summary.py's per_frame rows
 
 
 def cell(key, value, ci=None, nd=3):
@@ -336,6 +337,22 @@ def section_links(name, s):
 METRICS = (("mean_iou", "IoU"), ("recall", "recall"), ("f1", "F1"))
 
 
+def sample_cells(prefix, m):
+    """What stands behind a row: episodes, ego frames, pedestrians, pedestrian-frames, found."""
+    return "".join(cell(f"{prefix}/{k}", m[k]) for k in ("episodes", "frames", "pedestrians", "n_gt", "tp"))
+
+
+SAMPLE_HEAD = ("<th>episodes</th><th>ego frames</th><th>pedestrians</th><th>pedestrian-frames (n_gt)</th>"
+               "<th>found (tp)</th>")
+
+
+def roi_text(s):
+    r = s.get("roi", {})
+    return (f"Denominator: the pedestrians 0-{num(r.get('ahead_m'), 0)} m ahead of the ego camera on the road or "
+            f"its shoulders (|y| &lt;= {num(r.get('half_width_m'), 2)} m), seen by a camera or not, the same for "
+            "every source and method (demo_summary.py). A live phase is one episode.")
+
+
 def section_table1(ph):
     s = ph.get("perfect")
     if s is None:
@@ -346,12 +363,12 @@ def section_table1(ph):
     for k, m in s["table1"].items():
         ci, n = bootstrap(s.get("table1_per_frame", {}).get(k, []), T1_COLS)
         tds = "".join(cell(f"perfect/table1/{k}/{key}", m[key], ci.get(key)) for key, _ in METRICS)
-        rows.append(f"<tr><td>{esc(k)}</td>{tds}{cell(f'perfect/table1/{k}/n_gt', m['n_gt'])}"
-                    f"{cell(f'perfect/table1/{k}/tp', m['tp'])}<td>{n}</td></tr>")
+        rows.append(f"<tr><td>{esc(k)}</td>{tds}{sample_cells(f'perfect/table1/{k}', m)}</tr>")
     return ("<p>Perfect channel, the paper's oracle rule (per pedestrian, the best IoU among the sources). "
-            f"{s['ego_frames_evaluated']} ego frames evaluated; brackets: 95 % bootstrap CI over those frames.</p>"
-            '<table><tr><th>source</th><th>IoU</th><th>recall</th><th>F1</th><th>pedestrians (n_gt)</th>'
-            "<th>found (tp)</th><th>frames</th></tr>" + "".join(rows) + "</table>")
+            f"{roi_text(s)} Brackets: 95 % bootstrap CI over the {s['ego_frames_evaluated']} evaluated ego "
+            "frames.</p>"
+            '<table><tr><th>source</th><th>IoU</th><th>recall</th><th>F1</th>' + SAMPLE_HEAD + "</tr>"
+            + "".join(rows) + "</table>")
 
 
 def section_table2(ph):
@@ -360,22 +377,26 @@ def section_table2(ph):
         return "<p>Table II needs an emulated-channel phase, which this run did not have.</p>"
     head = "".join(f"<th>{esc(c)}</th>" for c in cols)
     rows = []
-    for src, label in (("oracle_all", "ego + selected, oracle rule"), ("fused", "ground-plane fusion")):
-        for key, mlabel in METRICS + (("n_gt", "pedestrians (n_gt)"), ("frames", "frames")):
+    sizes = (("episodes", "episodes"), ("frames", "ego frames"), ("pedestrians", "pedestrians"),
+             ("n_gt", "pedestrian-frames (n_gt)"), ("tp", "found (tp)"))
+    for src, label, metrics in (("oracle", "ego + granted, oracle rule", METRICS),
+                                ("ground", "ego + granted, ground-plane fusion", METRICS[1:])):
+        for key, mlabel in metrics + sizes:
             tds = []
             for c in cols:
-                e = ph[c]["eval"].get(src)
+                e = ph[c].get("table2", {}).get(src)
                 if not e or not e.get("frames"):
-                    tds.append(f'<td data-key="{esc(c)}/eval/{src}/none" class="warn">no frames evaluated</td>')
+                    tds.append(f'<td data-key="{esc(c)}/table2/{src}/none" class="warn">no frames evaluated</td>')
                     continue
                 ci = None
                 if key in dict(METRICS):
-                    ci = bootstrap(ph[c].get("eval_steps", {}).get(src, []), T2_COLS)[0].get(key)
-                tds.append(cell(f"{c}/eval/{src}/{key}", e[key], ci))
+                    ci = bootstrap(ph[c].get("table2_per_frame", {}).get(src, []), T1_COLS)[0].get(key)
+                tds.append(cell(f"{c}/table2/{src}/{key}", e[key], ci))
             rows.append(f"<tr><td>{esc(label)}</td><td>{esc(mlabel)}</td>{''.join(tds)}</tr>")
-    return ("<p>Emulated channel, cp-detect's own evaluation of the ego with its selected helpers, per selection "
-            "algorithm; brackets: 95 % bootstrap CI over cp-detect's evaluation reports (one per evaluated ego "
-            "frame).</p>"
+    return ("<p>Emulated channel, the ego with the helpers it had granted when cp-detect took its frame, per "
+            f"selection method. {roi_text(ph[cols[0]])} Brackets: 95 % bootstrap CI over the evaluated ego frames "
+            "(one live phase: the frames are autocorrelated, so the intervals are optimistic; the offline "
+            "experiment below has independent episodes).</p>"
             f"<table><tr><th></th><th></th>{head}</tr>" + "".join(rows) + "</table>")
 
 
