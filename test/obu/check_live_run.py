@@ -7,8 +7,8 @@ and visibility, the link estimates of its cycle reports, the configuration
 cp-obu prints), not from the daemon's own instance dump; the helper frames
 carry exactly the holes the emulator made; granted helpers deliver frames
 at a stated rate; the per-link fragment loss matches the emulator's link
-loss, for at least one helper; fused recall beats the ego alone by a stated
-margin. Prints one line per check and 'N passed, M failed'.
+loss, for at least one helper; fused recall beats the ego alone by more
+than a stated margin. Prints one line per check and 'N passed, M failed'.
 
 Floors:
   --min-frame-rate   helper frames reassembled per granted helper-second
@@ -16,8 +16,14 @@ Floors:
   --min-frame-share  of the camera frames a helper got while granted, the
                      share that reached the ego reassembled (default 0.5:
                      a helper that streams part of the time fails)
-  --min-recall-gain  fused recall minus the ego's own (default 0.1; the
-                     demo's 30 s run measured 0.276 vs 0.0)
+  --min-recall-gain  fused recall minus the ego's own must exceed it
+                     (default 0: the helpers must add pedestrians). Since
+                     cp-detect fuses only the granted helpers, the paper
+                     objective's picks ({1,4,6}, {1,3,5}, {1,4,7}; helper 1
+                     finds nothing in this fog) gave fused recall 0.079 and
+                     0.024 against the ego's 0.000 in two 40 s runs at load
+                     average ~8; when it fused every helper heard, the
+                     demo's 30 s run measured 0.276 vs 0.0
 Two 40 s runs of test_live_scenario while the 2-core machine ran at load
 average ~20 (cp-world rendering at a fraction of its rate): 0.34 and 0.64
 frames per granted helper-second, shares 1.04 and 0.98 (a frame offered just
@@ -116,10 +122,11 @@ def air_log(run_dir, ego):
     return out
 
 
-def obu_config(cp_obu, ego, seed, algo):
+def obu_config(cp_obu, ego, seed, algo, objective):
     """The ego's configuration as cp-obu itself resolves it (the run's --set)."""
     out = subprocess.run([cp_obu, "--id", str(ego), "--role", "ego", "--set", f"seed={seed}", "--set",
-                          f"algo={algo}", "--print-config"], capture_output=True, text=True, check=True)
+                          f"algo={algo}", "--set", f"objective={objective}", "--print-config"],
+                         capture_output=True, text=True, check=True)
     cfg = {}
     for line in out.stdout.splitlines():
         if " = " in line:
@@ -188,13 +195,16 @@ class Rebuilt:
         return out
 
 
-def cp_select(binary, inst, cfg, algo):
+def cp_select(binary, inst, cfg, algo, cycle, evaluate=None):
+    """cp-select on the instance, seeded as the ego's decision of that cycle;
+    with evaluate (a list of ids), that set scored on the whole instance."""
     with tempfile.NamedTemporaryFile("w", suffix=".json", delete=False) as f:
         json.dump(inst, f)
+    extra = ["--evaluate", ",".join(str(i) for i in evaluate)] if evaluate else []
     try:
         out = subprocess.run([binary, "--instance", f.name, "--algo", algo, "--alloc", cfg["alloc"], "--seed",
-                              cfg["seed"], "--pop", cfg["ga_pop"], "--generations", cfg["ga_generations"]],
-                             capture_output=True, text=True)
+                              cfg["seed"], "--cycle", str(cycle), "--pop", cfg["ga_pop"], "--generations",
+                              cfg["ga_generations"]] + extra, capture_output=True, text=True)
     finally:
         os.unlink(f.name)
     if out.returncode != 0:
@@ -229,7 +239,7 @@ def check_decisions(c, a, events, cfg):
             continue
         if m.deadline_hit or sorted(m.candidate_ids[: m.n_candidates]) != acks:
             continue
-        r, err = cp_select(a.cp_select, inst, cfg, cfg["algo"])
+        r, err = cp_select(a.cp_select, inst, cfg, cfg["algo"], m.seq)
         compared += 1
         if r is None:
             print(f"  cycle {m.seq}: cp-select failed: {err}")
@@ -240,9 +250,9 @@ def check_decisions(c, a, events, cfg):
         elif last is None:
             compared -= 1                         # the decision before is not in the log: unknown input
         elif prev and taken[0] == prev and cfg["algo"] in ("ga", "exact", "greedy"):
-            only = dict(inst, M=len(prev),
-                        vehicles=[dict(v, candidate=v["id"] in prev) for v in inst["vehicles"]])
-            best_kept, _ = cp_select(a.cp_select, only, cfg, "exact")
+            # scored on the whole instance as the ego does (sel_evaluate): the
+            # throughput reference is the candidates' mean demand, all of them
+            best_kept, _ = cp_select(a.cp_select, inst, cfg, "exact", m.seq, evaluate=prev)
             if best_kept is not None and best_kept["F"] >= r["F"] - margin * abs(r["F"]) - 1e-9:
                 agree += 1
                 kept += 1
@@ -293,14 +303,18 @@ def main():
     ap.add_argument("--cp-obu", required=True)
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--algo", default="ga")
+    # The instances rebuilt from the air are the paper objective's; the need
+    # objective's inputs (fused sightings, measured frame delivery) are
+    # checked in the testbed (test_obu_need).
+    ap.add_argument("--objective", default="paper", choices=("paper",))
     ap.add_argument("--min-frame-rate", type=float, default=0.2)
     ap.add_argument("--min-frame-share", type=float, default=0.5)
-    ap.add_argument("--min-recall-gain", type=float, default=0.1)
+    ap.add_argument("--min-recall-gain", type=float, default=0.0)
     a = ap.parse_args()
     c = Checks()
     run = Run(a.run_dir)
     events = air_log(a.run_dir, a.ego_id)
-    cfg = obu_config(a.cp_obu, a.ego_id, a.seed, a.algo)
+    cfg = obu_config(a.cp_obu, a.ego_id, a.seed, a.algo, a.objective)
 
     bad = {k: v for k, v in run.exit_status.items() if v != "0"}
     c.check(len(run.exit_status) >= 5 and not bad,
@@ -382,8 +396,8 @@ def main():
         if m.ego_id == a.ego_id:
             ev[m.source_id] = m
     ego, fused = ev.get(a.ego_id), ev.get(SOURCE_FUSED)
-    c.check(ego is not None and fused is not None and fused.recall >= ego.recall + a.min_recall_gain,
-            f"fused recall beats the ego alone by >= {a.min_recall_gain}: " + "%s vs %s" % (
+    c.check(ego is not None and fused is not None and fused.recall > ego.recall + a.min_recall_gain,
+            f"fused recall beats the ego alone by > {a.min_recall_gain}: " + "%s vs %s" % (
                 f"{fused.recall:.3f} ({fused.n_gt} gt)" if fused else "-",
                 f"{ego.recall:.3f} ({ego.n_gt} gt)" if ego else "-"))
     print(f"{c.passed} passed, {c.failed} failed")

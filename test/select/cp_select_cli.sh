@@ -39,6 +39,33 @@ fi
 "$BIN" --instance "$T/good.json" --deadline-us 2000 --seed 5 --pop 16 --generations 10 --stall 0 --alloc ga --joint >/dev/null \
   || { echo "FAIL all flags"; fails=$((fails + 1)); }
 
+# --evaluate scores a given set on the whole instance: the exact solver's
+# choice scores its F, and a worse set scores less.
+F_of() { printf '%s' "$1" | grep -o '"F": [0-9.e-]*' | cut -d' ' -f2; }
+best=$("$BIN" --instance "$T/good.json" --algo exact)
+ids=$(printf '%s' "$best" | grep -o '"selected": \[[0-9, ]*\]' | grep -o '[0-9][0-9, ]*' | tr -d ' ')
+ev=$("$BIN" --instance "$T/good.json" --evaluate "$ids")
+other=$("$BIN" --instance "$T/good.json" --evaluate 3)
+if [ -n "$ids" ] && [ "$(F_of "$ev")" = "$(F_of "$best")" ] && printf '%s' "$ev" | grep -q '"evaluations": 1,' \
+   && awk -v a="$(F_of "$other")" -v b="$(F_of "$best")" 'BEGIN { exit !(a < b) }'; then
+  echo "ok   --evaluate $ids: F $(F_of "$ev") as solved; {3}: $(F_of "$other")"
+else
+  echo "FAIL --evaluate: solved $best; evaluated $ev; {3}: $other"; fails=$((fails + 1))
+fi
+
+# --cycle seeds as cp-obu's decision of that cycle does: reproducible per
+# cycle, a fresh draw across cycles (random over 6 helpers, M 2: 15 sets).
+printf '{"M": 2, "vehicles": [%s, %s, %s, %s, %s, %s]}' "$(veh 1 10)" "$(veh 2 20)" "$(veh 3 30)" "$(veh 4 40)" \
+  "$(veh 5 50)" "$(veh 6 60)" >"$T/six.json"
+sel() { "$BIN" --instance "$T/six.json" --algo random --seed 7 "$@" | grep -o '"selected": \[[0-9, ]*\]'; }
+by_cycle=$(for k in 0 1 2 3 4 5 6 7; do sel --cycle "$k"; done | sort -u | wc -l)
+plain=$(for k in 0 1 2 3 4 5 6 7; do sel; done | sort -u | wc -l)
+if [ "$(sel --cycle 3)" = "$(sel --cycle 3)" ] && [ "$by_cycle" -ge 3 ] && [ "$plain" = 1 ]; then
+  echo "ok   --cycle: the same cycle the same draw, $by_cycle distinct sets over 8 cycles (without: $plain)"
+else
+  echo "FAIL --cycle: $by_cycle distinct sets over 8 cycles, $plain without"; fails=$((fails + 1))
+fi
+
 expect_bad "missing file" "nope.json: cannot open" --instance "$T/nope.json"
 expect_bad "empty file" "empty file" --instance "$(file empty '')"
 expect_bad "malformed JSON" "malformed JSON at line" --instance "$(file malformed '{"M": 3, "vehicles": [}')"
@@ -74,6 +101,10 @@ expect_bad "bad --pop" "--pop: '500'" --instance "$T/good.json" --pop 500
 expect_bad "bad --generations" "--generations: '0'" --instance "$T/good.json" --generations 0
 expect_bad "bad --stall" "--stall: 'x'" --instance "$T/good.json" --stall x
 expect_bad "bad --seed" "--seed: '-3'" --instance "$T/good.json" --seed -3
+expect_bad "bad --cycle" "--cycle: '-2'" --instance "$T/good.json" --cycle -2
+expect_bad "bad --evaluate" "--evaluate: '1,'" --instance "$T/good.json" --evaluate 1,
+expect_bad "--evaluate not a candidate" "--evaluate: an id is not a candidate" --instance "$T/good.json" --evaluate 1,9
+expect_bad "--evaluate more than M" "--evaluate: an id is not a candidate" --instance "$T/good.json" --evaluate 1,2,3
 expect_bad "bad --deadline-us" "--deadline-us: '10ms'" --instance "$T/good.json" --deadline-us 10ms
 big=$(for i in $(seq 0 59); do veh "$i" "$((i * 5))"; [ "$i" -lt 59 ] && printf ', '; done)
 expect_bad "joint too large" "too many subsets" --instance "$(file big "{\"M\": 8, \"vehicles\": [$big]}")" --algo exact --joint
