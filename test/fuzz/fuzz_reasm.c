@@ -66,7 +66,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
         frag.camera.width = frag.width;
         frag.camera.height = frag.height;
         reasm_status_t st = reasm_fragment(&reasm, &frag, now_ns);
-        FZ_CHECK(st >= REASM_ACCEPTED && st <= REASM_CORRUPT);
+        FZ_CHECK(st >= REASM_ACCEPTED && st <= REASM_RATE);   /* REASM_RATE is the last status */
         now_ns += (int64_t)dt_ms * 1000000;
         reasm_poll(&reasm, now_ns);
     }
