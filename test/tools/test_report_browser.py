@@ -2,7 +2,9 @@
 protocol): the demo's report.html loads with no console error, every image
 loads, and every number in its tables is the one in summary.json (Tables I
 and II and per-link delivery must all be there). Then the same report with a
-Table II experiment folder must show that experiment's plot. Takes the
+Table II experiment folder must show that experiment's plot, and the report
+of a synthetic run (whose phases all have evaluated frames) must hold every
+Table I and II cell. Takes the
 screenshot the README shows.
 
 usage: test_report_browser.py RUN_DIR SCREENSHOT.png"""
@@ -128,6 +130,21 @@ def main():
             if "table2.png" not in [i[0] for i in imgs2]:
                 fail("the experiment's plot is not on the page")
             print("experiment: table2.png shown and loaded")
+        # a synthetic run (make_synthetic_run.py) has evaluated frames in both
+        # phases whatever the load did to the short demo: every Table I and II
+        # cell must be there and equal summary.json
+        with tempfile.TemporaryDirectory() as d:
+            tools = os.path.join(os.environ["CPOBU_SOURCE_DIR"], "tools")
+            for cmd in ([os.path.join(os.path.dirname(os.path.abspath(__file__)), "make_synthetic_run.py"), d],
+                        [os.path.join(tools, "demo_summary.py"), d, "--phases", "perfect", "emulated"],
+                        [os.path.join(tools, "report", "make_report.py"), d]):
+                subprocess.run([sys.executable] + cmd, check=True, stdout=subprocess.DEVNULL)
+            synth = json.load(open(os.path.join(d, "summary.json")))
+            _, keys3, n3 = check_page(page, "file://" + os.path.join(d, "report.html"), synth)
+            missing = required_keys(synth) - keys3
+            if missing or any(k.endswith("/none") for k in keys3 if "/table" in k):
+                fail(f"synthetic run: report lacks cells {sorted(missing)[:12]} or has a phase without frames")
+            print(f"synthetic run: {n3} numbers equal to summary.json")
     finally:
         page.close()
     print("1 passed, 0 failed")
