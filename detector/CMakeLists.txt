@@ -25,6 +25,7 @@ add_library(cp_detect STATIC
   fusion_eval.cpp
   fusion_ground.cpp
   fusion_oracle.cpp
+  grant_filter.cpp
   gt_store.cpp
   ground_track.cpp
   jpeg_header.cpp

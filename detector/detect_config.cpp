@@ -41,6 +41,8 @@ const cp_cfg_entry_t kTable[] = {
     {"band_rows", CP_CFG_DOUBLE, F(band_rows), 0.1, 1.0, "0.5", "band height as a fraction of the frame height"},
     {"full_every", CP_CFG_INT, F(full_every), 0, 1000, "5",
      "band mode: every Nth frame of a source goes through the full frame instead (0: never)"},
+    {"fuse_granted_only", CP_CFG_BOOL, F(fuse_granted_only), 0, 1, "1",
+     "fuse only the helpers of the ego's newest grant (EGO_CYCLE_<ego>); off: every helper heard"},
     {"fuse_gate_m", CP_CFG_DOUBLE, F(fuse_gate_m), 0.1, 20.0, "1.5", "association gate on the ground (m)"},
     {"ped_height_m", CP_CFG_DOUBLE, F(ped_height_m), 0.5, 3.0, "1.7", "pedestrian height for re-projection (m)"},
     {"ped_width_m", CP_CFG_DOUBLE, F(ped_width_m), 0.1, 2.0, "0.5", "pedestrian width for re-projection (m)"},

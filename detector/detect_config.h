@@ -36,6 +36,7 @@ struct DetectConfig {
     int band;
     double band_rows;
     long long full_every;
+    int fuse_granted_only;
     double fuse_gate_m;
     double ped_height_m;
     double ped_width_m;

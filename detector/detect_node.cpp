@@ -69,6 +69,11 @@ void helper_cb(const lcm_recv_buf_t *rb, const char *, void *user)
     static_cast<DetectNode *>(user)->on_helper(rb->data, static_cast<int>(rb->data_size), cp_mono_now());
 }
 
+void cycle_cb(const lcm_recv_buf_t *rb, const char *, void *user)
+{
+    static_cast<DetectNode *>(user)->on_cycle(rb->data, static_cast<int>(rb->data_size), cp_mono_now());
+}
+
 void gt_cb(const lcm_recv_buf_t *rb, const char *, void *user)
 {
     static_cast<DetectNode *>(user)->on_gt(rb->data, static_cast<int>(rb->data_size));
@@ -150,7 +155,8 @@ int DetectNode::subscribe(std::string &err)
     char ch[CP_CHANNEL_MAX];
     if (!lcm_subscribe(lc_, cp_channel(ch, CP_CH_CAM, ego_id_), cam_cb, this) ||
         !lcm_subscribe(lc_, cp_channel(ch, CP_CH_HELPER_FRAME, ego_id_), helper_cb, this) ||
-        !lcm_subscribe(lc_, CP_CH_GT ".*", gt_cb, this)) {
+        !lcm_subscribe(lc_, CP_CH_GT ".*", gt_cb, this) ||
+        !lcm_subscribe(lc_, cp_channel(ch, CP_CH_EGO_CYCLE, ego_id_), cycle_cb, this)) {
         err = "lcm_subscribe failed";
         return CP_ERR_IO;
     }
@@ -288,6 +294,12 @@ void DetectNode::on_gt(const void *buf, int len)
         evaluate_source(*s);
 }
 
+void DetectNode::on_cycle(const void *buf, int len, cp_mono_ns_t now)
+{
+    if (!grant_.on_cycle(buf, len, ego_id_, now))
+        ++stats_.bad_msgs;
+}
+
 bool DetectNode::pending() const
 {
     for (const Slot &s : slots_)
@@ -340,12 +352,14 @@ void DetectNode::evaluate_source(Source &s)
  * fresh detections and a usable camera. Fresh, by_output_age: at most
  * fuse_max_age_ms old at t_ref; otherwise captured within fuse_max_age_ms
  * of t_ref either way (the evaluation against an ego frame). Each input is
- * compensated to t_ref at its tracks' velocities. known, when given, gets
+ * compensated to t_ref at its tracks' velocities; with fuse_granted_only a
+ * helper outside the ego's newest grant (grant_filter.h) is left out. known,
+ * when given, gets
  * every source with detections and whether it was too old. Returns the
  * inputs, 0 when there is no usable ego camera. */
 int DetectNode::fusion_inputs(std::int64_t t_ref_us, bool by_output_age, std::array<FusionInput, kMaxSources> &in,
                               std::array<const Source *, kMaxSources> &used,
-                              std::array<FusedInput, kMaxSources> *known, int *n_known)
+                              std::array<FusedInput, kMaxSources> *known, int *n_known, cp_mono_ns_t now)
 {
     const Source &ego = sources_[0];
     const std::int64_t max_age_us = cfg_.fuse_max_age_ms * 1000;
@@ -377,6 +391,11 @@ int DetectNode::fusion_inputs(std::int64_t t_ref_us, bool by_output_age, std::ar
     for (const Source &s : sources_) {
         if (!s.used || !s.helper || !s.have_dets || !s.cam_ok || !fresh(s))
             continue;
+        if (cfg_.fuse_granted_only && !grant_.allows(s.vehicle_id, now)) {
+            if (!by_output_age)
+                ++stats_.not_granted;   /* counted once per ego frame, in its evaluated fusion */
+            continue;
+        }
         in[static_cast<std::size_t>(n)] = input(s, true);
         used[static_cast<std::size_t>(n++)] = &s;
     }
@@ -385,13 +404,13 @@ int DetectNode::fusion_inputs(std::int64_t t_ref_us, bool by_output_age, std::ar
 
 /* The published fusion after each detected frame: every source's newest
  * detections at the output time. */
-void DetectNode::fuse_and_publish(const Source &trigger, std::int64_t t_out_us)
+void DetectNode::fuse_and_publish(const Source &trigger, std::int64_t t_out_us, cp_mono_ns_t now)
 {
     std::array<FusionInput, kMaxSources> in;
     std::array<const Source *, kMaxSources> used;
     std::array<FusedInput, kMaxSources> known;
     int nk = 0;
-    const int n = fusion_inputs(t_out_us, true, in, used, &known, &nk);
+    const int n = fusion_inputs(t_out_us, true, in, used, &known, &nk, now);
     if (n == 0) {
         ++stats_.fuse_no_ego;
         return;
@@ -427,11 +446,11 @@ void DetectNode::fuse_and_publish(const Source &trigger, std::int64_t t_out_us)
 }
 
 /* The evaluated fusion of an ego frame: compensated to its capture time. */
-void DetectNode::fuse_and_evaluate(Source &ego)
+void DetectNode::fuse_and_evaluate(Source &ego, cp_mono_ns_t now)
 {
     std::array<FusionInput, kMaxSources> in;
     std::array<const Source *, kMaxSources> used;
-    const int n = fusion_inputs(ego.capture_utime, false, in, used, nullptr, nullptr);
+    const int n = fusion_inputs(ego.capture_utime, false, in, used, nullptr, nullptr, now);
     if (n == 0 || fuse_ground(in.data(), n, fusion_, *fused_) < 0)
         fused_->n = 0;
     ++stats_.fused_cycles;
@@ -568,12 +587,12 @@ int DetectNode::step(cp_mono_ns_t now)
         if (!s.helper)
             ego_done = &s;
         slot.full = false;
-        fuse_and_publish(s, cp_wall_now());
+        fuse_and_publish(s, wall_now_(), now);
         const double lat = static_cast<double>(cp_mono_now() - slot.arrived) / static_cast<double>(CP_NS_PER_MS);
         stats_.max_latency_ms = std::max(stats_.max_latency_ms, lat);
     }
     if (ego_done)
-        fuse_and_evaluate(*ego_done);
+        fuse_and_evaluate(*ego_done, now);
     return nb;
 }
 

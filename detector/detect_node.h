@@ -7,7 +7,8 @@
  * per frame and FUSED_<ego> per detected frame, ego or helper: ground-plane
  * fusion of every source's newest detections, each moved to the output time
  * at its track's velocity (ground_track.h), sources older than
- * fuse_max_age_ms flagged stale and left out. With band set, each frame goes
+ * fuse_max_age_ms flagged stale and left out, helpers outside the ego's
+ * newest grant left out (grant_filter.h). With band set, each frame goes
  * through its camera's horizon band (band_place.h) and every full_every-th
  * frame of a source through the whole frame instead. When ground truth is on
  * the bus it evaluates per ego frame (fusion compensated to the ego frame's
@@ -36,6 +37,7 @@
 #include "fusion_ground.h"
 #include "detect_msgs.h"
 #include "ground_track.h"
+#include "grant_filter.h"
 #include "gt_store.h"
 #include "metrics.h"
 #include "model.h"
@@ -64,6 +66,7 @@ struct DetectStats {
     long long stale_inputs = 0;    /* sources flagged stale in outputs (summed over outputs) */
     long long late_outputs = 0;    /* outputs more than deadline_ms after their frame's capture */
     double max_output_age_ms = 0;  /* output time - its frame's capture, high-water mark */
+    long long not_granted = 0;     /* helper frames left out of an evaluated fusion: not in the current grant */
     long long eval_no_gt = 0;      /* frames whose ground truth never came (source and fusion) */
     long long published = 0, publish_fail = 0;
     double max_wait_ms = 0;        /* arrival -> detection start, high-water mark */
@@ -85,6 +88,8 @@ public:
     void on_camera(const void *buf, int len, cp_mono_ns_t now);
     void on_helper(const void *buf, int len, cp_mono_ns_t now);
     void on_gt(const void *buf, int len);
+    /* EGO_CYCLE_<ego>: the grant whose helpers may be fused. */
+    void on_cycle(const void *buf, int len, cp_mono_ns_t now);
 
     /* Detects pending frames (one forward batch: batch_max / tiles per frame,
      * 1..kMaxBatchFrames frames; sources in round-robin order) and publishes
@@ -94,6 +99,9 @@ public:
     bool pending() const;
     const DetectStats &stats() const { return stats_; }
     const DetectConfig &config() const { return cfg_; }
+    /* The wall clock FUSED outputs are stamped and compensated with
+     * (default cp_wall_now); tests inject a fake one. */
+    void set_wall_clock(cp_wall_us_t (*now)()) { wall_now_ = now; }
     int ego_id() const { return ego_id_; }
     /* Subscribes the three inputs on lc (raw lcm_subscribe). */
     int subscribe(std::string &err);
@@ -117,11 +125,11 @@ private:
                       std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now);
     void publish_detections(const Source &s, const Slot &slot, const Detections &d, const StageTimes &t);
     void evaluate_source(Source &s);
-    void fuse_and_evaluate(Source &ego);
+    void fuse_and_evaluate(Source &ego, cp_mono_ns_t now);
     int fusion_inputs(std::int64_t t_ref_us, bool by_output_age, std::array<FusionInput, kMaxSources> &in,
                       std::array<const Source *, kMaxSources> &used, std::array<FusedInput, kMaxSources> *known,
-                      int *n_known);
-    void fuse_and_publish(const Source &trigger, std::int64_t t_out_us);
+                      int *n_known, cp_mono_ns_t now);
+    void fuse_and_publish(const Source &trigger, std::int64_t t_out_us, cp_mono_ns_t now);
     void publish_eval();
     int detect_one_band(int slot_index, Detections &d, StageTimes &t, std::string &err);
     void track_source(Source &s);
@@ -140,6 +148,8 @@ private:
     std::vector<Slot> slots_;        /* kMaxSources pending frames */
     std::vector<Source> sources_;    /* kMaxSources */
     GtStore gt_;
+    GrantFilter grant_;
+    cp_wall_us_t (*wall_now_)() = cp_wall_now;
     std::vector<std::uint8_t> enc_;  /* encode buffer for publishing */
     std::array<cv::Mat, kMaxBatchFrames> frames_;
     std::unique_ptr<FusedList> fused_;      /* evaluation, per ego frame */

@@ -17,6 +17,7 @@
 #include "cp_channels.h"
 #include "cp_detections_t.h"
 #include "cp_eval_metrics_t.h"
+#include "cp_ego_cycle_t.h"
 #include "cp_fused_objects_t.h"
 #include "cp_ground_truth_t.h"
 #include "cp_camera_frame_t.h"
@@ -34,6 +35,13 @@ extern "C" {
 using namespace cpd;
 
 static const double kPi = 3.14159265358979323846;
+
+/* The node's wall clock in these tests (DetectNode::set_wall_clock): frames
+ * are stamped from it, each new frame 100 ms after the last (10 Hz), and the
+ * outputs are compensated to it, so ages do not depend on how long a
+ * forward takes on the test machine. */
+static cp_wall_us_t g_wall_us = 1700000000000000LL;
+static cp_wall_us_t fake_wall() { return g_wall_us; }
 
 struct Sink {
     int dets = 0, fused = 0, eval = 0;
@@ -89,10 +97,9 @@ static int setup(void **state)
         return -1;
     char err[128];
     (void)cp_config_set_pair(tab, n, &cfg, "eval_every=1", err, sizeof err);
-    /* Generous: a forward on a loaded test machine must not make a frame stale. */
-    (void)cp_config_set_pair(tab, n, &cfg, "fuse_max_age_ms=5000", err, sizeof err);
     f->node = new DetectNode();
     std::string e;
+    f->node->set_wall_clock(fake_wall);
     if (f->node->init(cfg, 1, f->lc, e) < 0) {
         std::fprintf(stderr, "init: %s (run tools/setup.sh)\n", e.c_str());
         return -1;
@@ -122,8 +129,8 @@ static int teardown(void **state)
     return 0;
 }
 
-/* Frames are stamped as on the bus, in wall-clock time (the FUSED output
- * is compensated to the wall clock); age_us back from now. */
+/* Frames are stamped as on the bus, from the (fake) wall clock; age_us
+ * back from it. */
 static std::vector<std::uint8_t> cam_msg(Fixture &f, std::int64_t frame_id, const std::vector<std::uint8_t> &jpeg,
                                          std::int64_t age_us = 0)
 {
@@ -131,7 +138,8 @@ static std::vector<std::uint8_t> cam_msg(Fixture &f, std::int64_t frame_id, cons
     std::memset(&m, 0, sizeof m);
     m.vehicle_id = 1;
     m.frame_id = frame_id;
-    m.capture_utime = cp_wall_now() - age_us;
+    g_wall_us += 100000;
+    m.capture_utime = g_wall_us - age_us;
     camera_to_msg(f.cam, m.camera);
     m.jpeg_size = static_cast<int32_t>(jpeg.size());
     m.jpeg = const_cast<uint8_t *>(jpeg.data());
@@ -149,7 +157,8 @@ static std::vector<std::uint8_t> helper_msg(Fixture &f, int ego, int helper, std
     m.ego_id = ego;
     m.helper_id = helper;
     m.frame_id = frame_id;
-    m.capture_utime = cp_wall_now() - age_us;
+    g_wall_us += 100000;
+    m.capture_utime = g_wall_us - age_us;
     camera_to_msg(c, m.camera);
     m.frag_count = 4;
     m.n_missing = 1;
@@ -160,6 +169,21 @@ static std::vector<std::uint8_t> helper_msg(Fixture &f, int ego, int helper, std
     (void)f;
     std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_helper_frame_t_encoded_size(&m)));
     assert_true(cp_helper_frame_t_encode(buf.data(), 0, static_cast<int>(buf.size()), &m) > 0);
+    return buf;
+}
+
+/* The ego's cycle report naming the helpers it granted. */
+static std::vector<std::uint8_t> cycle_msg(int ego, std::int64_t seq, std::initializer_list<int> ids)
+{
+    cp_ego_cycle_t m;
+    std::memset(&m, 0, sizeof m);
+    m.ego_id = ego;
+    m.seq = seq;
+    m.needed_help = ids.size() > 0;
+    for (int id : ids)
+        m.selected_ids[m.n_selected++] = id;
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_ego_cycle_t_encoded_size(&m)));
+    assert_true(cp_ego_cycle_t_encode(buf.data(), 0, static_cast<int>(buf.size()), &m) > 0);
     return buf;
 }
 
@@ -270,6 +294,8 @@ static void test_fusion_and_eval(void **state)
         assert_true(len > 0);
         f.node->on_gt(buf, len);
     }
+    auto c = cycle_msg(1, 1, {5});   /* the ego granted helper 5 */
+    f.node->on_cycle(c.data(), static_cast<int>(c.size()), cp_mono_now());
     auto h = helper_msg(f, 1, 5, 10, f.jpeg, hel);
     f.node->on_helper(h.data(), static_cast<int>(h.size()), cp_mono_now());
     auto e = cam_msg(f, 10, f.jpeg);
@@ -292,7 +318,7 @@ static void test_fusion_and_eval(void **state)
     assert_int_equal(f.sink.last_fused.ego_frame_id, 10);
     assert_int_equal(f.sink.last_fused.n_frames, 2);
     assert_true(f.sink.last_fused.output_utime >= f.sink.last_fused.oldest_capture_utime);
-    assert_true(f.sink.last_fused.output_utime <= cp_wall_now());
+    assert_true(f.sink.last_fused.output_utime == g_wall_us);
     for (int i = 0; i < f.sink.last_fused.n; ++i) {
         const cp_fused_object_t &o = f.sink.last_fused.objects[i];
         assert_true(o.capture_utime >= f.sink.last_fused.oldest_capture_utime);
@@ -377,12 +403,14 @@ static void test_stale_source_flagged(void **state)
 {
     Fixture &f = *static_cast<Fixture *>(*state);
     const Camera hel = make_camera(640, 480, 60 * kPi / 180, 0, 0.2, 1.5, 0, 0.02);
-    auto h = helper_msg(f, 1, 9, 60, f.jpeg, hel, 8000000);   /* captured 8 s ago */
+    auto c = cycle_msg(1, 40, {9});   /* the ego granted helper 9 */
+    f.node->on_cycle(c.data(), static_cast<int>(c.size()), cp_mono_now());
+    auto h = helper_msg(f, 1, 9, 80, f.jpeg, hel, 8000000);   /* captured 8 s ago */
     f.node->on_helper(h.data(), static_cast<int>(h.size()), cp_mono_now());
     while (f.node->step(cp_mono_now()) > 0) {
     }
     const long long stale0 = f.node->stats().stale_inputs;
-    auto e = cam_msg(f, 61, f.jpeg);
+    auto e = cam_msg(f, 81, f.jpeg);
     f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
     assert_int_equal(f.node->step(cp_mono_now()), 1);
     drain(f.lc);
@@ -402,7 +430,7 @@ static void test_stale_source_flagged(void **state)
             assert_int_not_equal(m.objects[i].source_ids[k], 9);
     assert_true(f.node->stats().stale_inputs > stale0);
     /* A fresh frame from it: fused again. */
-    auto h2 = helper_msg(f, 1, 9, 62, f.jpeg, hel);
+    auto h2 = helper_msg(f, 1, 9, 82, f.jpeg, hel);
     f.node->on_helper(h2.data(), static_cast<int>(h2.size()), cp_mono_now());
     assert_int_equal(f.node->step(cp_mono_now()), 1);
     drain(f.lc);
@@ -412,7 +440,7 @@ static void test_stale_source_flagged(void **state)
         for (int k = 0; k < f.sink.last_fused.objects[i].n_sources; ++k)
             from9 += f.sink.last_fused.objects[i].source_ids[k] == 9;
     assert_true(from9 >= 1);
-    assert_true(f.sink.last_fused.n_frames >= 2);
+    assert_int_equal(f.sink.last_fused.n_frames, 2);   /* the ego and 9: the others are stale or not granted */
 }
 
 /* Band mode: a source's first frame through the whole frame, the next
@@ -427,9 +455,9 @@ static void test_band_mode(void **state)
     char err[128];
     assert_int_equal(cp_config_set_pair(tab, n, &cfg, "band=1", err, sizeof err), 0);
     assert_int_equal(cp_config_set_pair(tab, n, &cfg, "full_every=5", err, sizeof err), 0);
-    assert_int_equal(cp_config_set_pair(tab, n, &cfg, "fuse_max_age_ms=5000", err, sizeof err), 0);
     assert_int_equal(cp_config_set_pair(tab, n, &cfg, "deadline_ms=3000", err, sizeof err), 0);
     DetectNode node;
+    node.set_wall_clock(fake_wall);
     std::string e;
     assert_int_equal(node.init(cfg, 1, nullptr, e), 0);
     for (int k = 0; k < 2; ++k) {
@@ -451,6 +479,88 @@ static void test_band_mode(void **state)
     assert_true(node.stats().max_output_age_ms >= 4000.0);
 }
 
+/* Detects the ego frame fid with the given helpers' frames of the same
+ * capture, all arriving at now; returns the FUSED message of that frame. */
+static cp_fused_objects_t fuse_round(Fixture &f, std::int64_t fid, std::initializer_list<int> helpers,
+                                     cp_mono_ns_t now)
+{
+    const Camera hel = make_camera(640, 480, 60 * kPi / 180, 0, 0.2, 1.5, 0, 0.02);
+    for (int h : helpers) {
+        auto m = helper_msg(f, 1, h, fid, f.jpeg, hel);
+        f.node->on_helper(m.data(), static_cast<int>(m.size()), now);
+    }
+    auto e = cam_msg(f, fid, f.jpeg);
+    f.node->on_camera(e.data(), static_cast<int>(e.size()), now);
+    while (f.node->step(now) > 0) {
+    }
+    drain(f.lc);
+    assert_int_equal(f.sink.last_fused.ego_frame_id, fid);
+    return f.sink.last_fused;
+}
+
+/* Sources of a fused message lie within the ego and the allowed helpers. */
+static void assert_sources_within(const cp_fused_objects_t &m, std::initializer_list<int> allowed)
+{
+    assert_true(m.n > 0);
+    for (int i = 0; i < m.n; ++i)
+        for (int k = 0; k < m.objects[i].n_sources; ++k) {
+            const int id = m.objects[i].source_ids[k];
+            bool ok = id == 1;
+            for (int a : allowed)
+                ok |= id == a;
+            if (!ok)
+                fail_msg("fused object %d has source %d outside the grant", i, id);
+        }
+}
+
+/* cp-detect fuses only the helpers of the ego's newest grant: a helper
+ * heard but not granted, a helper of the previous grant whose detections
+ * are still fresh, and every helper once the reports stop are left out;
+ * hostile reports change nothing. */
+static void test_fuses_only_granted(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    const cp_mono_ns_t t0 = cp_mono_now();
+    const long long not_granted = f.node->stats().not_granted;
+    auto g1 = cycle_msg(1, 10, {21});
+    f.node->on_cycle(g1.data(), static_cast<int>(g1.size()), t0);
+    cp_fused_objects_t m = fuse_round(f, 60, {21, 22}, t0);
+    assert_int_equal(m.n_frames, 2);                       /* the ego and 21; 22 was never granted */
+    assert_sources_within(m, {21});
+    assert_int_equal(f.node->stats().not_granted, not_granted + 1);
+    /* The grant moves to 22: 21's detections of frame 60 (100 ms older, within
+     * fuse_max_age_ms) are no longer fused. */
+    auto g2 = cycle_msg(1, 11, {22});
+    f.node->on_cycle(g2.data(), static_cast<int>(g2.size()), t0);
+    m = fuse_round(f, 61, {22}, t0);
+    assert_int_equal(m.n_frames, 2);
+    assert_sources_within(m, {22});
+    /* Hostile reports: another ego's, one naming 17 helpers, a truncated one. */
+    const long long bad = f.node->stats().bad_msgs;
+    auto other = cycle_msg(9, 12, {21});
+    f.node->on_cycle(other.data(), static_cast<int>(other.size()), t0);
+    auto many = cycle_msg(1, 12, {22});
+    cp_ego_cycle_t big;
+    assert_true(cp_ego_cycle_t_decode(many.data(), 0, static_cast<int>(many.size()), &big) > 0);
+    big.n_selected = CP_MAX_HELPERS + 1;
+    assert_true(cp_ego_cycle_t_encode(many.data(), 0, static_cast<int>(many.size()), &big) > 0);
+    f.node->on_cycle(many.data(), static_cast<int>(many.size()), t0);
+    f.node->on_cycle(g1.data(), static_cast<int>(g1.size()) / 2, t0);
+    assert_int_equal(f.node->stats().bad_msgs, bad + 3);
+    m = fuse_round(f, 62, {21, 22}, t0);
+    assert_int_equal(m.n_frames, 2);
+    assert_sources_within(m, {22});
+    /* An empty grant (the ego needed no help): the ego alone. */
+    auto none = cycle_msg(1, 13, {});
+    f.node->on_cycle(none.data(), static_cast<int>(none.size()), t0);
+    m = fuse_round(f, 63, {21, 22}, t0);
+    assert_int_equal(m.n_frames, 1);
+    /* No report for longer than kGrantHoldNs: the last grant lapses. */
+    f.node->on_cycle(g2.data(), static_cast<int>(g2.size()), t0);
+    m = fuse_round(f, 64, {22}, t0 + kGrantHoldNs + CP_NS_PER_S);
+    assert_int_equal(m.n_frames, 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -459,6 +569,7 @@ int main(void)
         cmocka_unit_test(test_fusion_and_eval),
         cmocka_unit_test(test_round_robin),
         cmocka_unit_test(test_late_truth),
+        cmocka_unit_test(test_fuses_only_granted),
         cmocka_unit_test(test_stale_source_flagged),
         cmocka_unit_test(test_band_mode),
     };

@@ -2,7 +2,8 @@
 # cp-detect's deadline accounting, live in a private network namespace (run
 # via tools/netns.sh): the daemon in its real-time configuration (horizon
 # band, a whole frame every 5th frame of a source) takes the ego and three
-# helpers at 10 Hz each (timing_publish.py), twice: on the machine as it is,
+# helpers at 10 Hz each (timing_publish.py; no ego cycle reports here, so
+# every helper is fused: fuse_granted_only=0), twice: on the machine as it is,
 # then with a CPU hog on both cores (stress-ng, or two spinning processes
 # where it is missing). After each run it is stopped with SIGTERM and its
 # final counters are checked against what the listener saw: every frame
@@ -47,7 +48,7 @@ hog_stop() {
 phase() {   # phase NAME BOUND_MS
   log=$TMP/$1.log
   "$CPOBU_BUILD_DIR/bin/cp-detect" --ego-id 1 --set band=1 --set full_every=5 --set stats_every_s=0 \
-    --set "lcm_url=$CP_TIMING_LCM_URL" --set fuse_max_age_ms=$MAX_AGE_MS --set deadline_ms=$DEADLINE_MS 2>"$log" &
+    --set "lcm_url=$CP_TIMING_LCM_URL" --set fuse_granted_only=0 --set fuse_max_age_ms=$MAX_AGE_MS --set deadline_ms=$DEADLINE_MS 2>"$log" &
   pid=$!
   i=0
   until grep -q 'detecting CAM_1' "$log" 2>/dev/null; do
