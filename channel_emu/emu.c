@@ -37,6 +37,9 @@ int sl_emu_init(sl_emu_t *e, const sl_emu_cfg_t *cfg, int64_t t0_ns, int64_t t0_
         return CP_ERR_FULL;
     sl_sps_cfg_default(&e->sps, &e->grid, cfg->sensing_dbm);
     e->sps.prob_keep = cfg->prob_keep;
+    e->sps_obu = e->sps;
+    if (cfg->obu_pdb_ms > 0)
+        e->sps_obu.t2_max = (int)cfg->obu_pdb_ms;
     sl_pathloss_table_init(&e->pl);
     cp_rng_seed(&e->rng, (uint64_t)cfg->seed);
     e->t0_ns = t0_ns;

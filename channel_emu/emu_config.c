@@ -25,6 +25,8 @@ const cp_cfg_entry_t sl_emu_cfg_table[] = {
     F("bg_packet_bytes", CP_CFG_INT, bg_packet_bytes, 1, 1400, "190", "background packet size"),
     F("bg_speed_mps", CP_CFG_DOUBLE, bg_speed_mps, 0, 60, "30", "background mean speed"),
     F("proc_delay_ms", CP_CFG_DOUBLE, proc_delay_ms, 0, 100, "0", "added after the last subframe of a packet"),
+    F("obu_pdb_ms", CP_CFG_INT, obu_pdb_ms, 0, 100, "0",
+      "OBU packet delay budget: T2 of their SPS windows, reselection at packet arrival (0 = T2 100, reselect any time)"),
     F("perfect", CP_CFG_BOOL, perfect, 0, 1, "false", "deliver every packet, same timing, no losses"),
     F("seed", CP_CFG_INT, seed, 0, 9.2e18, "1", "PRNG seed (logged)"),
     F("stats_period_s", CP_CFG_DOUBLE, stats_period_s, 0.1, 60, "1", "LINK_STATS period"),
@@ -58,6 +60,8 @@ int sl_emu_cfg_check(const sl_emu_cfg_t *c, const char **why)
         w = "bg_rate_hz must be 10, 20 or 50";
     else if (c->bg_density * c->bg_road_m > SL_EMU_MAX_BG)
         w = "bg_density * bg_road_m exceeds the background capacity (2048 vehicles)";
+    else if (c->obu_pdb_ms != 0 && c->obu_pdb_ms < 20)
+        w = "obu_pdb_ms must be 0 (none) or 20..100 (36.213's T2 range)";
     if (why)
         *why = w;
     return w ? CP_ERR_RANGE : CP_OK;

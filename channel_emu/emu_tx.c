@@ -68,11 +68,20 @@ static void obu_grants(sl_emu_t *e, int i, const sl_emu_qent_t *h, int64_t sf)
         granted += m->has_grant && !m->reselect;
     }
     const int revive = !ride || granted == 0;
+    /* With a delay budget a (re)selection is triggered by new data: the
+     * newest queued packet arrived in this subframe (or nothing is granted);
+     * the selections it starts go on, SL_EMU_SEL_PER_TICK per subframe. */
+    if (e->cfg.obu_pdb_ms > 0 && granted > 0) {
+        if (o->q[(o->q_head + o->q_len - 1) % SL_EMU_QUEUE_CAP].arrival_sf == sf)
+            o->select_open = 1;
+        if (!o->select_open)
+            return;
+    }
     const int l = o->l_subch;
     rri = o->rri_ms;
     int ns = -1;
     int64_t avoid[SL_EMU_MAX_RES];
-    const sl_reselect_ctx_t rc = {.sps = &e->sps, .own = e->own, .work = &e->work};
+    const sl_reselect_ctx_t rc = {.sps = &e->sps_obu, .own = e->own, .work = &e->work};
     int done = 0;
     for (int r = 0; r < o->n_res && done < SL_EMU_SEL_PER_TICK; r++) {
         sl_sps_mac_t *m = &o->res[r];
@@ -93,6 +102,7 @@ static void obu_grants(sl_emu_t *e, int i, const sl_emu_qent_t *h, int64_t sf)
         sl_emu_note_pick(e, &pick);
         o->unused[r] = 0;
     }
+    o->select_open = done == SL_EMU_SEL_PER_TICK;   /* more may be waiting */
 }
 
 /* One transmission in the UE's log (what others will sense). */

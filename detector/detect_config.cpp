@@ -33,7 +33,14 @@ const cp_cfg_entry_t kTable[] = {
     {"lcm_url", CP_CFG_STRING, F(lcm_url), 0, 0, "", "LCM provider URL (empty: LCM default / $LCM_DEFAULT_URL)"},
     {"log_level", CP_CFG_STRING, F(log_level), 0, 0, "info", "error, warn, info or debug"},
     {"fuse_max_age_ms", CP_CFG_INT, F(fuse_max_age_ms), 0, 10000, "500",
-     "helper detections older than this (capture time vs the ego frame) are not fused"},
+     "a source whose newest frame is older than this at the output time is flagged stale and not fused"},
+    {"fuse_compensate", CP_CFG_BOOL, F(fuse_compensate), 0, 1, "1",
+     "move each detection to the output time at its track's constant velocity"},
+    {"band", CP_CFG_BOOL, F(band), 0, 1, "0",
+     "detect on each camera's horizon band (Darknet YOLO), with a full-frame pass every full_every frames"},
+    {"band_rows", CP_CFG_DOUBLE, F(band_rows), 0.1, 1.0, "0.5", "band height as a fraction of the frame height"},
+    {"full_every", CP_CFG_INT, F(full_every), 0, 1000, "5",
+     "band mode: every Nth frame of a source goes through the full frame instead (0: never)"},
     {"fuse_granted_only", CP_CFG_BOOL, F(fuse_granted_only), 0, 1, "1",
      "fuse only the helpers of the ego's newest grant (EGO_CYCLE_<ego>); off: every helper heard"},
     {"fuse_gate_m", CP_CFG_DOUBLE, F(fuse_gate_m), 0.1, 20.0, "1.5", "association gate on the ground (m)"},
@@ -46,6 +53,8 @@ const cp_cfg_entry_t kTable[] = {
      "a fused object within this ground distance of a pedestrian is a hit (m)"},
     {"eval_every", CP_CFG_INT, F(eval_every), 1, 100000, "10", "publish EVAL every N ego frames"},
     {"stats_every_s", CP_CFG_INT, F(stats_every_s), 0, 3600, "10", "log counters every N s (0: never)"},
+    {"deadline_ms", CP_CFG_INT, F(deadline_ms), 1, 10000, "150",
+     "an output later than this after its frame's capture is counted late (deadline accounting)"},
 };
 #undef F
 

@@ -32,6 +32,10 @@ struct DetectConfig {
     char lcm_url[CP_CFG_STRING_MAX];
     char log_level[CP_CFG_STRING_MAX];
     long long fuse_max_age_ms;
+    int fuse_compensate;
+    int band;
+    double band_rows;
+    long long full_every;
     int fuse_granted_only;
     double fuse_gate_m;
     double ped_height_m;
@@ -41,6 +45,7 @@ struct DetectConfig {
     double eval_fused_gate_m;
     long long eval_every;
     long long stats_every_s;
+    long long deadline_ms;
 };
 
 const cp_cfg_entry_t *detect_config_table(std::size_t *n);

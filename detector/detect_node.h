@@ -2,15 +2,20 @@
  * memq:// with no daemon: takes raw LCM payloads of CAM_<ego>,
  * HELPER_FRAME_<ego> and GT_<vehicle>, keeps only the newest pending frame
  * per source (a frame overwritten before it was detected is counted as
- * dropped, so memory is bounded whatever the arrival rate), and step() runs
- * the detector on pending frames, publishes DETECTIONS_<ego> per frame,
- * FUSED_<ego> per ego frame (ground-plane fusion with the latest detections
- * of each helper captured within fuse_max_age_ms of it, only helpers of the
- * ego's newest grant: grant_filter.h), and, when ground
- * truth is on the bus, EVAL_<ego> every eval_every ego frames: one report per
- * source vehicle, SOURCE_FUSED (fusion vs world positions) and SOURCE_ORACLE
- * (the paper's max-IoU rule). Every malformed input is counted and logged,
- * never fatal. Time comes in as arguments. */
+ * dropped, per source, so memory is bounded whatever the arrival rate), and
+ * step() runs the detector on pending frames and publishes DETECTIONS_<ego>
+ * per frame and FUSED_<ego> per detected frame, ego or helper: ground-plane
+ * fusion of every source's newest detections, each moved to the output time
+ * at its track's velocity (ground_track.h), sources older than
+ * fuse_max_age_ms flagged stale and left out, helpers outside the ego's
+ * newest grant left out (grant_filter.h). With band set, each frame goes
+ * through its camera's horizon band (band_place.h) and every full_every-th
+ * frame of a source through the whole frame instead. When ground truth is on
+ * the bus it evaluates per ego frame (fusion compensated to the ego frame's
+ * capture) and publishes EVAL_<ego> every eval_every ego frames: one report
+ * per source vehicle, SOURCE_FUSED (fusion vs world positions) and
+ * SOURCE_ORACLE (the paper's max-IoU rule). Every malformed input is counted
+ * and logged, never fatal. Time comes in as arguments. */
 #ifndef CP_DETECT_NODE_H
 #define CP_DETECT_NODE_H
 
@@ -23,12 +28,15 @@
 #include <lcm/lcm.h>
 #include <opencv2/core.hpp>
 
+#include "band_detect.h"
 #include "box.h"
 #include "camera.h"
 #include "cp_time.h"
 #include "detect_config.h"
 #include "detect_events.h"
 #include "fusion_ground.h"
+#include "detect_msgs.h"
+#include "ground_track.h"
 #include "grant_filter.h"
 #include "gt_store.h"
 #include "metrics.h"
@@ -51,8 +59,14 @@ struct DetectStats {
     long long gt_evicted = 0;      /* vehicles whose truth made room for another's */
     long long detect_fail = 0;
     long long frames_detected = 0;
-    long long fused_cycles = 0;
-    long long not_granted = 0;     /* helper frames left out of a fusion: not in the current grant */
+    long long band_frames = 0, full_frames = 0;   /* band mode: which pass each frame took */
+    long long fused_cycles = 0;    /* evaluated fusions (per ego frame) */
+    long long fused_outputs = 0;   /* FUSED outputs (per detected frame) */
+    long long fuse_no_ego = 0;     /* outputs skipped: no usable ego camera yet */
+    long long stale_inputs = 0;    /* sources flagged stale in outputs (summed over outputs) */
+    long long late_outputs = 0;    /* outputs more than deadline_ms after their frame's capture */
+    double max_output_age_ms = 0;  /* output time - its frame's capture, high-water mark */
+    long long not_granted = 0;     /* helper frames left out of an evaluated fusion: not in the current grant */
     long long eval_no_gt = 0;      /* frames whose ground truth never came (source and fusion) */
     long long published = 0, publish_fail = 0;
     double max_wait_ms = 0;        /* arrival -> detection start, high-water mark */
@@ -84,6 +98,10 @@ public:
 
     bool pending() const;
     const DetectStats &stats() const { return stats_; }
+    const DetectConfig &config() const { return cfg_; }
+    /* The wall clock FUSED outputs are stamped and compensated with
+     * (default cp_wall_now); tests inject a fake one. */
+    void set_wall_clock(cp_wall_us_t (*now)()) { wall_now_ = now; }
     int ego_id() const { return ego_id_; }
     /* Subscribes the three inputs on lc (raw lcm_subscribe). */
     int subscribe(std::string &err);
@@ -91,6 +109,13 @@ public:
     /* Accumulated evaluation of a source (vehicle id, or SOURCE_FUSED /
      * SOURCE_ORACLE); null if none. For tests and the final log. */
     const Counts *eval_counts(int source_id) const;
+
+    /* Frames detected and dropped (replaced while pending) per source, for
+     * the counters' log: fills up to max entries, returns how many. */
+    int source_counts(int *ids, long long *detected, long long *dropped, int max) const;
+
+    /* The newest fusion output (FUSED_<ego>) and its inputs, for tests. */
+    const FusedList &last_fused() const { return *out_fused_; }
 
 private:
     struct Slot;
@@ -101,21 +126,35 @@ private:
     void publish_detections(const Source &s, const Slot &slot, const Detections &d, const StageTimes &t);
     void evaluate_source(Source &s);
     void fuse_and_evaluate(Source &ego, cp_mono_ns_t now);
-    void publish_fused(const Source &ego, std::int64_t oldest, int n);
+    int fusion_inputs(std::int64_t t_ref_us, bool by_output_age, std::array<FusionInput, kMaxSources> &in,
+                      std::array<const Source *, kMaxSources> &used, std::array<FusedInput, kMaxSources> *known,
+                      int *n_known, cp_mono_ns_t now);
+    void fuse_and_publish(const Source &trigger, std::int64_t t_out_us, cp_mono_ns_t now);
     void publish_eval();
+    int detect_one_band(int slot_index, Detections &d, StageTimes &t, std::string &err);
+    void track_source(Source &s);
 
     DetectConfig cfg_{};
     int ego_id_ = 0;
     lcm_t *lc_ = nullptr;
-    Detector det_;
+    Detector det_;                   /* tiled / batched path (band off) */
+    bool band_mode_ = false;
+    ModelSpec spec_;
+    DetectorParams dparams_;
+    std::unique_ptr<BandDetector> band_, whole_;   /* band mode: the horizon band, the whole frame */
+    cv::Size band_frame_;            /* the frame size they are sized for */
     FusionParams fusion_;
+    TrackParams track_;
     std::vector<Slot> slots_;        /* kMaxSources pending frames */
     std::vector<Source> sources_;    /* kMaxSources */
     GtStore gt_;
     GrantFilter grant_;
+    cp_wall_us_t (*wall_now_)() = cp_wall_now;
     std::vector<std::uint8_t> enc_;  /* encode buffer for publishing */
     std::array<cv::Mat, kMaxBatchFrames> frames_;
-    std::unique_ptr<FusedList> fused_;
+    std::unique_ptr<FusedList> fused_;      /* evaluation, per ego frame */
+    std::unique_ptr<FusedList> out_fused_;  /* the published output */
+    Detections no_dets_;             /* a stale ego's input: its camera only */
     Counts fused_counts_, oracle_counts_;
     long long fused_n_iou_ = 0;
     long long ego_frames_ = 0;

@@ -79,6 +79,7 @@ int main(int argc, char **argv)
     cpw::RunOptions opt;
     opt.duration_s = cfg.duration_s;
     opt.realtime_factor = cfg.realtime_factor;
+    opt.low_camera_hz = cfg.low_camera_hz;
     cp_service_t svc;
     cp_service_init(&svc, cp_mono_now());
     opt.service = &svc;
