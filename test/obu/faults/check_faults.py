@@ -180,12 +180,16 @@ def check_stall(ck, run, name, evs, rss0, rss1):
     dt = fresh[0] - tr if fresh else float("nan")
     ck.check(bool(fresh) and dt <= 1.0 + cadence,
              f"FUSED fresh again {dt:.2f} s after the resume (limit 1.0 s + the {cadence:.2f} s cadence before)")
-    # Output anchored on frames from before the resume must say it is stale.
-    for t, m in fused:
-        if t > tr and m.oldest_capture_utime / 1e6 < tp and hasattr(m, "stale"):
-            ck.check(bool(m.stale), f"FUSED {m.seq} on a frame {t - m.oldest_capture_utime / 1e6:.1f} s old is flagged stale")
+    # After the resume no output fuses a source whose newest frame is from
+    # before the pause: such a source is listed and flagged stale.
+    unflagged = [(m.seq, m.input_ids[k]) for t, m in fused if t > tr
+                 for k, stale in enumerate(list(m.input_stale)[: m.n_inputs])   # LCM's Python decodes a boolean array lazily
+                 if m.input_capture_utime[k] / 1e6 < tp and not stale]
+    ck.check(not unflagged, f"sources older than the stall flagged stale in every FUSED after the resume "
+             f"({len(unflagged)} not flagged" + (f", first: FUSED {unflagged[0][0]} source {unflagged[0][1]})" if unflagged else ")"))
+    flagged = sum(1 for t, m in fused if t > tr for st in list(m.input_stale)[: m.n_inputs] if st)
     stale = [(t, t - m.oldest_capture_utime / 1e6) for t, m in fused if tr < t < (fresh[0] if fresh else 1e30)]
-    print(f"MEASURE stall {name} catch_up_s={dt:.3f} stale_outputs={len(stale)}"
+    print(f"MEASURE stall {name} catch_up_s={dt:.3f} stale_outputs={len(stale)} stale_inputs_flagged={flagged}"
           + (f" worst_age_s={max(a for _, a in stale):.2f}" if stale else ""))
     if rss0 and rss1:
         ck.check(rss1 - rss0 <= 20 * 1024, f"{name} resident memory {rss0} -> {rss1} kB (growth <= 20 MB)")
