@@ -167,7 +167,9 @@ def check_stall(ck, run, name, evs, rss0, rss1):
     tp = next(t for t, e, d in evs if e == "pause" and d == name)
     tr = next(t for t, e, d in evs if e == "resume" and d == name)
     fused = [(t / 1e6, m) for t, ch, m in run.by_type.get("fused_objects_t", []) if ch == "FUSED_0"]
-    during = [t for t, m in fused if tp + 0.5 < t < tr]
+    # by the publisher's own stamp: a logger that lags under load logs an
+    # output sent just before the stop after it
+    during = [t for t, m in fused if tp + 0.5 < m.utime / 1e6 < tr]
     ck.check(not during, f"no FUSED output while {name} was stopped ({len(during)})")
     # Caught up: a FUSED anchored on an ego frame captured after the resume,
     # within 1 s beyond the cadence FUSED had before the stall (on a loaded
