@@ -5,7 +5,8 @@ set(CP_LCM_TYPES
   camera_model_t vehicle_state_t camera_frame_t beacon_t help_request_t
   grant_t frame_fragment_t ota_packet_t helper_frame_t detection_t
   detections_t fused_object_t fused_objects_t gt_pedestrian_t ground_truth_t
-  link_stat_t link_stats_t ego_cycle_t eval_metrics_t bridge_status_t frame_manifest_t)
+  link_stat_t link_stats_t ego_cycle_t eval_metrics_t bridge_status_t frame_manifest_t
+  list_object_t object_list_t)
 
 set(GEN ${CMAKE_CURRENT_BINARY_DIR})
 set(LCM_FILES)
@@ -33,11 +34,11 @@ add_custom_command(OUTPUT ${GEN_OUT} ${JAVA_SRCS} ${GEN}/python/cp/__init__.py
 
 # C bindings plus the capacity checks. Generated code is built without the
 # project warnings (lcm-gen output trips -Wformat).
-add_library(cp_lcmtypes STATIC ${C_SRCS} cp_limits_check.c cp_decode_safe.c)
+add_library(cp_lcmtypes STATIC ${C_SRCS} cp_limits_check.c cp_decode_safe.c cp_object_list.c)
 target_include_directories(cp_lcmtypes PUBLIC ${GEN}/c ${GEN}/cpp ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(cp_lcmtypes PUBLIC PkgConfig::LCM)
+target_link_libraries(cp_lcmtypes PUBLIC PkgConfig::LCM m)
 set_target_properties(cp_lcmtypes PROPERTIES POSITION_INDEPENDENT_CODE ON)
-set_source_files_properties(cp_limits_check.c cp_decode_safe.c PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wconversion;-Wshadow")
+set_source_files_properties(cp_limits_check.c cp_decode_safe.c cp_object_list.c PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Wconversion;-Wshadow")
 # lcm_coretypes.h memcpy()s from a NULL pointer for empty arrays (length 0,
 # harmless but UB by the letter); keep that one check off for generated code
 # so the sanitizer leg reports our bugs, not LCM's.

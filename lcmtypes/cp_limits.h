@@ -15,6 +15,8 @@
 #define CP_MAX_PEDESTRIANS   64   /* ground-truth pedestrians per camera      */
 #define CP_MAX_LINKS        128   /* directed links in one link_stats_t       */
 #define CP_MAX_SOURCES        8   /* vehicles merged into one fused object    */
+#define CP_MAX_LIST_OBJECTS  24   /* objects in one object_list_t: a full list
+                                     and its signature fit one OTA packet     */
 #define CP_MAX_JPEG_BYTES (512 * 1024) /* one JPEG on a local bus             */
 /* Across daemons: the resources of S sub-channels one OBU may hold per
  * reservation interval in cp-chemu's Mode 4 scheduler. A helper holds one for

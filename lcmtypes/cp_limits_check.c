@@ -9,6 +9,7 @@
 #include "cp_ground_truth_t.h"
 #include "cp_helper_frame_t.h"
 #include "cp_link_stats_t.h"
+#include "cp_object_list_t.h"
 #include "cp_ota_packet_t.h"
 
 #define CP_DIM(a) (sizeof(a) / sizeof((a)[0]))
@@ -35,6 +36,10 @@ _Static_assert(CP_DIM(((cp_link_stats_t *)0)->links) == CP_MAX_LINKS, "links arr
 _Static_assert(CP_MAX_CANDIDATES == CP_EGO_CYCLE_T_MAX_CANDIDATES, "candidates");
 _Static_assert(CP_MAX_HELPERS == CP_EGO_CYCLE_T_MAX_HELPERS, "cycle helpers");
 _Static_assert(CP_DIM(((cp_ego_cycle_t *)0)->candidate_ids) == CP_MAX_CANDIDATES, "cand array");
+_Static_assert(CP_MAX_LIST_OBJECTS == CP_OBJECT_LIST_T_MAX_OBJECTS, "object list");
+_Static_assert(CP_DIM(((cp_object_list_t *)0)->objects) == CP_MAX_LIST_OBJECTS, "object list array");
+/* An object list never holds more than one frame's detections. */
+_Static_assert(CP_MAX_LIST_OBJECTS <= CP_MAX_DETECTIONS, "list within detections");
 /* An encoded fragment must fit in one OTA envelope. */
 _Static_assert(CP_FRAG_MAX_PAYLOAD + 256 <= CP_OTA_MAX_BYTES, "fragment fits OTA");
 

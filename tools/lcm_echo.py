@@ -29,6 +29,7 @@ KEY_FIELDS = {
     "ego_cycle_t": ["seq", "n_candidates", "n_selected", "selected_ids", "total_us", "missed", "misses",
                     "sec_accepted", "sec_rejected"],
     "frame_manifest_t": ["src_id", "dst_id", "frame_id", "frag_count", "first_index", "n_hashes"],
+    "object_list_t": ["src_id", "dst_id", "seq", "grant_seq", "frame_id", "reference_utime", "n"],
     "eval_metrics_t": ["source_id", "n_frames", "n_gt", "recall", "precision"],
     "bridge_status_t": ["lcm_to_dds", "dds_to_lcm", "dropped", "conversion_errors"],
 }

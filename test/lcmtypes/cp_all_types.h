@@ -21,6 +21,8 @@
 #include "cp_helper_frame_t.h"
 #include "cp_link_stat_t.h"
 #include "cp_link_stats_t.h"
+#include "cp_list_object_t.h"
+#include "cp_object_list_t.h"
 #include "cp_ota_packet_t.h"
 #include "cp_vehicle_state_t.h"
 
@@ -31,7 +33,7 @@
     X(cp_frame_manifest_t)                                                               \
     X(cp_fused_object_t) X(cp_fused_objects_t) X(cp_grant_t) X(cp_ground_truth_t)        \
     X(cp_gt_pedestrian_t) X(cp_help_request_t) X(cp_link_stat_t) X(cp_link_stats_t)      \
-    X(cp_ota_packet_t) X(cp_vehicle_state_t)
+    X(cp_ota_packet_t) X(cp_vehicle_state_t) X(cp_list_object_t) X(cp_object_list_t)
 
 /* Types with one variable-length JPEG array (field jpeg, count jpeg_size). */
 #define CP_JPEG_TYPES(X) X(cp_camera_frame_t) X(cp_helper_frame_t)
