@@ -7,6 +7,9 @@
 
 #include "cp_limits.h"
 
+/* Room for the whole fixed-size encoding (test_obu_cpm checks it holds). */
+#define CP_OBJL_FULL_BYTES 2048
+
 int objl_air_bytes(int n)
 {
     /* The encoding has fixed sizes; computed on every call (no hidden state:
@@ -20,6 +23,37 @@ int objl_air_bytes(int n)
     if (n > CP_MAX_LIST_OBJECTS)
         n = CP_MAX_LIST_OBJECTS;
     return head + n * per;
+}
+
+/* The whole fixed-size encoding (every list's, whatever its n). */
+static int full_bytes(void) { return objl_air_bytes(CP_MAX_LIST_OBJECTS); }
+
+int objl_encode_air(const cp_object_list_t *l, void *buf, int cap)
+{
+    if (l->n < 0 || l->n > CP_MAX_LIST_OBJECTS)
+        return -1;
+    const int len = objl_air_bytes(l->n);
+    uint8_t full[CP_OBJL_FULL_BYTES];
+    if (cap < len || cp_object_list_t_encode(full, 0, (int)sizeof full, l) != full_bytes())
+        return -1;
+    memcpy(buf, full, (size_t)len);
+    return len;
+}
+
+int objl_decode_air(const void *buf, int len, cp_object_list_t *l)
+{
+    if (len < objl_air_bytes(0) || len > full_bytes())
+        return -1;
+    uint8_t full[CP_OBJL_FULL_BYTES];
+    memset(full, 0, sizeof full);   /* the padding that was not sent */
+    memcpy(full, buf, (size_t)len);
+    cp_object_list_t d;
+    if (cp_object_list_t_decode(full, 0, full_bytes(), &d) != full_bytes())
+        return -1;
+    if (d.n < 0 || d.n > CP_MAX_LIST_OBJECTS || objl_air_bytes(d.n) != len)
+        return -1;
+    *l = d;
+    return len;
 }
 
 const char *objl_reason_name(objl_reason_t r)

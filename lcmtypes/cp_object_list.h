@@ -36,6 +36,16 @@ typedef enum {
 /* Air bytes of a list with n objects: the fixed part and n objects of the
  * LCM encoding (the array's unused tail is not sent; docs/object_lists.md). */
 int objl_air_bytes(int n);
+/* The air encoding: the LCM encoding of l cut after its n valid objects
+ * (objects is the last field, so the cut drops only padding; the fixed
+ * array keeps decoding free of allocation). Returns the bytes written
+ * (objl_air_bytes(n)), or -1 when n is out of range or cap is too small. */
+int objl_encode_air(const cp_object_list_t *l, void *buf, int cap);
+/* Decodes an air encoding: -1 unless len is exactly objl_air_bytes(n) for
+ * the n it holds and the generated decoder accepts it (fingerprint, field
+ * sizes); the objects beyond n are zero. Returns len. A list that decodes
+ * still needs objl_check before it is used. */
+int objl_decode_air(const void *buf, int len, cp_object_list_t *l);
 /* The checks every list passes before it is used, from the air or the bus. */
 objl_reason_t objl_check(const cp_object_list_t *l);
 const char *objl_reason_name(objl_reason_t r);

@@ -189,6 +189,54 @@ static void test_air_bytes(void **state)
     assert_true(cp_object_list_t_encoded_size(&l) + sec_trailer_bytes(1) <= CP_OTA_MAX_BYTES);
 }
 
+/* The air encoding carries the n valid objects only, and refuses any
+ * length that does not match the count it holds. */
+static void test_air_codec(void **state)
+{
+    (void)state;
+    static cp_object_list_t l, d;
+    static uint8_t buf[CP_OTA_MAX_BYTES];
+    for (int n = 0; n <= CP_MAX_LIST_OBJECTS; n += 6) {
+        fill_perception(&l, 4, 30.0, 0.0, n, 1);
+        const int len = objl_encode_air(&l, buf, (int)sizeof buf);
+        assert_int_equal(len, 114 + 40 * n);
+        memset(&d, 0x5a, sizeof d);
+        assert_int_equal(objl_decode_air(buf, len, &d), len);
+        assert_int_equal(d.n, n);
+        assert_int_equal(d.src_id, 4);
+        assert_true(d.ref_x == l.ref_x && d.reference_utime == l.reference_utime);
+        for (int k = 0; k < n; k++)
+            assert_memory_equal(&d.objects[k], &l.objects[k], sizeof l.objects[k]);
+        for (int k = n; k < CP_MAX_LIST_OBJECTS; k++)   /* padding comes back zero */
+            assert_int_equal(d.objects[k].object_id, 0);
+        assert_int_equal(objl_check(&d), OBJL_OK);
+        /* one byte short, one byte long */
+        assert_int_equal(objl_decode_air(buf, len - 1, &d), -1);
+        buf[len] = 0;
+        assert_int_equal(objl_decode_air(buf, len + 1, &d), -1);
+    }
+    fill_perception(&l, 4, 30.0, 0.0, 3, 1);
+    const int len = objl_encode_air(&l, buf, (int)sizeof buf);
+    /* the count says 4 but 3 objects came: refused, not read past the end */
+    const int n_off = len - 3 * 40 - 2;   /* n is the int16 just before the objects */
+    assert_int_equal(buf[n_off + 1], 3);
+    buf[n_off + 1] = 4;
+    assert_int_equal(objl_decode_air(buf, len, &d), -1);
+    buf[n_off + 1] = 3;
+    assert_int_equal(objl_decode_air(buf, len, &d), len);
+    buf[0] ^= 0x01;   /* the fingerprint */
+    assert_int_equal(objl_decode_air(buf, len, &d), -1);
+    buf[0] ^= 0x01;
+    assert_int_equal(objl_decode_air(buf, 2000, &d), -1);
+    assert_int_equal(objl_decode_air(buf, 0, &d), -1);
+    /* encoding refuses a bad count and a short buffer */
+    assert_int_equal(objl_encode_air(&l, buf, len - 1), -1);
+    l.n = -1;
+    assert_int_equal(objl_encode_air(&l, buf, (int)sizeof buf), -1);
+    l.n = CP_MAX_LIST_OBJECTS + 1;
+    assert_int_equal(objl_encode_air(&l, buf, (int)sizeof buf), -1);
+}
+
 static void valid_list(cp_object_list_t *l)
 {
     fill_perception(l, 1, 30.0, 0.0, 3, 1);
@@ -275,19 +323,21 @@ static void test_fuzz_decode_check(void **state)
     const int N = 200000;
     for (int i = 0; i < N; i++) {
         valid_list(&l);
-        l.n = (int16_t)cp_rng_range(&rng, 0, CP_MAX_LIST_OBJECTS + 1);
-        int len = cp_object_list_t_encode(buf, 0, (int)sizeof buf, &l);
+        const int air = i % 2;   /* half through the air codec, half the generated one */
+        /* the generated encoder also sends a count one too high (refused by the checks) */
+        l.n = (int16_t)cp_rng_range(&rng, 0, air ? CP_MAX_LIST_OBJECTS : CP_MAX_LIST_OBJECTS + 1);
+        int len = air ? objl_encode_air(&l, buf, (int)sizeof buf) : cp_object_list_t_encode(buf, 0, (int)sizeof buf, &l);
         assert_true(len > 0);
         int flips = (int)cp_rng_range(&rng, 0, 6);
         for (int f = 0; f < flips; f++)
             buf[cp_rng_range(&rng, i % 10 == 0 ? 0 : 8, len)] = (uint8_t)cp_rng_u64(&rng);
         int cut = i % 4 == 0 ? (int)cp_rng_range(&rng, 0, len) : len;
-        int rc = cp_object_list_t_decode(buf, 0, cut, &d);
+        int rc = air ? objl_decode_air(buf, cut, &d) : cp_object_list_t_decode(buf, 0, cut, &d);
         if (rc < 0) {
             refused_decode++;
             continue;
         }
-        assert_int_equal(rc, len);
+        assert_int_equal(rc, cut);
         if (objl_check(&d) != OBJL_OK) {
             refused_check++;
             continue;
@@ -310,6 +360,7 @@ int main(void)
         cmocka_unit_test(test_rules_type_b_alone),
         cmocka_unit_test(test_rules_memory_bounded),
         cmocka_unit_test(test_air_bytes),
+        cmocka_unit_test(test_air_codec),
         cmocka_unit_test(test_check_fields),
         cmocka_unit_test(test_rereference),
         cmocka_unit_test(test_fuzz_decode_check),
