@@ -5,7 +5,9 @@
 # build/), runs build/bin/cp-table2, then draws the plot with the project venv.
 # usage: tools/experiments/table2.sh [--episodes N] [--seed S] [--out DIR]
 #                                    [--threads T] [--band-check K] [--table1-episodes K]
-#                                    [--detector band|full]
+#                                    [--detector band|full] [--share]
+#   --share: also compare frame and object-list sharing (DIR/share.json, share.md, share.png;
+#            every volunteer's own frames are detected, about 80 more detections per episode)
 #   defaults: --episodes 300 --seed 1 --out runs/table2 --threads 2 --band-check 2
 #             --table1-episodes 30
 #   outputs: DIR/table2.json, DIR/table2.md, DIR/episodes.jsonl, DIR/table2.png (a partial
@@ -14,7 +16,7 @@
 #   method added) reads frames instead of rendering them and detects only new ones
 set -uo pipefail
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
-EPISODES=300 SEED=1 OUT=$ROOT/runs/table2 THREADS=2 BAND=2 T1=30 DET=band
+EPISODES=300 SEED=1 OUT=$ROOT/runs/table2 THREADS=2 BAND=2 T1=30 DET=band SHARE=
 die() { echo "table2.sh: $*" >&2; exit 2; }
 num() { case "$2" in ''|*[!0-9]*) die "$1: '$2' is not a non-negative integer" ;; esac; }
 while [ $# -gt 0 ]; do
@@ -26,7 +28,8 @@ while [ $# -gt 0 ]; do
     --band-check) num "$1" "${2:-}"; BAND=$2; shift 2 ;;
     --table1-episodes) num "$1" "${2:-}"; T1=$2; shift 2 ;;
     --detector) DET=${2:-}; case "$DET" in band|full) ;; *) die "--detector: band or full" ;; esac; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --share) SHARE=--share; shift ;;
+    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done
@@ -49,11 +52,18 @@ PY=${CPOBU_PYTHON:-${CPOBU_HOME:-$HOME/.cache/cpobu}/venv/bin/python}
 mkdir -p "$OUT" || die "cannot create $OUT"
 "$BIN" --out "$OUT" --episodes "$EPISODES" --seed "$SEED" --threads "$THREADS" --band-check "$BAND" \
   --detector "$DET" --cache "$OUT/cache" --scenes "$OUT/scenes" --report-every 25 \
-  --table1-episodes "$T1" || { echo "table2.sh: cp-table2 failed" >&2; exit 1; }
+  --table1-episodes "$T1" $SHARE || { echo "table2.sh: cp-table2 failed" >&2; exit 1; }
 "$PY" "$ROOT/tools/experiments/table2/plot_table2.py" "$OUT/table2.json" "$OUT/table2.png" ||
   { echo "table2.sh: plot failed" >&2; exit 1; }
-for f in table2.json table2.md episodes.jsonl table2.png; do
+FILES="table2.json table2.md episodes.jsonl table2.png"
+if [ -n "$SHARE" ]; then
+  "$PY" "$ROOT/tools/experiments/table2/plot_share.py" "$OUT/share.json" "$OUT/share.png" ||
+    { echo "table2.sh: share plot failed" >&2; exit 1; }
+  FILES="$FILES share.json share.md share.png"
+fi
+for f in $FILES; do
   [ -s "$OUT/$f" ] || { echo "table2.sh: $OUT/$f was not produced" >&2; exit 1; }
 done
 cat "$OUT/table2.md"
+[ -z "$SHARE" ] || cat "$OUT/share.md"
 echo "table2.sh: $OUT/table2.json, table2.md, episodes.jsonl, table2.png"

@@ -5,7 +5,7 @@
 cp_requires("tools/experiments/table2/ (cp-table2)" OpenCV Eigen3 cJSON)
 add_library(cp_table2 STATIC
   channel.cpp episode.cpp evaluate.cpp frame_detector.cpp methods.cpp need_select.cpp report.cpp runner.cpp
-  scene.cpp stats.cpp)
+  object_share.cpp scene.cpp share.cpp share_report.cpp stats.cpp)
 target_include_directories(cp_table2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cp_table2 PUBLIC cp_world cp_detect cp_obu cp_select cp_slmodel cp_common cp_lcmtypes)
 cp_warnings(cp_table2)

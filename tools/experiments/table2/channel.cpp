@@ -150,8 +150,12 @@ Delivery FrameChannel::deliver(const LinkModel &link, uint64_t run_seed, const E
     d.n_frag = s->n;
     int64_t left = budget;
     d.n_sent = 0;
-    while (d.n_sent < s->n && fragment_cost_bits(hdr + s->len[d.n_sent]) <= left)
+    while (d.n_sent < s->n && fragment_cost_bits(hdr + s->len[d.n_sent]) <= left) {
+        const int64_t a = hdr + s->len[d.n_sent];
+        d.air_bytes += a;
+        d.blocks += (a * 8 + static_cast<int64_t>(kSlotBits) - 1) / static_cast<int64_t>(kSlotBits);
         left -= fragment_cost_bits(hdr + s->len[d.n_sent++]);
+    }
     for (int k = 0; k < s->n; ++k) {
         const bool lost = k >= d.n_sent || crn_uniform(run_seed, ep.index, vehicle, tick, k) <
                                                link.fragment_loss(ep.density_level, distance_m, hdr + s->len[k]);

@@ -77,6 +77,8 @@ struct Delivery {
     int n_frag = 0;
     int n_sent = 0;           /* fragments [0, n_sent) went on the air */
     int n_lost = 0;           /* of all n_frag (unsent count as lost) */
+    int64_t air_bytes = 0;    /* of the fragments sent */
+    int64_t blocks = 0;       /* sub-channel slots they occupy, ceil(8 A / slot_bits) each */
     LostMask lost{};
     bool any_received() const { return n_lost < n_frag; }
 };

@@ -175,7 +175,8 @@ int eval_tick(const Scene &sc, int f, const Source *srcs, int n, Acc &acc, std::
     for (int k = 0; k < n; ++k) {
         if (k > 0 && !srcs[k].dets)
             continue;   /* nothing of that helper's frame arrived */
-        cams[static_cast<std::size_t>(m)] = camera_of(tf.cam[static_cast<std::size_t>(srcs[k].vehicle)].cam);
+        cams[static_cast<std::size_t>(m)] =
+            srcs[k].camera ? *srcs[k].camera : camera_of(tf.cam[static_cast<std::size_t>(srcs[k].vehicle)].cam);
         in[static_cast<std::size_t>(m)].source_id = srcs[k].vehicle;
         in[static_cast<std::size_t>(m)].camera = &cams[static_cast<std::size_t>(m)];
         in[static_cast<std::size_t>(m)].dets = os[static_cast<std::size_t>(k)].dets;

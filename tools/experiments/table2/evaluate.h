@@ -18,15 +18,19 @@
 #include <vector>
 
 #include "box.h"
+#include "camera.h"
 #include "metrics.h"
 #include "scene.h"
 
 namespace t2 {
 
-/* One source of a fusion: a camera's detections (null = no frame arrived). */
+/* One source of a fusion: a camera's detections (null = no frame arrived)
+ * and the camera the ground-plane fusion casts them with (null: the scene's
+ * camera of the vehicle; an object list brings its own, object_share.h). */
 struct Source {
     int vehicle = 0;
     const cpd::Detections *dets = nullptr;
+    const cpd::Camera *camera = nullptr;
 };
 
 /* Per-method sums over ticks (and episodes). */

@@ -9,16 +9,6 @@
 
 namespace t2 {
 
-namespace {
-
-using File = std::unique_ptr<std::FILE, int (*)(std::FILE *)>;
-
-struct Metrics {
-    double recall = 0, precision = 0, f1 = 0, ap50 = 0, iou_tp = 0, iou_paper = 0;
-    Interval recall_ci;
-    double g_recall = 0, g_precision = 0, g_f1 = 0;
-};
-
 double f1_of(double p, double r)
 {
     return p + r > 0 ? 2 * p * r / (p + r) : 0.0;
@@ -39,6 +29,10 @@ Metrics metrics_of(const Acc &a)
     m.g_f1 = f1_of(m.g_precision, m.g_recall);
     return m;
 }
+
+namespace {
+
+using File = std::unique_ptr<std::FILE, int (*)(std::FILE *)>;
 
 std::string num(double v)
 {

@@ -9,8 +9,18 @@
 #include <vector>
 
 #include "runner.h"
+#include "stats.h"
 
 namespace t2 {
+
+/* A method's pooled metrics (README "Fusion, the denominator, the metrics"). */
+struct Metrics {
+    double recall = 0, precision = 0, f1 = 0, ap50 = 0, iou_tp = 0, iou_paper = 0;
+    Interval recall_ci;
+    double g_recall = 0, g_precision = 0, g_f1 = 0;
+};
+double f1_of(double p, double r);
+Metrics metrics_of(const Acc &a);
 
 struct ReportInfo {
     int resamples = 10000;

@@ -87,11 +87,11 @@ int Worker::init(const RunConfig &cfg, const LinkModel &l, const cpw::SpriteSet 
     return chan.init(err);
 }
 
-const cpd::Detections *ego_detections(Worker &w, const Scene &sc, int f, std::string &err)
+const cpd::Detections *own_detections(Worker &w, const Scene &sc, int f, int vehicle, std::string &err)
 {
     const TickFrames &tf = sc.frames[static_cast<std::size_t>(f)];
-    FrameKey key;
-    key.vehicle = kEgoId;
+    FrameKey key;   /* quality 0: the camera's own JPEG, no loss */
+    key.vehicle = vehicle;
     key.tick = tf.tick;
     if (const cpd::Detections *d = w.cache.find(key)) {
         ++w.cache.hits;
@@ -99,9 +99,14 @@ const cpd::Detections *ego_detections(Worker &w, const Scene &sc, int f, std::st
     }
     ++w.cache.misses;
     cpd::Detections d;
-    if (w.det.detect(tf.cam[kEgoId].bgr, d, err) < 0)
+    if (w.det.detect(tf.cam[static_cast<std::size_t>(vehicle)].bgr, d, err) < 0)
         return nullptr;
     return &w.cache.put(key, d);
+}
+
+const cpd::Detections *ego_detections(Worker &w, const Scene &sc, int f, std::string &err)
+{
+    return own_detections(w, sc, f, kEgoId, err);
 }
 
 const cpd::Detections *helper_detections(const RunConfig &cfg, Worker &w, const Scene &sc, int f, int vehicle,
@@ -258,6 +263,15 @@ int run_episode(const RunConfig &cfg, Worker &w, int index, EpisodeResult &out, 
                     }
                 }
                 best_cycle = std::max(best_cycle, acc.tp - tp0);
+            }
+        }
+        if (cfg.share) {
+            rc = share_cycle(cfg, w, sc, c, dec,
+                             out.choices[static_cast<std::size_t>(cfg.share_base)][static_cast<std::size_t>(c)], out.share,
+                             err);
+            if (rc < 0) {
+                err = "episode " + std::to_string(index) + ": " + err;
+                return rc;
             }
         }
         /* The hindsight bound: every M-set of the volunteers with its exact

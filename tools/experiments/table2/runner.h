@@ -17,6 +17,7 @@
 #include "frame_detector.h"
 #include "methods.h"
 #include "scene.h"
+#include "share.h"
 #include "sprites.h"
 
 namespace t2 {
@@ -30,6 +31,8 @@ struct RunConfig {
     DetectorSetup det;
     std::string cache_dir;      /* detections on disk per episode ("" = none) */
     std::string scene_dir;      /* cp-world dataset exports per episode ("" = render in memory) */
+    bool share = false;         /* frames against object lists (share.h) */
+    Method share_base = Method::PaperExact;   /* whose choice the share modes use */
 };
 
 /* Table I columns (perfect channel): the paper's exact choice ordered by
@@ -55,6 +58,7 @@ struct EpisodeResult {
     int64_t frames_detected = 0;
     double detect_ms = 0;
     std::vector<std::string> notes;     /* unavailable methods, once each */
+    ShareSums share{};                  /* with cfg.share */
 };
 
 /* Everything one worker thread owns. */
@@ -82,6 +86,9 @@ const cpd::Detections *helper_detections(const RunConfig &cfg, Worker &w, const 
                                          int slots, bool perfect, Delivery *delivery, std::string &err);
 /* The ego's own detections at frame f. */
 const cpd::Detections *ego_detections(Worker &w, const Scene &sc, int f, std::string &err);
+/* Vehicle v's detections of its own, undamaged frame f (what a helper in
+ * objects mode perceives; cached like the ego's). */
+const cpd::Detections *own_detections(Worker &w, const Scene &sc, int f, int vehicle, std::string &err);
 
 /* Band vs full-frame recall on clean camera frames, by box height. */
 constexpr int kHeightBins = 6;

@@ -1,6 +1,7 @@
 /* cp-table2: the offline, reproducible Table II experiment (README.md).
  *   cp-table2 --out DIR [--episodes N] [--seed S] [--threads T] [--draws R]
  *             [--bootstrap B] [--detector band|full] [--band-check K] [--no-table1]
+ *             [--share]
  * Episodes are shared out to T worker threads (each with its own detector,
  * channel and caches); results do not depend on T. */
 #include <atomic>
@@ -19,6 +20,7 @@
 #include "cp_time.h"
 #include "report.h"
 #include "runner.h"
+#include "share_report.h"
 
 namespace {
 
@@ -27,7 +29,8 @@ void usage(std::FILE *f)
     std::fprintf(f, "usage: cp-table2 --out DIR [--episodes N] [--seed S] [--threads T] [--draws R]\n"
                     "                 [--bootstrap B] [--detector band|full] [--band-check K] [--no-table1]\n"
                     "                 [--sprites DIR] [--cache DIR] [--scenes DIR] [--report-every K]\n"
-                    "                 [--table1-episodes K]\n");
+                    "                 [--table1-episodes K] [--share]\n"
+                    "  --share  also compare frame and object-list sharing (share.json, share.md)\n");
 }
 
 bool parse_long(const char *s, long lo, long hi, long *out)
@@ -61,6 +64,9 @@ int main(int argc, char **argv)
             return 0;
         } else if (a == "--no-table1") {
             cfg.table1 = false;
+            continue;
+        } else if (a == "--share") {
+            cfg.share = true;
             continue;
         }
         if (!v) {
@@ -208,7 +214,8 @@ int main(int argc, char **argv)
                 part.band_episodes = bc_eps;
                 const std::vector<t2::EpisodeResult> head(res.begin(), res.begin() + static_cast<std::ptrdiff_t>(prefix));
                 std::string why2;
-                if (t2::write_report(cfg, head, part, out, why2) < 0)
+                if (t2::write_report(cfg, head, part, out, why2) < 0 ||
+                    (cfg.share && t2::write_share_report(cfg, head, part.resamples, out, why2) < 0))
                     std::fprintf(stderr, "cp-table2: partial report: %s\n", why2.c_str());
                 else
                     std::fprintf(stderr, "cp-table2: partial report of the first %zu episodes in %s\n", prefix, out.c_str());
@@ -230,7 +237,8 @@ int main(int argc, char **argv)
     info.threads = static_cast<int>(threads);
     info.band = bc_eps > 0 ? &bc : nullptr;
     info.band_episodes = bc_eps;
-    if (t2::write_report(cfg, res, info, out, err) < 0) {
+    if (t2::write_report(cfg, res, info, out, err) < 0 ||
+        (cfg.share && t2::write_share_report(cfg, res, info.resamples, out, err) < 0)) {
         std::fprintf(stderr, "cp-table2: %s\n", err.c_str());
         return 1;
     }
