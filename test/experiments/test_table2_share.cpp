@@ -19,6 +19,11 @@
 #include <cstring>
 
 #include "c_deps.h"
+#define _Static_assert static_assert
+extern "C" {
+#include "cpm_rules.h"
+}
+#undef _Static_assert
 #include "evaluate.h"
 #include "object_share.h"
 #include "vehicle_camera.h"
@@ -250,6 +255,28 @@ void test_list_loss(void **)
     assert_false(d.fits);
 }
 
+/* The experiment sends every list in full, one per frame: what the
+ * generation rules decide for lists of per-list ids 500 ms apart. */
+void test_lists_follow_the_rules(void **)
+{
+    Scene s;
+    make_scene(s);
+    cpm_rules_t r;
+    cpm_rules_init(&r);
+    cp_object_list_t l;
+    uint8_t inc[CP_MAX_LIST_OBJECTS];
+    const cpd::Detections d = truth_dets(s);
+    for (int f = 0; f < kFrameTicks; ++f) {
+        cpd::Detections df;   /* a changing count: the first 1 + f % 5 boxes */
+        for (int k = 0; k <= f % kNPed; ++k)
+            (void)df.push(d[static_cast<std::size_t>(k)]);
+        build_list(s, f, kHelper, df, l);
+        const int64_t now = static_cast<int64_t>(s.frames[static_cast<std::size_t>(f)].tick) * 100 * 1000000LL;
+        assert_int_equal(cpm_rules_decide(&r, &l, now, inc), l.n);
+        cpm_rules_sent(&r, &l, inc, now);
+    }
+}
+
 void test_list_fusion(void **)
 {
     Scene s;
@@ -294,6 +321,7 @@ int main()
     const CMUnitTest tests[] = {
         cmocka_unit_test(test_list_geometry),
         cmocka_unit_test(test_list_loss),
+        cmocka_unit_test(test_lists_follow_the_rules),
         cmocka_unit_test(test_list_fusion),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

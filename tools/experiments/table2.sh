@@ -29,7 +29,7 @@ while [ $# -gt 0 ]; do
     --table1-episodes) num "$1" "${2:-}"; T1=$2; shift 2 ;;
     --detector) DET=${2:-}; case "$DET" in band|full) ;; *) die "--detector: band or full" ;; esac; shift 2 ;;
     --share) SHARE=--share; shift ;;
-    -h|--help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
 done

@@ -8,8 +8,10 @@
  *   with the camera as its sensor information; boxes whose foot ray misses
  *   the ground or lies beyond kListRangeM are left out (the ego's fusion
  *   would drop them too); at most CP_MAX_LIST_OBJECTS, highest score first.
- *   No tracker: ids are per list, so the generation rules
- *   (obu/core/cpm_rules.h) find every object new and send all of them.
+ *   No tracker: ids are per list (0..n-1); the cameras' lists are 500 ms
+ *   apart, so the generation rules (obu/core/cpm_rules.h: all pedestrians
+ *   when one is new or unsent for 500 ms) send every list in full, one per
+ *   frame (test_table2_share checks this against the rules).
  * - On the air: objl_encode_air's bytes A occupy n = ceil(8 A / slot_bits)
  *   slots; the list needs its cost (whole S-sub-channel resources, as a
  *   fragment) within the grant's budget for the frame interval, and is
