@@ -13,6 +13,7 @@ foreach(dir
     sec
     select
     sidelink
+    timing
     tools
     world)
   add_subdirectory(${dir})

@@ -26,24 +26,7 @@ TMP=$(mktemp -d /tmp/cp-detect-timing.XXXXXX)
 trap 'rm -rf "$TMP"' EXIT
 fail=0
 
-hog_pids=""
-hog_start() {
-  if command -v stress-ng >/dev/null 2>&1; then
-    stress-ng --cpu 2 --timeout $((SECONDS_RUN + 10)) --quiet &
-    hog_pids=$!
-    echo "timing_detect: CPU hog: stress-ng --cpu 2"
-  else
-    for _ in 1 2; do
-      "$PY" -c 'while True: pass' &
-      hog_pids="$hog_pids $!"
-    done
-    echo "timing_detect: CPU hog: two spinning processes (stress-ng not installed)"
-  fi
-}
-hog_stop() {
-  for p in $hog_pids; do kill "$p" 2>/dev/null; wait "$p" 2>/dev/null; done
-  hog_pids=""
-}
+. "$CPOBU_SOURCE_DIR/test/timing/cpu_hog.sh"
 
 phase() {   # phase NAME BOUND_MS
   log=$TMP/$1.log
@@ -58,7 +41,7 @@ phase() {   # phase NAME BOUND_MS
     fi
     sleep 0.1
   done
-  [ "$1" = hog ] && hog_start
+  [ "$1" = hog ] && hog_start $((SECONDS_RUN + 10))
   "$PY" "$CPOBU_SOURCE_DIR/test/detector/timing_publish.py" run "$CACHE/testdata" "$SECONDS_RUN" "$TMP/$1.json"
   prc=$?
   hog_stop
