@@ -2,8 +2,9 @@
 # mutate.sh: the mutation check. Applies each entry of the mutation list
 # (test/mutations/mutations.txt: a file, an exact snippet, its replacement and
 # the CTests that must catch it) to a scratch copy of the tree, one at a time;
-# rebuilds incrementally only what the named tests need (their executables
-# and the entry's build targets; one reused Ninja build there), runs only
+# rebuilds incrementally only what the named tests need (their executables,
+# everything for a script test, and the entry's build targets; one reused
+# Ninja build there), runs only
 # those tests, restores the file. Reports per mutation KILLED (a named test failed),
 # SURVIVED (all passed), BROKEN (the snippet no longer matches exactly once)
 # or NO-BUILD (the mutant does not compile; fix the entry), then a summary.
@@ -69,7 +70,11 @@ build() { # log targets... (none: nothing to build)
 ninja -C "$BLD" -t targets all 2>/dev/null | sed -n 's/^\([^:]*\): .*/\1/p' | sort -u >"$LOGS/targets.txt"
 targets_of() { # mutation -> the build targets its tests need
   local t
-  for t in $(mut get "$LIST" "$1" tests); do grep -qx -- "$t" "$LOGS/targets.txt" && echo "$t"; done
+  for t in $(mut get "$LIST" "$1" tests); do
+    # a test with an executable of its name builds that; a script test runs
+    # the daemons and tools, so everything the mutated file goes into is rebuilt
+    if grep -qx -- "$t" "$LOGS/targets.txt"; then echo "$t"; else echo all; fi
+  done
   mut get "$LIST" "$1" build | tr ' ' '\n' | grep .
 }
 all_targets=$(for n in $names; do targets_of "$n"; done | sort -u)
