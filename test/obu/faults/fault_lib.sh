@@ -14,7 +14,11 @@ OUT=$(mktemp -d /tmp/cpobu-fault.XXXXXX)
 KEEP=${CP_FAULT_KEEP:-0}
 mkdir -p "$OUT/logs"
 declare -A PID
-OBU_SETS=(--set seed=1 --set cycle_ms=1000)
+# The paper's objective always fills M when M helpers answer, so "a full
+# selection" is what recovery means; the need objective (the live default)
+# may rightly take fewer when a helper adds nothing, which a recovery check
+# cannot tell from a fault.
+OBU_SETS=(--set seed=1 --set cycle_ms=1000 --set objective=paper)
 
 now_s() { "$PY" -c 'import time; print("%.6f" % time.clock_gettime(time.CLOCK_REALTIME))'; }
 event() { echo "$(now_s),$1,$2" >>"$OUT/events.csv"; }   # wall seconds, event, daemon
