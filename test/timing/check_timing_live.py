@@ -130,7 +130,8 @@ def main():
           f"slips={cycles[-1].slips if cycles else 'nan'}")
 
     # Beacon periods. A streaming helper's beacon goes out with its frame (the
-    # capture sets its rhythm) and the ego's sometimes skips a period, so the
+    # capture sets its rhythm) and a control message (request, grant, Ack)
+    # takes a beacon's place in the sender's reservation (obu/core/obu_tx.c), so the
     # jitter is measured and reported per role, and the bound holds the
     # longest gaps: no OBU is silent for more than two periods plus a margin.
     stamps = beacon_stamps(a.run_dir)
