@@ -14,9 +14,13 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fcntl.h>
+#include <sstream>
 #include <string>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
+#include <vector>
 
 #include <cjson/cJSON.h>
 
@@ -31,18 +35,43 @@ extern "C" {
 
 static std::string g_bin, g_data, g_err, g_tmp;
 
+/* Runs cp-eval itself (fork and exec, no shell) with the space-separated
+ * arguments, stdout captured, stderr to g_err; its exit status, -1 if it
+ * did not exit. */
 static int run(const std::string &args, std::string &out)
 {
-    const std::string cmd = g_bin + " " + args + " 2>" + g_err;
-    FILE *p = popen(cmd.c_str(), "r");
-    if (!p)
+    std::vector<std::string> words{g_bin};
+    std::istringstream in(args);
+    for (std::string w; in >> w;)
+        words.push_back(w);
+    std::vector<char *> argv;
+    for (std::string &w : words)
+        argv.push_back(w.data());
+    argv.push_back(nullptr);
+    int fd[2];
+    if (pipe(fd) != 0)
         return -1;
+    const pid_t pid = fork();
+    if (pid < 0)
+        return -1;
+    if (pid == 0) {
+        const int err = open(g_err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+        if (err < 0 || dup2(fd[1], 1) < 0 || dup2(err, 2) < 0)
+            _exit(127);
+        close(fd[0]);
+        execv(argv[0], argv.data());
+        _exit(127);
+    }
+    close(fd[1]);
     char buf[4096];
-    std::size_t k;
+    ssize_t k;
     out.clear();
-    while ((k = fread(buf, 1, sizeof buf, p)) > 0)
-        out.append(buf, k);
-    const int st = pclose(p);
+    while ((k = read(fd[0], buf, sizeof buf)) > 0)
+        out.append(buf, static_cast<std::size_t>(k));
+    close(fd[0]);
+    int st = 0;
+    if (waitpid(pid, &st, 0) != pid)
+        return -1;
     return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
