@@ -2,7 +2,7 @@
 # brings up lcm-logger, cp-chemu, cp-detect (optional), one cp-obu per
 # vehicle of faults_n4.json and cp-world, lets faults be injected by daemon
 # name, and stops everything with SIGINT at the end. Every start, stop and
-# fault is written to $OUT/events.csv (monotonic seconds, event, daemon) so
+# fault is written to $OUT/events.csv (wall-clock seconds, event, daemon) so
 # the checker can measure recovery against the LCM log.
 set -uo pipefail
 SRC=${CPOBU_SOURCE_DIR:?} BLD=${CPOBU_BUILD_DIR:?}
@@ -20,8 +20,10 @@ declare -A PID
 # cannot tell from a fault.
 OBU_SETS=(--set seed=1 --set cycle_ms=1000 --set objective=paper)
 
-now_s() { "$PY" -c 'import time; print("%.6f" % time.clock_gettime(time.CLOCK_REALTIME))'; }
-event() { echo "$(now_s),$1,$2" >>"$OUT/events.csv"; }   # wall seconds, event, daemon
+# Bash's own wall clock: no process is started, so an event's time is the
+# moment of the fault, not a Python start-up (hundreds of ms on the loaded
+# machine) after it.
+event() { echo "${3:-$EPOCHREALTIME},$1,$2" >>"$OUT/events.csv"; }   # wall seconds, event, daemon[, when]
 
 start_daemon() { # name cmd...
   local name=$1; shift
@@ -56,8 +58,11 @@ bring_up() { # [detect]
 # and the same command line again.
 kill_hard() { kill -KILL "${PID[$1]}" 2>/dev/null; wait "${PID[$1]}" 2>/dev/null; event kill "$1"; unset "PID[$1]"; }
 stop_clean() { kill -INT "${PID[$1]}" 2>/dev/null; wait "${PID[$1]}" 2>/dev/null; event stop "$1"; unset "PID[$1]"; }
-pause() { kill -STOP "${PID[$1]}"; event pause "$1"; }
-resume() { kill -CONT "${PID[$1]}"; event resume "$1"; }
+# A pause and a resume are both stamped just before their signal, so from
+# the logged pause plus a syscall's time to the logged resume the daemon was
+# truly stopped: nothing it stamped can fall there.
+pause() { local t=$EPOCHREALTIME; kill -STOP "${PID[$1]}"; event pause "$1" "$t"; }
+resume() { local t=$EPOCHREALTIME; kill -CONT "${PID[$1]}"; event resume "$1" "$t"; }
 rss_kb() { awk '/^VmRSS:/ {print $2}' "/proc/${PID[$1]}/status" 2>/dev/null; }
 
 # The helper the ego granted most recently (from its log), or empty.
