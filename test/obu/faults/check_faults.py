@@ -4,8 +4,10 @@ claim with the measured number, and 'N passed, M failed'; exit 1 on failure.
 
   --kill-helper H   helper H was SIGKILLed mid-stream: its partial frame
                     closes within frame_idle_ms + 50 ms of its last delivered
-                    fragment (by the logger's clock), and the first cycle
-                    after the kill selects a full set without it
+                    fragment (by the logger's clock), no cycle after the
+                    kill selects fewer helpers than it heard Acks from (up to
+                    M), and the first that heard M selects a full set
+                    without it, at most two short-heard cycles later
   --restarts        every restart (stop, then start of the same daemon) is
                     recovered within two cycles: a full selection and helper
                     frames flowing again
@@ -97,16 +99,37 @@ def check_kill(ck, run_dir, run, helper, evs):
         ck.check(dt is not None and dt <= FRAME_IDLE_S + CLOSE_SLACK_S,
                  f"partial frame {fid} of the killed helper closed {dt * 1000 if dt is not None else float('nan'):.0f} ms "
                  f"after its last fragment reached the bus (limit {(FRAME_IDLE_S + CLOSE_SLACK_S) * 1000:.0f} ms)")
-    # The first cycle whose request went out after the kill (its start is
-    # the report time less the collect window and the decision).
+    # Cycles whose request went out after the kill (a cycle's start is its
+    # report time less the collect window and the decision).
     after = [(t, c) for t, c in cycles(run) if c.needed_help and t - (c.collect_us + c.total_us) / 1e6 > tk]
-    ok = bool(after) and full_selection(after[0][1], without=helper)
-    rec = after[0][0] - tk if after else float("nan")
-    sel = list(after[0][1].selected_ids[: after[0][1].n_selected]) if after else []
-    ck.check(ok, f"first cycle after the kill selected {sel}, a full set without helper {helper}")
-    ck.check(rec <= CYCLE_S + 0.5, f"replacement decided {rec:.2f} s after the kill (the next cycle: "
-                                   f"<= {CYCLE_S + 0.5:.2f} s)")
-    print(f"MEASURE kill_helper replacement_s={rec:.3f}")
+    for t, c in after[:3]:
+        print(f"INFO cycle {c.seq} at +{t - tk:.2f} s: candidates "
+              f"{list(c.candidate_ids[: c.n_candidates])} selected {list(c.selected_ids[: c.n_selected])}")
+    ghost = [c.seq for t, c in after if helper in c.candidate_ids[: c.n_candidates]]
+    ck.check(not ghost, f"the killed helper {helper} is no candidate after its kill (cycles {ghost})")
+    # Every cycle selects as many helpers as it heard Acks from (up to M): a
+    # lost Ack or request is the channel's doing, a smaller selection is not.
+    short = [c.seq for t, c in after if c.n_selected < min(M, c.n_candidates)]
+    ck.check(bool(after) and not short, f"every cycle after the kill selects min({M}, Acks heard) helpers "
+                                        f"({len(after)} cycles, short: {short})")
+    # The replacement: the first cycle that heard Acks from M live helpers
+    # selects all of them. The sidelink may lose a cycle's request or Acks:
+    # the streaming helpers' reservations fill many subframes, and one that
+    # holds the ego's beacon resource leaves that helper deaf to the ego by
+    # half duplex until one side reselects (a kept run lost 8 of 11 ego
+    # packets a second at both helpers so, docs/protocol.md). So up to two
+    # short-heard cycles may come first.
+    full = [(i, t, c) for i, (t, c) in enumerate(after) if c.n_candidates >= M]
+    ok = bool(full) and full_selection(full[0][2], without=helper)
+    sel = list(full[0][2].selected_ids[: full[0][2].n_selected]) if full else []
+    ck.check(ok, f"first cycle after the kill with {M} Acks selected {sel}, a full set without helper {helper}")
+    skipped = full[0][0] if full else len(after)
+    rec = full[0][1] - tk if full else float("nan")
+    limit = (1 + min(skipped, 2)) * CYCLE_S + 0.5
+    ck.check(skipped <= 2 and rec <= limit,
+             f"replacement decided {rec:.2f} s after the kill, {skipped} short-heard cycle(s) before it "
+             f"(at most 2; limit {limit:.2f} s)")
+    print(f"MEASURE kill_helper replacement_s={rec:.3f} skipped_cycles={skipped}")
 
 
 def first_output(run_dir, run, daemon, after):
@@ -167,9 +190,11 @@ def check_stall(ck, run, name, evs, rss0, rss1):
     tp = next(t for t, e, d in evs if e == "pause" and d == name)
     tr = next(t for t, e, d in evs if e == "resume" and d == name)
     fused = [(t / 1e6, m) for t, ch, m in run.by_type.get("fused_objects_t", []) if ch == "FUSED_0"]
-    # by the publisher's own stamp: a logger that lags under load logs an
-    # output sent just before the stop after it
-    during = [t for t, m in fused if tp + 0.5 < m.utime / 1e6 < tr]
+    # By the publisher's own stamp (a logger that lags under load logs an
+    # output sent just before the stop after it). Both events are stamped
+    # just before their signal (fault_lib.sh), so (tp + 0.1 s, tr) is wholly
+    # inside the stop.
+    during = [t for t, m in fused if tp + 0.1 < m.utime / 1e6 < tr]
     ck.check(not during, f"no FUSED output while {name} was stopped ({len(during)})")
     # Caught up: a FUSED anchored on an ego frame captured after the resume,
     # within 1 s beyond the cadence FUSED had before the stall (on a loaded
