@@ -6,6 +6,7 @@
 #include <unistd.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -252,6 +253,12 @@ std::vector<std::uint8_t> helper_msg(int helper, std::int64_t frame_id, const st
     return buf;
 }
 
+/* The fake clock of the tests that turn the source table over: ahead of
+ * every real time the earlier tests used (a fixed start would lie behind
+ * them on a machine up for less than it, and their sources would look live),
+ * and never going back from one test to the next. */
+static cp_mono_ns_t fake_now;
+
 /* Helpers come and go: after 10 x the table of distinct helpers, each heard
  * once, a new helper still gets a source; live helpers are never replaced. */
 static void test_sources_evicted(void **state)
@@ -259,7 +266,7 @@ static void test_sources_evicted(void **state)
     Fixture &f = *static_cast<Fixture *>(*state);
     const std::vector<std::uint8_t> j = small_jpeg(64, 48);
     const DetectStats b = f.node.stats();
-    cp_mono_ns_t t = 1000 * CP_NS_PER_S;
+    cp_mono_ns_t t = cp_mono_now() + 1000 * CP_NS_PER_S;
     for (int k = 0; k < 10 * CP_MAX_HELPERS; ++k) {
         t += kSourceIdleNs / 4;              /* 4 newcomers per idle period: the table turns over */
         const std::vector<std::uint8_t> m = helper_msg(100 + k, 1, j);
@@ -276,8 +283,9 @@ static void test_sources_evicted(void **state)
         f.node.on_helper(m.data(), static_cast<int>(m.size()), t + k);
     }
     assert_int_equal(f.node.stats().sources_full - b.sources_full, 1);
+    fake_now = t + CP_MAX_HELPERS;
     while (f.node.pending())
-        (void)f.node.step(cp_mono_now());
+        (void)f.node.step(fake_now);
 }
 
 /* Truth of 10 x the store's vehicles, then a vehicle's own: its frame is
@@ -301,10 +309,12 @@ static void test_gt_store_evicts(void **state)
     }
     const std::vector<std::uint8_t> g7 = gt_msg(7, 3);
     f.node.on_gt(g7.data(), static_cast<int>(g7.size()));
+    /* after the last test's live helpers went idle (it ran on the fake clock) */
+    fake_now = std::max(fake_now, cp_mono_now()) + 10 * kSourceIdleNs;
     const std::vector<std::uint8_t> m = helper_msg(7, 3, small_jpeg(640, 480));
-    f.node.on_helper(m.data(), static_cast<int>(m.size()), cp_mono_now());
+    f.node.on_helper(m.data(), static_cast<int>(m.size()), fake_now);
     while (f.node.pending())
-        (void)f.node.step(cp_mono_now());
+        (void)f.node.step(fake_now);
     const Counts *c = f.node.eval_counts(7);
     std::printf("truth of %d vehicles, then vehicle 7's: evaluated %lld frame(s), %lld rings reused\n",
                 10 * CP_MAX_VEHICLES, c ? c->n_frames : -1LL, f.node.stats().gt_evicted);
