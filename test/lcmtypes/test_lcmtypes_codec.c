@@ -157,7 +157,9 @@ static int canary_intact(const uint8_t *c, size_t n)
         int accepted = 0;                                                          \
         for (int trial = 0; trial < 200; trial++) {                                \
             fill_random(a + 8, (size_t)size + 56);                                 \
-            int len = (int)cp_rng_range(&rng, 8, size + 64);                       \
+            /* half short of the size, half at or past it, whatever the size */ \
+            int len = trial % 2 ? (int)cp_rng_range(&rng, size, size + 64)         \
+                                : (int)cp_rng_range(&rng, 8, size - 1);            \
             const uint8_t *in = guarded_place(&g, a, len);                         \
             memset(out.canary, CANARY, sizeof out.canary);                         \
             int rc = T##_decode(in, 0, len, &out.d);                               \
@@ -175,7 +177,7 @@ static int canary_intact(const uint8_t *c, size_t n)
             assert_memory_equal(a, b, (size_t)size);                               \
             T##_decode_cleanup(&out.d);                                            \
         }                                                                          \
-        assert_true(accepted > 0 && accepted < 200);                               \
+        assert_int_equal(accepted, 100);   /* every full-length garbage decodes */  \
         guarded_fini(&g);                                                          \
         free(a);                                                                   \
         free(b);                                                                   \
