@@ -36,6 +36,7 @@ import argparse
 import json
 import math
 import os
+import re
 import subprocess
 import sys
 import tempfile
@@ -379,17 +380,27 @@ def main():
             f"{got} frames in {total_s:.1f} granted helper-seconds: {rate:.2f} per second >= {a.min_frame_rate}, "
             f"{share:.2f} of the {total_offered} camera frames offered >= {a.min_frame_share}")
     helpers = sorted({h for h, _ in sent})
+    # Packets cp-chemu's transmit queue refused never went on the air, so
+    # the link statistics do not hold them: they are taken out of the
+    # fragments sent (nearly all of them are fragments of a burst).
+    overflow = {}
+    chemu_log = os.path.join(a.run_dir, "logs", "cp-chemu.log")
+    if os.path.exists(chemu_log):
+        for m in re.finditer(r"queue of OBU (\d+) full \(\d+\), (\d+) dropped", open(chemu_log, errors="replace").read()):
+            overflow[int(m.group(1))] = max(overflow.get(int(m.group(1)), 0), int(m.group(2)))
     n_loss = 0
     for h in helpers:
         fs = sum(len(v) for (s, _), v in sent.items() if s == h)
         fd = sum(len(v) for (s, _), v in delivered.items() if s == h)
-        if fs < 300 or h not in stats or stats[h][0] == 0:
+        on_air = fs - min(overflow.get(h, 0), fs)
+        if on_air < 300 or h not in stats or stats[h][0] == 0:
             continue        # a brief grant is too few (and too bursty) fragments to compare
         link_loss = 1 - stats[h][1] / stats[h][0]
-        frag_loss = 1 - fd / fs
+        frag_loss = 1 - fd / on_air
         n_loss += 1
         c.check(abs(frag_loss - link_loss) <= 0.10,
-                f"helper {h}: fragment loss {frag_loss:.3f} vs emulator link loss {link_loss:.3f} ({fs} fragments)")
+                f"helper {h}: fragment loss {frag_loss:.3f} vs emulator link loss {link_loss:.3f} ({on_air} "
+                f"fragments on the air, {fs - on_air} refused by the emulator's queue)")
 
     c.check(n_loss >= 1, f"{n_loss} helpers streamed enough (>= 300 fragments) for the loss comparison")
 
