@@ -103,6 +103,23 @@ void sl_emu_on_vehicle_state(sl_emu_t *e, const cp_vehicle_state_t *s, int64_t n
         sl_emu_place_background(e, s->x, s->y);
 }
 
+/* An OBU numbers its OTA_TX packets one by one (obu/core/obu_tx.c), so a
+ * gap is what the bus lost between it and us: not the air's doing, and not
+ * in the link statistics. */
+static void note_tx_seq(sl_emu_t *e, sl_emu_obu_t *o, int64_t seq)
+{
+    int64_t restarts = o->tx_seq.restarts;
+    int64_t gap = cp_seq_note(&o->tx_seq, seq);
+    e->bus_restarts += o->tx_seq.restarts - restarts;
+    if (gap == 0)
+        return;
+    e->bus_lost += gap;
+    if (++e->bus_gaps <= 3 || e->bus_gaps % 100 == 0)   /* a flood of warnings is a load of its own */
+        CP_WARN(EV_BUS_LOSS, "OTA_TX of OBU %d: %lld packets lost on the bus before seq %lld (%lld from it, "
+                "%lld in all)", o->vehicle_id, (long long)gap, (long long)seq, (long long)o->tx_seq.lost,
+                (long long)e->bus_lost);
+}
+
 int sl_emu_on_ota_tx(sl_emu_t *e, const void *buf, int len)
 {
     cp_ota_packet_t *pp = &e->rx_scratch;   /* 1.4 kB: not on the stack */
@@ -130,6 +147,7 @@ int sl_emu_on_ota_tx(sl_emu_t *e, const void *buf, int len)
         return CP_ERR_UNKNOWN;
     }
     sl_emu_obu_t *o = &e->obu[i];
+    note_tx_seq(e, o, p.seq);
     if (o->q_len == SL_EMU_QUEUE_CAP) {
         o->overflow++;
         e->q_overflow++;

@@ -47,6 +47,7 @@
 #include "cp_link_stats_t.h"
 #include "cp_ota_packet_t.h"
 #include "cp_rng.h"
+#include "cp_seq.h"
 #include "cp_vehicle_state_t.h"
 #include "grid.h"
 #include "pathloss.h"
@@ -126,6 +127,8 @@ typedef struct {
     int q_head, q_len;
     int64_t overflow;
     int64_t tx_packets;
+    cp_seq_track_t tx_seq;     /* its OTA_TX numbers: gaps are bus loss */
+    int64_t rx_seq;            /* deliveries published to it (ota rx_seq) */
 } sl_emu_obu_t;
 
 typedef struct {
@@ -186,6 +189,7 @@ typedef struct {
     float cbr_last;
     int64_t rx_malformed, rx_unknown, q_overflow, deliv_overflow, tx_overflow;
     int64_t delivered_total, sent_total;
+    int64_t bus_lost, bus_gaps, bus_restarts;   /* OTA_TX numbers lost, gaps, restarts: all OBUs */
     int64_t stats_seq;
     int64_t next_stats_sf;
     cp_link_stats_t stats_msg;

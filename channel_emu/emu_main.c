@@ -185,12 +185,13 @@ int sl_daemon_main(int argc, char **argv)
         if (emu.stats_seq != last_logged) {
             last_logged = emu.stats_seq;
             CP_INFO(EV_STATS, "period %lld: sent=%lld delivered=%lld cbr=%.3f malformed=%lld unknown=%lld "
-                    "overflow=%lld slips=%lld publish_failures=%lld tick_max=%lld us "
+                    "overflow=%lld bus_lost=%lld slips=%lld publish_failures=%lld tick_max=%lld us "
                     "late p50/p99/max=%.0f/%.0f/%.0f us",
                     (long long)emu.stats_msg.seq, (long long)emu.sent_total,
                     (long long)emu.delivered_total, (double)emu.stats_msg.cbr,
                     (long long)emu.rx_malformed, (long long)emu.rx_unknown,
-                    (long long)emu.q_overflow, (long long)slips, (long long)pc.pub_fail,
+                    (long long)emu.q_overflow, (long long)emu.bus_lost, (long long)slips,
+                    (long long)pc.pub_fail,
                     (long long)(tick_max / 1000),
                     (double)emu.stats_msg.late_p50_us, (double)emu.stats_msg.late_p99_us,
                     (double)emu.stats_msg.late_max_us);
@@ -199,9 +200,11 @@ int sl_daemon_main(int argc, char **argv)
         sf++;
     }
     cp_service_stopping(&svc);
-    CP_INFO(EV_STOP, "stop (signal %d) after %lld subframes: sent=%lld delivered=%lld slips=%lld",
+    CP_INFO(EV_STOP, "stop (signal %d) after %lld subframes: sent=%lld delivered=%lld slips=%lld; "
+            "OTA_TX lost on the bus %lld (in %lld gaps), sequence restarts %lld",
             (int)cp_stop_signal, (long long)sf, (long long)emu.sent_total,
-            (long long)emu.delivered_total, (long long)slips);
+            (long long)emu.delivered_total, (long long)slips, (long long)emu.bus_lost,
+            (long long)emu.bus_gaps, (long long)emu.bus_restarts);
     lcm_unsubscribe(lc, s1);
     lcm_unsubscribe(lc, s2);
     lcm_destroy(lc);

@@ -88,9 +88,13 @@ void sl_emu_deliver_due(sl_emu_t *e, int64_t now_ns, sl_emu_publish_fn pub, void
         if (d->due_ns > now_ns)
             break;
         d->pkt.deliver_utime = e->t0_wall_us + (d->due_ns - e->t0_ns) / 1000;
-        int len = cp_ota_packet_t_encode(e->enc, 0, (int)sizeof e->enc, &d->pkt);
-        for (int r = 0; r < SL_EMU_MAX_OBU && len > 0; r++) {
+        for (int r = 0; r < SL_EMU_MAX_OBU; r++) {
             if (!(d->mask >> r & 1))
+                continue;
+            /* numbered per receiver, so it can tell the bus's losses from the air's */
+            d->pkt.rx_seq = ++e->obu[r].rx_seq;
+            int len = cp_ota_packet_t_encode(e->enc, 0, (int)sizeof e->enc, &d->pkt);
+            if (len <= 0)
                 continue;
             char ch[CP_CHANNEL_MAX];
             if (pub)

@@ -20,10 +20,11 @@ enum {
     EV_STOP = 411,
     EV_SLIP = 412,
     EV_STATS = 413,
-    EV_LCM = 414
+    EV_LCM = 414,
+    EV_BUS_LOSS = 415      /* gaps in an OBU's OTA_TX sequence: lost on the bus */
 };
 
 CP_EV_IN_RANGE(EV_MALFORMED, CP_EV_SIDELINK_FIRST);
-CP_EV_IN_RANGE(EV_LCM, CP_EV_SIDELINK_FIRST);
+CP_EV_IN_RANGE(EV_BUS_LOSS, CP_EV_SIDELINK_FIRST);
 
 #endif

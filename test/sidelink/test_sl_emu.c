@@ -21,6 +21,8 @@ typedef struct {
     int64_t max_latency_us;    /* deliver_utime - utime */
     int64_t min_latency_us;
     uint64_t hash;
+    int64_t last_rx_seq[8];    /* rx_seq of the last delivery per receiver */
+    int rx_seq_breaks;         /* deliveries not numbered last + 1 */
 } cap_t;
 
 static void capture(void *ctx, const char *channel, const void *buf, int len)
@@ -39,6 +41,9 @@ static void capture(void *ctx, const char *channel, const void *buf, int len)
     c->rx[id]++;
     static cp_ota_packet_t p;
     assert_true(cp_ota_packet_t_decode(buf, 0, len, &p) > 0);
+    if (p.rx_seq != c->last_rx_seq[id] + 1)
+        c->rx_seq_breaks++;
+    c->last_rx_seq[id] = p.rx_seq;
     int64_t lat = p.deliver_utime - p.utime;
     if (lat > c->max_latency_us)
         c->max_latency_us = lat;
@@ -57,6 +62,8 @@ static void state(int id, int role, double x, int64_t now_ns)
     sl_emu_on_vehicle_state(&emu, &s, now_ns);
 }
 
+static int64_t next_seq[8];   /* each OBU numbers its OTA_TX packets */
+
 static int send(int src, int dst, int air_bytes, int64_t sf)
 {
     static cp_ota_packet_t p;
@@ -65,6 +72,7 @@ static int send(int src, int dst, int air_bytes, int64_t sf)
     p.utime = T0_US + sf * 1000;   /* wall clock of that subframe */
     p.src_id = src;
     p.dst_id = dst;
+    p.seq = next_seq[src]++;
     p.priority = 4;
     p.air_bytes = (int16_t)air_bytes;
     p.rri_ms = 100;
@@ -100,6 +108,7 @@ static void init_pdb(int perfect, double bg_density, uint64_t seed, int pdb_ms)
     cfg.bg_density = bg_density;
     cfg.seed = (long long)seed;
     assert_int_equal(sl_emu_init(&emu, &cfg, T0_NS, T0_US), 0);
+    memset(next_seq, 0, sizeof next_seq);   /* the OBUs start afresh with it */
 }
 
 static void init(int perfect, double bg_density, uint64_t seed) { init_pdb(perfect, bg_density, seed, 0); }
@@ -129,6 +138,40 @@ static void test_perfect_broadcast(void **state_)
     }
     assert_true(c.last.late_max_us <= 1000.0f);
     assert_int_equal(c.last.rx_malformed, 0);
+}
+
+/* Gaps in an OBU's OTA_TX numbers are bus loss, counted apart from the air's
+ * (LINK_STATS stays exact); a number going back is a restart; every
+ * receiver's deliveries are numbered 1, 2, 3... so it can do the same. */
+static void test_bus_loss_told_apart(void **state_)
+{
+    (void)state_;
+    init(1, 0.0, 1);
+    cap_t c = {.min_latency_us = INT64_MAX};
+    double x[4] = {0, 0, 50, 100};
+    int sent[4] = {0};
+    run(&c, 0, 1000, x, 3, -1, 190, sent);
+    assert_int_equal(emu.bus_lost, 0);
+    next_seq[2] += 3;                            /* three of OBU 2's packets lost on the bus */
+    run(&c, 1000, 2000, x, 3, -1, 190, sent);
+    next_seq[3] += 1;
+    run(&c, 2000, 2500, x, 3, -1, 190, sent);
+    assert_int_equal(emu.bus_lost, 4);
+    assert_int_equal(emu.bus_gaps, 2);
+    assert_int_equal(emu.obu[1].tx_seq.lost, 3);  /* slot 1: OBU 2, the second to appear */
+    assert_int_equal(emu.bus_restarts, 0);
+    next_seq[2] = 0;                             /* OBU 2 restarted: not loss */
+    run(&c, 2500, 3100, x, 3, -1, 190, sent);
+    run(&c, 3100, 3300, x, 3, -1, 190, NULL);    /* drain */
+    assert_int_equal(emu.bus_lost, 4);
+    assert_int_equal(emu.bus_restarts, 1);
+    /* the air lost nothing (perfect), and the statistics say so */
+    assert_int_equal(c.rx[1], sent[2] + sent[3]);
+    for (int i = 0; i < c.last.n_links; i++)
+        assert_int_equal(c.last.links[i].sent, c.last.links[i].delivered);
+    assert_int_equal(c.rx_seq_breaks, 0);
+    for (int id = 1; id <= 3; id++)
+        assert_int_equal(c.last_rx_seq[id], c.rx[id]);
 }
 
 static void test_unicast_and_parts(void **state_)
@@ -313,6 +356,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_perfect_broadcast),
         cmocka_unit_test(test_unicast_and_parts),
+        cmocka_unit_test(test_bus_loss_told_apart),
         cmocka_unit_test(test_losses_by_distance),
         cmocka_unit_test(test_bad_input_counted),
         cmocka_unit_test(test_background_and_determinism),
