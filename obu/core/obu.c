@@ -164,6 +164,19 @@ static void malformed(obu_t *o, const char *what, const char *channel, unsigned 
     CP_WARN(OBU_EV_MALFORMED, "malformed %s on %s (%u bytes)", what, channel, size);
 }
 
+/* cp-chemu numbers its deliveries to us (rx_seq, 0: unnumbered), so a gap
+ * is what the bus dropped (a full socket buffer while we were slow), which
+ * the link estimate would otherwise take for the air's loss. */
+static void note_bus_seq(obu_ctx_t *c, int64_t rx_seq)
+{
+    if (rx_seq <= 0)
+        return;
+    int64_t gap = cp_seq_note(&c->cnt.bus_rx, rx_seq);
+    if (gap > 0 && (++c->cnt.bus_gaps <= 3 || c->cnt.bus_gaps % 100 == 0))
+        CP_WARN(OBU_EV_BUS_LOSS, "%lld deliveries lost on the bus before OTA_RX %lld (%lld in %lld gaps so far)",
+                (long long)gap, (long long)rx_seq, (long long)c->cnt.bus_rx.lost, (long long)c->cnt.bus_gaps);
+}
+
 /* One handler per subscribed channel type, so nothing dispatches on names. */
 static void on_ota_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)
 {
@@ -175,6 +188,7 @@ static void on_ota_raw(const lcm_recv_buf_t *rb, const char *channel, void *user
         malformed(o, "OTA packet", channel, rb->data_size);
         return;
     }
+    note_bus_seq(&o->ctx, p->rx_seq);
     on_ota(o, p, obu_sec_heard_at(&o->ctx, rb->recv_utime));
 }
 
@@ -368,10 +382,12 @@ void obu_log_counters(const obu_t *o, int signal, int64_t lcm_errors)
 {
     const obu_counters_t *c = &o->ctx.cnt;
     CP_INFO(OBU_EV_STOP, "stopping on signal %d: rx %lld (malformed %lld, unknown type %lld, bad sender %lld), "
-            "tx %lld packets %lld bytes (%lld errors), lcm errors %lld",
+            "tx %lld packets %lld bytes (%lld errors), lcm errors %lld; OTA_RX lost on the bus %lld "
+            "(in %lld gaps), numbering restarts %lld",
             signal, (long long)c->rx_total, (long long)c->rx_malformed, (long long)c->rx_unknown_kind,
             (long long)c->rx_bad_sender, (long long)c->tx_packets, (long long)c->tx_bytes,
-            (long long)c->tx_errors, (long long)lcm_errors);
+            (long long)c->tx_errors, (long long)lcm_errors, (long long)c->bus_rx.lost,
+            (long long)c->bus_gaps, (long long)c->bus_rx.restarts);
     const nbr_table_t *nb = &o->ctx.nb;
     CP_INFO(OBU_EV_STOP, "beacons: %lld received; implausible: %lld not finite, %lld position, %lld speed, "
             "%lld lane, %lld tx power, %lld delay, %lld visual range, %lld demand, %lld ratio, %lld acceleration, "

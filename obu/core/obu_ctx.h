@@ -17,6 +17,7 @@
 #include "obu_limits.h"
 #include "obu_sec.h"
 #include "plausibility.h"
+#include "cp_seq.h"
 
 typedef struct {
     int64_t mono_ns;    /* CLOCK_MONOTONIC, deadlines and periods */
@@ -29,6 +30,8 @@ typedef struct {
     int64_t beacons_rx;
     int64_t implausible[PLAUS_N_REASONS];   /* beacons that failed a check, by reason */
     int64_t own_state_bad;                  /* own vehicle states refused */
+    cp_seq_track_t bus_rx;                  /* OTA_RX rx_seq: gaps are what the bus lost */
+    int64_t bus_gaps;                       /* gaps seen in it (count) */
 } obu_counters_t;
 
 /* Clock for durations inside one step (phase timings, the solver's

@@ -44,8 +44,18 @@ static void on_tx(const lcm_recv_buf_t *rb, const char *ch, void *user)
             continue;
         }
         char rx[CP_CHANNEL_MAX];
-        (void)lcm_publish(tb->lc, cp_channel(rx, CP_CH_OTA_RX, dst), rb->data, rb->data_size);
+        cp_channel(rx, CP_CH_OTA_RX, dst);
         tb->relayed++;
+        if (!tb->number_rx) {
+            (void)lcm_publish(tb->lc, rx, rb->data, rb->data_size);
+            continue;
+        }
+        p.rx_seq = ++tb->rx_seq[i];
+        if (tb->bus_drop && tb->bus_drop(tb->bus_drop_ctx, &p, dst)) {
+            tb->bus_dropped[i]++;
+            continue;
+        }
+        (void)CP_PUBLISH(tb->lc, rx, cp_ota_packet_t, &p, tb->buf, sizeof tb->buf);
     }
 }
 

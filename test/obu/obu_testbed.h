@@ -31,6 +31,13 @@ typedef struct {
     tb_drop_fn drop;
     void *drop_ctx;
     int64_t relayed, dropped;
+    /* Numbering as cp-chemu does (ota rx_seq per receiver), and a bus that
+     * loses numbered deliveries (bus_drop, as a full socket buffer would). */
+    int number_rx;
+    int64_t rx_seq[TB_MAX_OBUS];
+    tb_drop_fn bus_drop;
+    void *bus_drop_ctx;
+    int64_t bus_dropped[TB_MAX_OBUS];
     int muted[TB_MAX_OBUS];      /* an OBU whose transmissions vanish */
     uint8_t buf[4096];
 } testbed_t;

@@ -818,6 +818,51 @@ static void test_d12_camera_restart_accepted(void **state)
 
 /* ---- D13: limits are checked across components at start-up -------------- */
 
+/* ---- bus loss: told from the air's loss by the receiver's numbering ----- */
+
+static int every_7th_to_ego(void *ctx, const cp_ota_packet_t *p, int32_t dst)
+{
+    (void)ctx;
+    return dst == 0 && p->rx_seq % 7 == 0;
+}
+
+static int air_loses_a_fifth(void *ctx, const cp_ota_packet_t *p, int32_t dst)
+{
+    (void)ctx;
+    (void)dst;
+    return p->seq % 5 == 2;
+}
+
+/* Twice the nominal load is what fills a socket buffer; here the bus drops
+ * every 7th numbered delivery to the ego, the air a fifth of all packets
+ * (never numbered): the ego counts exactly the bus's losses, helpers none,
+ * and a numbering restart (cp-chemu restarted) is no loss. */
+static void test_bus_loss_counted_apart(void **state)
+{
+    (void)state;
+    tb.number_rx = 1;
+    tb.drop = air_loses_a_fifth;
+    tb.bus_drop = every_7th_to_ego;
+    run(4000, 0);
+    const cp_seq_track_t *bus = &ego.ctx.cnt.bus_rx;
+    printf("bus: %lld deliveries to the ego dropped, %lld counted lost (%lld gaps); air dropped %lld\n",
+           (long long)tb.bus_dropped[0], (long long)bus->lost, (long long)ego.ctx.cnt.bus_gaps,
+           (long long)tb.dropped);
+    assert_true(tb.bus_dropped[0] >= 10 && tb.dropped >= 10);
+    /* the last delivery may be the dropped one, not yet followed by a number */
+    assert_true(bus->lost == tb.bus_dropped[0] || bus->lost == tb.bus_dropped[0] - 1);
+    assert_int_equal(ego.ctx.cnt.bus_gaps, bus->lost);   /* one at a time */
+    assert_int_equal(bus->restarts, 0);
+    assert_int_equal(h1.ctx.cnt.bus_rx.lost, 0);
+    assert_true(h1.ctx.cnt.bus_rx.seen > 20);
+    int64_t lost = bus->lost;
+    tb.bus_drop = NULL;
+    memset(tb.rx_seq, 0, sizeof tb.rx_seq);   /* numbering starts over */
+    run(1000, 0);
+    assert_int_equal(bus->lost, lost);
+    assert_int_equal(bus->restarts, 1);
+}
+
 static void test_d13_cross_daemon_limits(void **state)
 {
     (void)state;
@@ -871,6 +916,7 @@ int main(int argc, char **argv)
         cmocka_unit_test(test_d11_reassembly_helper_table_evicts),
         cmocka_unit_test_setup_teardown(test_d12_helper_restart_followed, setup_one, teardown),
         cmocka_unit_test_setup_teardown(test_d12_camera_restart_accepted, setup_one, teardown),
+        cmocka_unit_test_setup_teardown(test_bus_loss_counted_apart, setup_one, teardown),
         cmocka_unit_test(test_d13_cross_daemon_limits),
     };
     struct CMUnitTest run[sizeof tests / sizeof tests[0]];
