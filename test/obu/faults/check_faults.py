@@ -11,6 +11,10 @@ claim with the measured number, and 'N passed, M failed'; exit 1 on failure.
   --restarts        every restart (stop, then start of the same daemon) is
                     recovered within two cycles: a full selection and helper
                     frames flowing again
+  --bus-loss NAME   OBU NAME was paused while deliveries kept coming: it
+                    counts the bus's losses (gaps in ota rx_seq), none of
+                    them before the pause, no more than were delivered
+                    during it, and keeps deciding after
   --stall NAME      NAME was paused (SIGSTOP) and resumed: FUSED output
                     catches up within 1 s of the resume; --rss0/--rss1 (kB)
                     bound its memory growth
@@ -222,12 +226,59 @@ def check_stall(ck, run, name, evs, rss0, rss1):
         ck.check(rss1 - rss0 <= 20 * 1024, f"{name} resident memory {rss0} -> {rss1} kB (growth <= 20 MB)")
 
 
+def rx_seq_times(run_dir, rx_id):
+    """rx_seq -> when the logger received that delivery on OTA_RX_<rx_id>."""
+    import lcm
+
+    ota = {c.__name__: c for c in _types().values()}["ota_packet_t"]
+    out = {}
+    for ev in lcm.EventLog(os.path.join(run_dir, "run.lcmlog"), "r"):
+        if ev.channel == f"OTA_RX_{rx_id}":
+            out[ota.decode(bytes(ev.data)).rx_seq] = ev.timestamp / 1e6
+    return out
+
+
+def check_bus_loss(ck, run_dir, run, name, evs):
+    import re
+
+    tp = next(t for t, e, d in evs if e == "pause" and d == name)
+    tr = next(t for t, e, d in evs if e == "resume" and d == name)
+    log = open(os.path.join(run_dir, "logs", f"{name}.log"), errors="replace").read()
+    stop = re.search(r"OTA_RX lost on the bus (\d+) \(in (\d+) gaps\), numbering restarts (\d+)", log)
+    ck.check(stop is not None, f"{name} reported its bus loss at the stop")
+    if stop is None:
+        return
+    lost, gaps, restarts = (int(x) for x in stop.groups())
+    when = rx_seq_times(run_dir, int(name.split(".")[1]))
+    in_pause = sum(1 for t in when.values() if tp <= t <= tr)
+    print(f"MEASURE bus_loss {name} lost={lost} gaps={gaps} delivered_during_pause={in_pause}")
+    # Its socket buffer overflowed while it was stopped: some of what cp-chemu
+    # delivered then is lost, never more than was delivered (plus what was
+    # queued in the 0.5 s around), and a gap is never a restart.
+    span = max(when.values()) - min(when.values()) if when else 1.0
+    bound = in_pause + 0.5 * len(when) / max(span, 1.0)
+    ck.check(0 < lost <= bound, f"{lost} deliveries counted lost on the bus, of {in_pause} delivered during "
+                                f"the {tr - tp:.1f} s stop (at most {bound:.0f})")
+    ck.check(restarts == 0, f"no numbering restart counted ({restarts})")
+    # Each warned gap ends at a delivery the logger saw at or after the stop:
+    # what the air lost before it (there is plenty) was not taken for bus loss.
+    warned = [int(s) for s in re.findall(r"deliveries lost on the bus before OTA_RX (\d+)", log)]
+    early = [s for s in warned if s in when and when[s] < tp]
+    ck.check(bool(warned) and not early, f"{len(warned)} bus-loss warnings, none for a delivery before the "
+                                         f"stop ({early})")
+    after = [t for t, c in cycles(run) if t > tr]
+    ck.check(bool(after) and after[0] - tr <= CYCLE_S + 1.0,
+             f"the ego reported a cycle {after[0] - tr if after else float('nan'):.2f} s after its resume "
+             f"(<= {CYCLE_S + 1.0:.1f} s)")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("run_dir")
     ap.add_argument("--kill-helper", type=int)
     ap.add_argument("--restarts", action="store_true")
     ap.add_argument("--stall")
+    ap.add_argument("--bus-loss")
     ap.add_argument("--rss0", type=int, default=0)
     ap.add_argument("--rss1", type=int, default=0)
     a = ap.parse_args()
@@ -242,6 +293,8 @@ def main():
         check_restarts(ck, a.run_dir, run, evs)
     if a.stall:
         check_stall(ck, run, a.stall, evs, a.rss0, a.rss1)
+    if a.bus_loss:
+        check_bus_loss(ck, a.run_dir, run, a.bus_loss, evs)
     print(f"{ck.passed} passed, {ck.failed} failed")
     return 1 if ck.failed else 0
 
