@@ -62,7 +62,7 @@ static void state(int id, int role, double x, int64_t now_ns)
     sl_emu_on_vehicle_state(&emu, &s, now_ns);
 }
 
-static int64_t next_seq[8];   /* each OBU numbers its OTA_TX packets */
+static int64_t next_seq[16];  /* each OBU numbers its OTA_TX packets (ids 0..15) */
 
 static int send(int src, int dst, int air_bytes, int64_t sf)
 {
@@ -72,7 +72,7 @@ static int send(int src, int dst, int air_bytes, int64_t sf)
     p.utime = T0_US + sf * 1000;   /* wall clock of that subframe */
     p.src_id = src;
     p.dst_id = dst;
-    p.seq = next_seq[src]++;
+    p.seq = src >= 0 && src < 16 ? next_seq[src]++ : 0;
     p.priority = 4;
     p.air_bytes = (int16_t)air_bytes;
     p.rri_ms = 100;
