@@ -27,7 +27,7 @@ enum {
     OBU_EV_SEC_REJECT,          /* a message or fragment failed a security check */
     OBU_EV_IMPLAUSIBLE = 160,   /* a beacon failed a plausibility check (plausibility.h) */
     OBU_EV_UNBOUND,             /* a control message the protocol state does not bind to */
-    OBU_EV_BUS_LOSS = 170       /* deliveries lost on the bus (gaps in OTA_RX rx_seq) */
+    OBU_EV_BUS_LOSS = 170       /* messages lost on the bus (gaps in OTA_RX rx_seq, CAM and VEH_STATE seq) */
 };
 
 CP_EV_IN_RANGE(OBU_EV_START, CP_EV_OBU_FIRST);

@@ -118,6 +118,7 @@ void tb_publish_pose(testbed_t *tb, int32_t id, double x, double y, double headi
     cp_vehicle_state_t s;
     memset(&s, 0, sizeof s);
     s.utime = tb->wall_us;
+    s.seq = tb->state_seq[(uint32_t)id % TB_SEQ_IDS]++;
     s.vehicle_id = id;
     s.role = role;
     s.x = x;
@@ -128,8 +129,12 @@ void tb_publish_pose(testbed_t *tb, int32_t id, double x, double y, double headi
     s.length_m = 4.5;
     s.width_m = 1.8;
     char ch[CP_CHANNEL_MAX];
-    (void)CP_PUBLISH(tb->lc, cp_channel(ch, CP_CH_VEH_STATE, id), cp_vehicle_state_t, &s, tb->buf,
-                     sizeof tb->buf);
+    cp_channel(ch, CP_CH_VEH_STATE, id);
+    if (tb->local_drop && tb->local_drop(tb->local_drop_ctx, ch, s.seq)) {
+        tb->local_dropped++;
+        return;
+    }
+    (void)CP_PUBLISH(tb->lc, ch, cp_vehicle_state_t, &s, tb->buf, sizeof tb->buf);
     drain(tb);
 }
 
@@ -159,6 +164,7 @@ void tb_publish_camera(testbed_t *tb, int32_t id, int64_t frame_id, int w, int h
     memset(&f, 0, sizeof f);
     f.utime = tb->wall_us;
     f.vehicle_id = id;
+    f.seq = frame_id;
     f.frame_id = frame_id;
     f.capture_utime = tb->wall_us;
     f.camera.width = w;
@@ -170,7 +176,11 @@ void tb_publish_camera(testbed_t *tb, int32_t id, int64_t frame_id, int w, int h
     f.jpeg_size = len;
     f.jpeg = jpeg;
     char ch[CP_CHANNEL_MAX];
-    (void)CP_PUBLISH(tb->lc, cp_channel(ch, CP_CH_CAM, id), cp_camera_frame_t, &f, buf, 600 * 1024);
+    cp_channel(ch, CP_CH_CAM, id);
+    if (tb->local_drop && tb->local_drop(tb->local_drop_ctx, ch, f.seq))
+        tb->local_dropped++;
+    else
+        (void)CP_PUBLISH(tb->lc, ch, cp_camera_frame_t, &f, buf, 600 * 1024);
     drain(tb);
     free(rgb);
     free(jpeg);

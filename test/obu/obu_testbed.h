@@ -13,9 +13,12 @@
 #include "stripes.h"
 
 #define TB_MAX_OBUS 6
+#define TB_SEQ_IDS 256   /* vehicle ids numbered apart (id modulo this) */
 
 /* Return non-zero to drop the packet from src to dst. */
 typedef int (*tb_drop_fn)(void *ctx, const cp_ota_packet_t *p, int32_t dst);
+/* Return non-zero to drop a numbered local message (VEH_STATE_<id>, CAM_<id>). */
+typedef int (*tb_local_drop_fn)(void *ctx, const char *channel, int64_t seq);
 
 typedef struct {
     lcm_t *lc;
@@ -38,6 +41,12 @@ typedef struct {
     tb_drop_fn bus_drop;
     void *bus_drop_ctx;
     int64_t bus_dropped[TB_MAX_OBUS];
+    /* Vehicle states numbered per vehicle as cp-world does (camera frames
+     * carry seq = frame_id), and a bus that loses some of them. */
+    int64_t state_seq[TB_SEQ_IDS];
+    tb_local_drop_fn local_drop;
+    void *local_drop_ctx;
+    int64_t local_dropped;
     int muted[TB_MAX_OBUS];      /* an OBU whose transmissions vanish */
     uint8_t buf[4096];
 } testbed_t;

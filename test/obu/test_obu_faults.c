@@ -863,6 +863,48 @@ static void test_bus_loss_counted_apart(void **state)
     assert_int_equal(bus->restarts, 1);
 }
 
+/* The simulator's local channels to one OBU: the bus loses every 5th state
+ * to the ego and every 3rd camera frame of helper 1. */
+static int local_losses(void *ctx, const char *channel, int64_t seq)
+{
+    (void)ctx;
+    return (strcmp(channel, "VEH_STATE_0") == 0 && seq % 5 == 4) ||
+           (strcmp(channel, "CAM_1") == 0 && seq % 3 == 2);
+}
+
+static void test_local_channel_loss_counted(void **state)
+{
+    (void)state;
+    tb.number_rx = 1;
+    tb.local_drop = local_losses;
+    run(2000, 0);
+    int64_t cam_dropped = 0;
+    for (int64_t f = 0; f < 12; f++) {
+        cam_dropped += f % 3 == 2;
+        tb_publish_camera(&tb, 1, f, 160, 120, (int)f);
+        run(100, 0);
+    }
+    tb_publish_camera(&tb, 1, 12, 160, 120, 12);   /* not dropped: closes the last gap */
+    run(100, 0);
+    int64_t state_dropped = tb.local_dropped - cam_dropped;
+    const obu_counters_t *e = &ego.ctx.cnt, *h = &h1.ctx.cnt;
+    printf("local: ego's states %lld dropped, %lld counted lost (%lld gaps); helper 1's camera %lld dropped, "
+           "%lld counted lost\n", (long long)state_dropped, (long long)e->state_rx.lost, (long long)e->state_gaps,
+           (long long)cam_dropped, (long long)h->cam_rx.lost);
+    assert_true(state_dropped >= 5);
+    /* the last state may be the dropped one, not yet followed by a number */
+    assert_true(e->state_rx.lost == state_dropped || e->state_rx.lost == state_dropped - 1);
+    assert_int_equal(e->state_gaps, e->state_rx.lost);
+    assert_int_equal(h->cam_rx.lost, cam_dropped);
+    assert_int_equal(h->cam_gaps, cam_dropped);
+    assert_int_equal(h->cam_rx.seen, 13 - cam_dropped);
+    /* nothing else lost: not the helper's states, not the OTA deliveries */
+    assert_int_equal(h->state_rx.lost, 0);
+    assert_true(h->state_rx.seen >= 30);
+    assert_int_equal(e->bus_rx.lost, 0);
+    assert_int_equal(e->state_rx.restarts + h->cam_rx.restarts + h->state_rx.restarts, 0);
+}
+
 static void test_d13_cross_daemon_limits(void **state)
 {
     (void)state;
@@ -917,6 +959,7 @@ int main(int argc, char **argv)
         cmocka_unit_test_setup_teardown(test_d12_helper_restart_followed, setup_one, teardown),
         cmocka_unit_test_setup_teardown(test_d12_camera_restart_accepted, setup_one, teardown),
         cmocka_unit_test_setup_teardown(test_bus_loss_counted_apart, setup_one, teardown),
+        cmocka_unit_test_setup_teardown(test_local_channel_loss_counted, setup_one, teardown),
         cmocka_unit_test(test_d13_cross_daemon_limits),
     };
     struct CMUnitTest run[sizeof tests / sizeof tests[0]];

@@ -238,17 +238,26 @@ def rx_seq_times(run_dir, rx_id):
     return out
 
 
+def channel_times(run_dir, channel):
+    """When the logger received each message on one channel (s)."""
+    import lcm
+
+    return [ev.timestamp / 1e6 for ev in lcm.EventLog(os.path.join(run_dir, "run.lcmlog"), "r")
+            if ev.channel == channel]
+
+
 def check_bus_loss(ck, run_dir, run, name, evs):
     import re
 
     tp = next(t for t, e, d in evs if e == "pause" and d == name)
     tr = next(t for t, e, d in evs if e == "resume" and d == name)
     log = open(os.path.join(run_dir, "logs", f"{name}.log"), errors="replace").read()
-    stop = re.search(r"OTA_RX lost on the bus (\d+) \(in (\d+) gaps\), numbering restarts (\d+)", log)
+    stop = re.search(r"lost on the bus \(in gaps; numbering restarts\): OTA_RX (\d+) \((\d+); (\d+)\), "
+                     r"camera (\d+) \((\d+); (\d+)\), vehicle state (\d+) \((\d+); (\d+)\)", log)
     ck.check(stop is not None, f"{name} reported its bus loss at the stop")
     if stop is None:
         return
-    lost, gaps, restarts = (int(x) for x in stop.groups())
+    lost, gaps, restarts, cam_lost, _, cam_restarts, st_lost, _, st_restarts = (int(x) for x in stop.groups())
     when = rx_seq_times(run_dir, int(name.split(".")[1]))
     in_pause = sum(1 for t in when.values() if tp <= t <= tr)
     print(f"MEASURE bus_loss {name} lost={lost} gaps={gaps} delivered_during_pause={in_pause}")
@@ -260,9 +269,23 @@ def check_bus_loss(ck, run_dir, run, name, evs):
     ck.check(0 < lost <= bound, f"{lost} deliveries counted lost on the bus, of {in_pause} delivered during "
                                 f"the {tr - tp:.1f} s stop (at most {bound:.0f})")
     ck.check(restarts == 0, f"no numbering restart counted ({restarts})")
+    # The simulator's vehicle state to this OBU shares its socket: what it
+    # lost is counted, never more than was published meanwhile. (An ego does
+    # not take its camera, cp-detect does; a helper's camera gaps are
+    # checked in test_obu_faults.)
+    rx_id = int(name.split(".")[1])
+    ck.check(cam_lost == 0 and cam_restarts == 0, f"the ego counted no camera loss ({cam_lost}, {cam_restarts})")
+    for what, ch, n_lost, n_restarts in (("vehicle state", f"VEH_STATE_{rx_id}", st_lost, st_restarts),):
+        t = channel_times(run_dir, ch)
+        sent = sum(1 for x in t if tp <= x <= tr)
+        rate = len(t) / max(max(t) - min(t), 1.0) if t else 0.0
+        print(f"MEASURE bus_loss {name} {ch} lost={n_lost} published_during_pause={sent}")
+        ck.check(bool(t) and n_lost <= sent + 0.5 * rate,
+                 f"{what}: {n_lost} counted lost on the bus, of {sent} published during the stop")
+        ck.check(n_restarts == 0, f"{what}: no numbering restart counted ({n_restarts})")
     # Each warned gap ends at a delivery the logger saw at or after the stop:
     # what the air lost before it (there is plenty) was not taken for bus loss.
-    warned = [int(s) for s in re.findall(r"deliveries lost on the bus before OTA_RX (\d+)", log)]
+    warned = [int(s) for s in re.findall(r"messages lost on the bus before OTA_RX seq (\d+)", log)]
     early = [s for s in warned if s in when and when[s] < tp]
     ck.check(bool(warned) and not early, f"{len(warned)} bus-loss warnings, none for a delivery before the "
                                          f"stop ({early})")
