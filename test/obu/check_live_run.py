@@ -7,7 +7,7 @@ and visibility, the link estimates of its cycle reports, the configuration
 cp-obu prints), not from the daemon's own instance dump; the helper frames
 carry exactly the holes the emulator made; granted helpers deliver frames
 at a stated rate; the per-link fragment loss matches the emulator's link
-loss, for at least one helper; fused recall beats the ego alone by more
+loss over the periods the helper streamed in, for at least one helper; fused recall beats the ego alone by more
 than a stated margin. Prints one line per check and 'N passed, M failed'.
 
 Floors:
@@ -33,6 +33,7 @@ before a grant can still arrive), fused recall 0.000 and 0.050 against the
 ego's 0.000: those runs fail the recall margin (and the older hole and loss
 checks) for want of CPU, not for a wrong line."""
 import argparse
+import bisect
 import json
 import math
 import os
@@ -59,9 +60,10 @@ class Checks:
             self.failed += 1
 
 
-def ota_fragments(run_dir, ego):
+def ota_fragments(run_dir, ego, send_times=None):
     """Fragment packets the helpers sent to the ego (OTA_TX) and the ones the
-    emulator delivered (OTA_RX_<ego>), keyed (helper, frame_id)."""
+    emulator delivered (OTA_RX_<ego>), keyed (helper, frame_id). When given
+    a dict, send_times gets each helper's fragment send times (logger us)."""
     import lcm
     from run_log import _types
 
@@ -83,6 +85,8 @@ def ota_fragments(run_dir, ego):
             continue
         d = sent if ev.channel == "OTA_TX" else delivered
         d.setdefault((f.src_id, f.frame_id), set()).add(f.frag_index)
+        if send_times is not None and ev.channel == "OTA_TX":
+            send_times.setdefault(f.src_id, []).append(ev.timestamp)
     return sent, delivered
 
 
@@ -337,7 +341,10 @@ def main():
                    for m in helped if m.seq in run.instances)
     c.check(taken_ok, "the cycle reports carry the decisions the daemon logged")
 
-    sent, delivered = ota_fragments(a.run_dir, a.ego_id)
+    send_times = {}
+    sent, delivered = ota_fragments(a.run_dir, a.ego_id, send_times)
+    for v in send_times.values():
+        v.sort()
     frames = [f for f in run.msgs("helper_frame_t") if f.ego_id == a.ego_id]
     n_frag = sum(len(v) for v in sent.values())
     n_deliv = sum(len(v) for v in delivered.values())
@@ -352,11 +359,19 @@ def main():
     c.check(exact >= 0.8 * len(frames) and late <= 0.05 * n_deliv and extra <= 0.01 * n_deliv,
             f"holes match the emulator's deliveries: {exact}/{len(frames)} frames exact; fragments sent {n_frag}, "
             f"delivered {n_deliv}, late {late}, unlogged {extra}")
-    # the emulator's own report on those links agrees with what reached the ego
+    # The emulator's own report on those links agrees with what reached the
+    # ego, over the periods the helper streamed in: a helper granted for a
+    # second or two meets that second's distance and collisions, not the
+    # run's average (a 1.4 s burst at 0.49 against 0.35 for the whole run).
     stats = {}
     for m in run.msgs("link_stats_t"):
+        lo, hi = m.utime - m.period_s * 1e6, m.utime
         for l in m.links[: m.n_links]:
-            if l.rx_id == a.ego_id:
+            if l.rx_id != a.ego_id:
+                continue
+            ts = send_times.get(l.tx_id, [])
+            k = bisect.bisect_right(ts, lo)
+            if k < len(ts) and ts[k] <= hi:
                 s = stats.setdefault(l.tx_id, [0, 0])
                 s[0] += l.sent
                 s[1] += l.delivered
@@ -398,7 +413,7 @@ def main():
         link_loss = 1 - stats[h][1] / stats[h][0]
         frag_loss = 1 - fd / on_air
         n_loss += 1
-        c.check(abs(frag_loss - link_loss) <= 0.10,
+        c.check(abs(frag_loss - link_loss) <= 0.05,
                 f"helper {h}: fragment loss {frag_loss:.3f} vs emulator link loss {link_loss:.3f} ({on_air} "
                 f"fragments on the air, {fs - on_air} refused by the emulator's queue)")
 
