@@ -360,18 +360,34 @@ static double per_of(const obu_t *e, int32_t id, double dist_m)
 
 /* ---- D1: one implausible beacon must not break every decision ---------- */
 
-static void check_cycle_survives(const char *what, cp_beacon_t bad)
+/* Vehicle 50, established by four plausible beacons (so it is in the
+ * instance as an occluder), then sends bad; the cycle must go on without
+ * it and the beacon be counted under its reason. */
+static void check_cycle_survives(const char *what, cp_beacon_t bad, plaus_reason_t why)
 {
     bed_up(0);
-    run(1100, 0);                       /* request at 1000 ms, window until 1200 ms */
+    run(600, 0);
+    for (int k = 0; k < 4; k++) {              /* 12 m/s: 1.2 m a beacon */
+        cp_beacon_t good = plausible_beacon(50, 60.0 + 1.2 * k, 0);
+        forge_beacon(0, &good);
+        run(100, 0);
+    }
+    run(100, 0);                               /* request at 1000 ms, window until 1200 ms */
     bad.utime = tb.wall_us;
     forge_beacon(0, &bad);
     run(200, 0);
-    printf("D1 %-28s: %d candidates, %d selected\n", what, last_cycle[0].n_candidates,
-           last_cycle[0].n_selected);
+    int64_t counted = 0;
+    for (int r = 0; r < PLAUS_N_REASONS; r++)
+        counted += ego.ctx.cnt.implausible[r];
+    printf("D1 %-28s: %d candidates, %d selected; counted implausible %lld (as its reason %lld)\n", what,
+           last_cycle[0].n_candidates, last_cycle[0].n_selected, (long long)counted,
+           (long long)ego.ctx.cnt.implausible[why]);
+    assert_non_null(obu_neighbour(&ego, 50));    /* established: the liar was in the instance's reach */
     assert_int_equal(n_cycles[0], 1);
     assert_int_equal(last_cycle[0].n_selected, 2);
     assert_false(selected_in(&last_cycle[0], 50));
+    assert_int_equal(ego.ctx.cnt.implausible[why], 1);
+    assert_int_equal(counted, 1);
     tb_fini(&tb);
 }
 
@@ -382,19 +398,25 @@ static void test_d1_implausible_beacon_excluded(void **state)
         const char *what;
         int field;
         double value;
+        plaus_reason_t why;
     } bad[] = {
-        {"x NaN", 0, NAN},         {"x Inf", 0, INFINITY},       {"|x| > 1e12", 0, 2e12},
-        {"tx power 61 dBm", 1, 61.0}, {"delay Inf", 2, INFINITY}, {"visual range > 1e12", 3, 2e12},
-        {"heading NaN", 4, NAN},   {"lane -2e9", 5, -2e9},
+        {"x NaN", 0, NAN, PLAUS_NOT_FINITE},
+        {"x Inf", 0, INFINITY, PLAUS_NOT_FINITE},
+        {"|x| > 1e12", 0, 2e12, PLAUS_POSITION},
+        {"tx power 61 dBm", 1, 61.0, PLAUS_TX_POWER},
+        {"delay Inf", 2, INFINITY, PLAUS_NOT_FINITE},
+        {"visual range > 1e12", 3, 2e12, PLAUS_VISUAL_RANGE},
+        {"heading NaN", 4, NAN, PLAUS_NOT_FINITE},
+        {"lane -2e9", 5, -2e9, PLAUS_LANE},
     };
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
-        cp_beacon_t b = plausible_beacon(50, 60.0, 0);
+        cp_beacon_t b = plausible_beacon(50, 60.0 + 1.2 * 5, 0);
         double *fields[] = {&b.x, &b.tx_power_dbm, &b.mean_delay_ms, &b.visual_range_m, &b.heading_rad};
         if (bad[i].field < 5)
             *fields[bad[i].field] = bad[i].value;
         else
             b.lane = (int32_t)bad[i].value;
-        check_cycle_survives(bad[i].what, b);
+        check_cycle_survives(bad[i].what, b, bad[i].why);
     }
 }
 
@@ -470,13 +492,22 @@ static void test_d3_spoofed_seq_does_not_poison(void **state)
     (void)state;
     run(3000, 0);
     double before = per_of(&ego, 1, 30.0);
+    const nbr_entry_t *n = obu_neighbour(&ego, 1);
+    assert_non_null(n);
+    int64_t resets0 = n->link.resets;
     cp_beacon_t b = plausible_beacon(1, 30.0, 0);
     b.seq = INT64_MAX;
     forge_beacon(0, &b);
+    /* the jump is taken for a restart of the numbering, not for phantom
+     * losses: the link starts over at the forged number */
+    assert_int_equal(n->link.resets, resets0 + 1);
+    assert_true(n->link.last_seq == INT64_MAX && n->link.window == 1u);
     run(5000, 0);                                    /* 50 genuine beacons, no loss */
     double after = per_of(&ego, 1, 30.0);
-    printf("D3: PER of helper 1 before %.3f, 50 beacons after a seq INT64_MAX spoof %.3f\n", before, after);
+    printf("D3: PER of helper 1 before %.3f, 50 beacons after a seq INT64_MAX spoof %.3f; restarts %lld\n", before,
+           after, (long long)(n->link.resets - resets0));
     assert_true(after < 0.2);
+    assert_int_equal(n->link.resets, resets0 + 2);   /* the genuine numbers, going back, a second one */
 }
 
 /* ---- D4: requests cannot be pre-empted or re-point a helper ------------- */
@@ -521,8 +552,12 @@ static void test_d5_forged_grant_ignored(void **state)
         if (!selected_in(&last_cycle[0], id))
             unselected = id;
     assert_true(unselected > 0);
-    /* A grant in the ego's name for a request the helper never Acked. */
-    forge_grant(0, unselected, unselected, 397, 123456789, last_grant_seq[0] + 1, 60000000);
+    /* A grant in the ego's name for a request the helper never Acked, with
+     * a slot count inside the pool so only the binding can refuse it. */
+    forge_grant(0, unselected, unselected, 50, 123456789, last_grant_seq[0] + 1, 1000000);
+    assert_false(helper_obu(unselected)->helper.granted);
+    /* Over the pool and for 60 s, for the same unacked request. */
+    forge_grant(0, unselected, unselected, 397, 123456789, last_grant_seq[0] + 2, 60000000);
     assert_false(helper_obu(unselected)->helper.granted);
     /* A grant from a vehicle the helper never Acked. */
     forge_grant(9, unselected, unselected, 50, last_request_id[0], 1000, 1000000);
@@ -657,9 +692,15 @@ static void test_d9_sybil_acks(void **state)
         b.seq = 0;
         forge_beacon(0, &b);
     }
+    /* Each Sybil the neighbour table took answered unestablished; the Acks
+     * are refused and counted (the instance's own check would also drop
+     * them, so the count is what shows the Ack check at work). */
+    assert_int_equal(ego.ego.acks_unestablished, 64 - ego.ctx.nb.refused);
+    assert_true(ego.ctx.nb.refused < 64);
     run(300, 0);
-    printf("D9: %d candidates, selected %d and %d\n", last_cycle[0].n_candidates, last_cycle[0].selected_ids[0],
-           last_cycle[0].selected_ids[1]);
+    printf("D9: %d candidates, selected %d and %d; %lld Acks refused as unestablished, %lld Sybils not tracked\n",
+           last_cycle[0].n_candidates, last_cycle[0].selected_ids[0], last_cycle[0].selected_ids[1],
+           (long long)ego.ego.acks_unestablished, (long long)ego.ctx.nb.refused);
     for (int id = 1; id <= 3; id++) {
         assert_true(candidate_in(&last_cycle[0], id));
         assert_non_null(obu_neighbour(&ego, id));
