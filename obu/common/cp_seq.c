@@ -13,6 +13,7 @@ int64_t cp_seq_note(cp_seq_track_t *t, int64_t seq)
         t->last = seq;
         if (skipped <= CP_SEQ_MAX_GAP) {
             t->lost += (int64_t)skipped;
+            t->gaps += skipped > 0;
             return (int64_t)skipped;
         }
         t->restarts++;

@@ -21,6 +21,7 @@ typedef struct {
     int have;          /* a number has been noted since the restart */
     int64_t seen;      /* numbers noted (count)                     */
     int64_t lost;      /* numbers skipped: messages lost (count)    */
+    int64_t gaps;      /* places where numbers were skipped (count) */
     int64_t restarts;  /* numbering restarts and implausible jumps  */
 } cp_seq_track_t;
 

@@ -169,18 +169,18 @@ static void malformed(obu_t *o, const char *what, const char *channel, unsigned 
  * (rx_seq, 0: unnumbered), the simulator its camera frames and vehicle
  * states. On OTA_RX the link estimate would otherwise take them for the
  * air's loss. Restarts are counted by the tracker, never warned about. */
-static void note_local_seq(cp_seq_track_t *t, int64_t *gaps, const char *channel, int64_t seq)
+static void note_local_seq(cp_seq_track_t *t, const char *channel, int64_t seq)
 {
     int64_t gap = cp_seq_note(t, seq);
-    if (gap > 0 && (++*gaps <= 3 || *gaps % 100 == 0))
+    if (gap > 0 && (t->gaps <= 3 || t->gaps % 100 == 0))
         CP_WARN(OBU_EV_BUS_LOSS, "%lld messages lost on the bus before %s seq %lld (%lld in %lld gaps so far)",
-                (long long)gap, channel, (long long)seq, (long long)t->lost, (long long)*gaps);
+                (long long)gap, channel, (long long)seq, (long long)t->lost, (long long)t->gaps);
 }
 
 static void note_bus_seq(obu_ctx_t *c, int64_t rx_seq)
 {
     if (rx_seq > 0)
-        note_local_seq(&c->cnt.bus_rx, &c->cnt.bus_gaps, "OTA_RX", rx_seq);
+        note_local_seq(&c->cnt.bus_rx, "OTA_RX", rx_seq);
 }
 
 /* One handler per subscribed channel type, so nothing dispatches on names. */
@@ -207,7 +207,7 @@ static void on_state_raw(const lcm_recv_buf_t *rb, const char *channel, void *us
         malformed(o, "vehicle state", channel, rb->data_size);
         return;
     }
-    note_local_seq(&o->ctx.cnt.state_rx, &o->ctx.cnt.state_gaps, channel, s.seq);
+    note_local_seq(&o->ctx.cnt.state_rx, channel, s.seq);
     if (!plaus_own_state(s.x, s.y, s.heading_rad, s.speed_mps)) {
         if (o->ctx.cnt.own_state_bad++ < 3)
             CP_WARN(OBU_EV_IMPLAUSIBLE, "own vehicle state on %s not finite or out of range: kept the last one",
@@ -229,7 +229,7 @@ static void on_camera_raw(const lcm_recv_buf_t *rb, const char *channel, void *u
         malformed(o, "camera frame", channel, rb->data_size);
         return;
     }
-    note_local_seq(&o->ctx.cnt.cam_rx, &o->ctx.cnt.cam_gaps, channel, f.seq);
+    note_local_seq(&o->ctx.cnt.cam_rx, channel, f.seq);
     helper_on_camera(&o->helper, f.frame_id, f.capture_utime, &f.camera, jpeg, f.jpeg_size);
 }
 
@@ -395,9 +395,9 @@ void obu_log_counters(const obu_t *o, int signal, int64_t lcm_errors)
             signal, (long long)c->rx_total, (long long)c->rx_malformed, (long long)c->rx_unknown_kind,
             (long long)c->rx_bad_sender, (long long)c->tx_packets, (long long)c->tx_bytes,
             (long long)c->tx_errors, (long long)lcm_errors, (long long)c->bus_rx.lost,
-            (long long)c->bus_gaps, (long long)c->bus_rx.restarts, (long long)c->cam_rx.lost,
-            (long long)c->cam_gaps, (long long)c->cam_rx.restarts, (long long)c->state_rx.lost,
-            (long long)c->state_gaps, (long long)c->state_rx.restarts);
+            (long long)c->bus_rx.gaps, (long long)c->bus_rx.restarts, (long long)c->cam_rx.lost,
+            (long long)c->cam_rx.gaps, (long long)c->cam_rx.restarts, (long long)c->state_rx.lost,
+            (long long)c->state_rx.gaps, (long long)c->state_rx.restarts);
     const nbr_table_t *nb = &o->ctx.nb;
     CP_INFO(OBU_EV_STOP, "beacons: %lld received; implausible: %lld not finite, %lld position, %lld speed, "
             "%lld lane, %lld tx power, %lld delay, %lld visual range, %lld demand, %lld ratio, %lld acceleration, "

@@ -31,10 +31,8 @@ typedef struct {
     int64_t implausible[PLAUS_N_REASONS];   /* beacons that failed a check, by reason */
     int64_t own_state_bad;                  /* own vehicle states refused */
     cp_seq_track_t bus_rx;                  /* OTA_RX rx_seq: gaps are what the bus lost */
-    int64_t bus_gaps;                       /* gaps seen in it (count) */
     cp_seq_track_t cam_rx, state_rx;        /* CAM_<id> and VEH_STATE_<id> seq: the same for the
                                                simulator's (or the vehicle's) local channels */
-    int64_t cam_gaps, state_gaps;           /* gaps seen in them (count) */
 } obu_counters_t;
 
 /* Clock for durations inside one step (phase timings, the solver's

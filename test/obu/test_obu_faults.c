@@ -887,12 +887,12 @@ static void test_bus_loss_counted_apart(void **state)
     run(4000, 0);
     const cp_seq_track_t *bus = &ego.ctx.cnt.bus_rx;
     printf("bus: %lld deliveries to the ego dropped, %lld counted lost (%lld gaps); air dropped %lld\n",
-           (long long)tb.bus_dropped[0], (long long)bus->lost, (long long)ego.ctx.cnt.bus_gaps,
+           (long long)tb.bus_dropped[0], (long long)bus->lost, (long long)bus->gaps,
            (long long)tb.dropped);
     assert_true(tb.bus_dropped[0] >= 10 && tb.dropped >= 10);
     /* the last delivery may be the dropped one, not yet followed by a number */
     assert_true(bus->lost == tb.bus_dropped[0] || bus->lost == tb.bus_dropped[0] - 1);
-    assert_int_equal(ego.ctx.cnt.bus_gaps, bus->lost);   /* one at a time */
+    assert_int_equal(bus->gaps, bus->lost);   /* one at a time */
     assert_int_equal(bus->restarts, 0);
     assert_int_equal(h1.ctx.cnt.bus_rx.lost, 0);
     assert_true(h1.ctx.cnt.bus_rx.seen > 20);
@@ -930,14 +930,14 @@ static void test_local_channel_loss_counted(void **state)
     int64_t state_dropped = tb.local_dropped - cam_dropped;
     const obu_counters_t *e = &ego.ctx.cnt, *h = &h1.ctx.cnt;
     printf("local: ego's states %lld dropped, %lld counted lost (%lld gaps); helper 1's camera %lld dropped, "
-           "%lld counted lost\n", (long long)state_dropped, (long long)e->state_rx.lost, (long long)e->state_gaps,
+           "%lld counted lost\n", (long long)state_dropped, (long long)e->state_rx.lost, (long long)e->state_rx.gaps,
            (long long)cam_dropped, (long long)h->cam_rx.lost);
     assert_true(state_dropped >= 5);
     /* the last state may be the dropped one, not yet followed by a number */
     assert_true(e->state_rx.lost == state_dropped || e->state_rx.lost == state_dropped - 1);
-    assert_int_equal(e->state_gaps, e->state_rx.lost);
+    assert_int_equal(e->state_rx.gaps, e->state_rx.lost);
     assert_int_equal(h->cam_rx.lost, cam_dropped);
-    assert_int_equal(h->cam_gaps, cam_dropped);
+    assert_int_equal(h->cam_rx.gaps, cam_dropped);
     assert_int_equal(h->cam_rx.seen, 13 - cam_dropped);
     /* nothing else lost: not the helper's states, not the OTA deliveries */
     assert_int_equal(h->state_rx.lost, 0);
