@@ -20,6 +20,7 @@ static void test_in_order_and_gaps(void **state)
     assert_int_equal(cp_seq_note(&t, 16), 0);
     assert_int_equal(cp_seq_note(&t, 18), 1);
     assert_int_equal(t.lost, 4);
+    assert_int_equal(t.gaps, 2);                /* two places, not four numbers */
     assert_int_equal(t.seen, 5);
     assert_int_equal(t.restarts, 0);
     assert_int_equal(t.last, 18);
