@@ -258,7 +258,8 @@ def check_bus_loss(ck, run_dir, run, name, evs):
     if stop is None:
         return
     lost, gaps, restarts, cam_lost, _, cam_restarts, st_lost, _, st_restarts = (int(x) for x in stop.groups())
-    when = rx_seq_times(run_dir, int(name.split(".")[1]))
+    rx_id = int(name.split(".")[1])
+    when = rx_seq_times(run_dir, rx_id)
     in_pause = sum(1 for t in when.values() if tp <= t <= tr)
     print(f"MEASURE bus_loss {name} lost={lost} gaps={gaps} delivered_during_pause={in_pause}")
     # Its socket buffer overflowed while it was stopped: some of what cp-chemu
@@ -273,16 +274,14 @@ def check_bus_loss(ck, run_dir, run, name, evs):
     # lost is counted, never more than was published meanwhile. (An ego does
     # not take its camera, cp-detect does; a helper's camera gaps are
     # checked in test_obu_faults.)
-    rx_id = int(name.split(".")[1])
     ck.check(cam_lost == 0 and cam_restarts == 0, f"the ego counted no camera loss ({cam_lost}, {cam_restarts})")
-    for what, ch, n_lost, n_restarts in (("vehicle state", f"VEH_STATE_{rx_id}", st_lost, st_restarts),):
-        t = channel_times(run_dir, ch)
-        sent = sum(1 for x in t if tp <= x <= tr)
-        rate = len(t) / max(max(t) - min(t), 1.0) if t else 0.0
-        print(f"MEASURE bus_loss {name} {ch} lost={n_lost} published_during_pause={sent}")
-        ck.check(bool(t) and n_lost <= sent + 0.5 * rate,
-                 f"{what}: {n_lost} counted lost on the bus, of {sent} published during the stop")
-        ck.check(n_restarts == 0, f"{what}: no numbering restart counted ({n_restarts})")
+    t = channel_times(run_dir, f"VEH_STATE_{rx_id}")
+    sent = sum(1 for x in t if tp <= x <= tr)
+    rate = len(t) / max(max(t) - min(t), 1.0) if t else 0.0
+    print(f"MEASURE bus_loss {name} VEH_STATE_{rx_id} lost={st_lost} published_during_pause={sent}")
+    ck.check(bool(t) and st_lost <= sent + 0.5 * rate,
+             f"vehicle state: {st_lost} counted lost on the bus, of {sent} published during the stop")
+    ck.check(st_restarts == 0, f"vehicle state: no numbering restart counted ({st_restarts})")
     # Each warned gap ends at a delivery the logger saw at or after the stop:
     # what the air lost before it (there is plenty) was not taken for bus loss.
     warned = [int(s) for s in re.findall(r"messages lost on the bus before OTA_RX seq (\d+)", log)]
