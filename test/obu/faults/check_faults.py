@@ -10,8 +10,8 @@ claim with the measured number, and 'N passed, M failed'; exit 1 on failure.
                     without it, at most two short-heard cycles later
   --restarts        every restart (stop, then start of the same daemon) is
                     recovered within two cycles: a full selection and helper
-                    frames flowing again (a cycle whose request reached no
-                    OBU, up to two, adds a cycle)
+                    frames flowing again (a cycle whose request or an Ack
+                    the sidelink lost, up to two, adds a cycle)
   --bus-loss NAME   OBU NAME was paused while deliveries kept coming: it
                     counts the bus's losses (gaps in ota rx_seq), none of
                     them before the pause, no more than were delivered
@@ -160,30 +160,43 @@ def first_output(run_dir, run, daemon, after):
     return None
 
 
-def requests(run_dir, ego=0):
-    """(time sent, OBUs it reached) of each help request of the ego: its
-    OTA_TX packet matched by sequence number to its deliveries."""
+def request_fates(run_dir, ego=0):
+    """request_id -> (time sent, OBUs it reached, Acks sent, Acks the ego
+    received) of each help request of the ego, from the OTA_TX packets and
+    their deliveries matched by (sender, sequence number)."""
     import lcm
 
     cls = {c.__name__: c for c in _types().values()}
-    ota, req = cls["ota_packet_t"], cls["help_request_t"]
-    ota_fp, req_fp = ota._get_packed_fingerprint(), req._get_packed_fingerprint()
-    sent, reached = {}, {}
+    ota, req, bea = cls["ota_packet_t"], cls["help_request_t"], cls["beacon_t"]
+    ota_fp, req_fp, bea_fp = (c._get_packed_fingerprint() for c in (ota, req, bea))
+    sent, reached, acks, acked = {}, {}, {}, {}
+    ack_of = {}   # (helper, seq) -> request_id
     for ev in lcm.EventLog(os.path.join(run_dir, "run.lcmlog"), "r"):
         if not ev.channel.startswith("OTA_") or bytes(ev.data[:8]) != ota_fp:
             continue
         p = ota.decode(bytes(ev.data))
-        if p.src_id != ego or bytes(p.data[:8]) != req_fp:
-            continue
-        if ev.channel == "OTA_TX":
-            sent[p.seq] = ev.timestamp / 1e6
-        elif ev.channel != f"OTA_RX_{ego}":
-            reached[p.seq] = reached.get(p.seq, 0) + 1
-    return [(t, reached.get(seq, 0)) for seq, t in sorted(sent.items(), key=lambda x: x[1])]
+        inner, key = bytes(p.data[: p.len]), (p.src_id, p.seq)
+        if p.src_id == ego and inner[:8] == req_fp:
+            rid = req.decode(inner).request_id
+            if ev.channel == "OTA_TX":
+                sent[rid] = ev.timestamp / 1e6
+                ack_of[key] = ("request", rid)
+            elif ev.channel != f"OTA_RX_{ego}":
+                reached[rid] = reached.get(rid, 0) + 1
+        elif p.src_id != ego and inner[:8] == bea_fp:
+            if ev.channel == "OTA_TX":
+                b = bea.decode(inner)
+                if b.ego_id == ego and b.request_id >= 0:
+                    ack_of[key] = ("ack", b.request_id)
+                    acks[b.request_id] = acks.get(b.request_id, 0) + 1
+            elif ev.channel == f"OTA_RX_{ego}" and ack_of.get(key, ("",))[0] == "ack":
+                rid = ack_of[key][1]
+                acked[rid] = acked.get(rid, 0) + 1
+    return {rid: (t, reached.get(rid, 0), acks.get(rid, 0), acked.get(rid, 0)) for rid, t in sent.items()}
 
 
 def check_restarts(ck, run_dir, run, evs):
-    cyc, frs, reqs = cycles(run), frames(run), requests(run_dir)
+    cyc, frs, fates = cycles(run), frames(run), request_fates(run_dir)
     starts = {}
     for t, e, d in evs:
         if e == "stop":
@@ -196,27 +209,32 @@ def check_restarts(ck, run_dir, run, evs):
             # again, then a helper frame from one of the selected helpers.
             rec = t_rec = None
             for tc, c in cyc:
-                if up is None or tc <= up or not full_selection(c):
+                # (an ego is up at its first cycle report, which may recover)
+                if up is None or tc < up or not full_selection(c):
                     continue
                 sel = set(c.selected_ids[: c.n_selected])
                 nxt = [tf for tf, f in frs if tf > tc and f.helper_id in sel]
                 if nxt:
                     rec, t_rec = nxt[0] - up, tc
                     break
-            # A request the sidelink delivered to no OBU at all (half duplex
-            # with a streaming helper's reservation, docs/protocol.md) costs
-            # its cycle whatever the daemons do: up to two such cycles are
+            # A cycle whose request the sidelink delivered to no OBU, or one
+            # of whose Acks it lost (half duplex with a streaming helper's
+            # reservation, collisions; docs/protocol.md), is the channel's
+            # doing whatever the daemons do: up to two such cycles are
             # allowed on top, as in the kill check.
-            unheard = sum(1 for tr, n in reqs if up is not None and up < tr < (t_rec or float("inf")) and n == 0)
+            lost = [c.request_id for tc, c in cyc if up is not None and up <= tc < (t_rec or float("inf"))
+                    and c.request_id in fates and (fates[c.request_id][1] == 0 or
+                                                   fates[c.request_id][3] < fates[c.request_id][2])]
+            unheard = len(lost)
             limit = (2 + min(unheard, 2)) * CYCLE_S + 1.0
             nan = float("nan")
             ck.check(rec is not None and rec <= limit and unheard <= 2,
                      f"restart of {d} (down {t - t_stop:.1f} s, up {up - t if up else nan:.1f} s after its start): "
                      f"full selection and helper frames {rec if rec is not None else nan:.2f} s after it was up, "
-                     f"{unheard} request(s) before it reached no OBU (at most 2; limit two cycles, one per "
-                     f"unheard request and 1 s: {limit:.1f} s)")
+                     f"{unheard} cycle(s) before it whose request or an Ack the sidelink lost {lost} (at most 2; "
+                     f"limit two cycles, one per such cycle and 1 s: {limit:.1f} s)")
             print(f"MEASURE restart {d} startup_s={up - t if up else nan:.3f} "
-                  f"recovery_s={rec if rec is not None else nan:.3f} unheard_requests={unheard}")
+                  f"recovery_s={rec if rec is not None else nan:.3f} channel_lost_cycles={unheard}")
 
 
 def check_stall(ck, run, name, evs, rss0, rss1):
