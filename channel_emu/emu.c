@@ -86,6 +86,7 @@ void sl_emu_on_vehicle_state(sl_emu_t *e, const cp_vehicle_state_t *s, int64_t n
         memset(&e->obu[i], 0, sizeof e->obu[i]);
         e->obu[i].used = 1;
         e->obu[i].vehicle_id = s->vehicle_id;
+        e->obu[i].peer_id = -1;
         sl_txlog_reset(&e->log[i]);
         CP_INFO(EV_OBU_NEW, "OBU %d (role %d) at x=%.1f y=%.1f", s->vehicle_id, s->role, s->x, s->y);
     }
@@ -148,6 +149,8 @@ int sl_emu_on_ota_tx(sl_emu_t *e, const void *buf, int len)
     }
     sl_emu_obu_t *o = &e->obu[i];
     note_tx_seq(e, o, p.seq);
+    if (p.dst_id >= 0 && p.dst_id != p.src_id)
+        o->peer_id = p.dst_id;
     if (o->q_len == SL_EMU_QUEUE_CAP) {
         o->overflow++;
         e->q_overflow++;

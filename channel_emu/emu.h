@@ -19,6 +19,9 @@
  *   consecutive reserved occurrences, and it survives at a receiver only if
  *   every part does. Unused occurrences (reselect_after in a row) release a
  *   resource.
+ * - With protect_peer (default) an OBU's selections avoid the subframes the
+ *   addressee of its last unicast packet announced in its last 100 ms, so a
+ *   streaming helper does not transmit whenever its ego does.
  * - With obu_pdb_ms set (the packet delay budget of the OBUs' traffic) an
  *   OBU's selection window ends obu_pdb_ms after the trigger (T2 >= 20 as
  *   36.213 allows), and a resource whose counter ran out is reselected when
@@ -90,6 +93,8 @@ typedef struct {
     long long obu_pdb_ms;     /* OBU packet delay budget, 0 = none: T2 of
                                  their selections, taken when a packet arrives */
     int perfect;              /* deliver everything, same timing         */
+    int protect_peer;         /* selections keep out of the subframes the
+                                 OBU's last unicast addressee reserves      */
     long long seed;
     double stats_period_s;
     long long rt_priority;    /* SCHED_FIFO priority of the daemon, 0 = off */
@@ -118,6 +123,7 @@ typedef struct {
     int64_t state_ns;          /* monotonic time of the last state           */
     /* SPS reservation */
     int n_res, l_subch, rri_ms, rsv_slots;
+    int peer_id;               /* addressee of its last unicast packet, -1 none */
     sl_sps_mac_t res[SL_EMU_MAX_RES];
     int unused[SL_EMU_MAX_RES];
     int select_open;           /* with a delay budget: selections triggered by

@@ -27,6 +27,8 @@ const cp_cfg_entry_t sl_emu_cfg_table[] = {
     F("proc_delay_ms", CP_CFG_DOUBLE, proc_delay_ms, 0, 100, "0", "added after the last subframe of a packet"),
     F("obu_pdb_ms", CP_CFG_INT, obu_pdb_ms, 0, 100, "0",
       "OBU packet delay budget: T2 of their SPS windows, reselection at packet arrival (0 = T2 100, reselect any time)"),
+    F("protect_peer", CP_CFG_BOOL, protect_peer, 0, 1, "true",
+      "resource selections keep out of the subframes the addressee of the OBU's last unicast packet reserves"),
     F("perfect", CP_CFG_BOOL, perfect, 0, 1, "false", "deliver every packet, same timing, no losses"),
     F("seed", CP_CFG_INT, seed, 0, 9.2e18, "1", "PRNG seed (logged)"),
     F("stats_period_s", CP_CFG_DOUBLE, stats_period_s, 0.1, 60, "1", "LINK_STATS period"),

@@ -31,8 +31,47 @@ void sl_emu_note_pick(sl_emu_t *e, const sl_sps_pick_t *p)
     }
 }
 
+/* The subframes in (sf, sf + SL_SPS_MAX_T2] that OBU i's peer (the
+ * addressee of its last unicast packet) reserves, as the SCIs of its
+ * transmissions of the last 100 ms announced them: what i learns by
+ * decoding them. A fresh reservation is unknown until its first use, as
+ * with coinciding reselections (docs/sidelink.md section 2.2). Returns the
+ * count. */
+static int peer_subframes(const sl_emu_t *e, int i, int64_t sf, int64_t *out)
+{
+    uint8_t mark[SL_SPS_MAX_T2 + 1] = {0};
+    const int peer = e->obu[i].peer_id;
+    for (int j = 0; j < SL_EMU_MAX_OBU; j++) {
+        if (j == i || !e->obu[j].used || !e->ue[j].active || e->obu[j].vehicle_id != peer)
+            continue;
+        const sl_txlog_t *l = &e->log[j];
+        for (int k = 0; k < l->count; k++) {
+            const sl_txrec_t *r = &l->rec[(l->head - 1 - k + SL_TXLOG_CAP) % SL_TXLOG_CAP];
+            if (r->subframe <= sf - SL_P_STEP)
+                break;   /* newest first */
+            if (r->rri_ms <= 0)
+                continue;   /* released */
+            int64_t t = r->subframe + r->rri_ms;
+            if (t <= sf)
+                t += ((sf - t) / r->rri_ms + 1) * r->rri_ms;
+            for (; t <= sf + SL_SPS_MAX_T2; t += r->rri_ms)
+                mark[t - sf] = 1;
+        }
+    }
+    int n = 0;
+    for (int d = 1; d <= SL_SPS_MAX_T2; d++)
+        if (mark[d])
+            out[n++] = sf + d;
+    return n;
+}
+
 /* (Re)selects the OBU's resources that need it, all of them when the
- * requested shape (count, width, period) changed. */
+ * requested shape (count, width, period) changed. Its other resources are
+ * avoided (one transport block per subframe), and with protect_peer the
+ * subframes its peer transmits in, whatever the RSRP threshold's raises: a
+ * helper that transmits there hears none of its ego's packets (half
+ * duplex) and, on the ego's sub-channels, drowns them at every other
+ * receiver (docs/protocol.md). */
 static void obu_grants(sl_emu_t *e, int i, const sl_emu_qent_t *h, int64_t sf)
 {
     sl_emu_obu_t *o = &e->obu[i];
@@ -80,7 +119,8 @@ static void obu_grants(sl_emu_t *e, int i, const sl_emu_qent_t *h, int64_t sf)
     const int l = o->l_subch;
     rri = o->rri_ms;
     int ns = -1;
-    int64_t avoid[SL_EMU_MAX_RES];
+    int64_t avoid[SL_EMU_MAX_RES + SL_SPS_MAX_T2], peer_sf[SL_SPS_MAX_T2];
+    int n_peer = -1;
     const sl_reselect_ctx_t rc = {.sps = &e->sps_obu, .own = e->own, .work = &e->work};
     int done = 0;
     for (int r = 0; r < o->n_res && done < SL_EMU_SEL_PER_TICK; r++) {
@@ -89,9 +129,13 @@ static void obu_grants(sl_emu_t *e, int i, const sl_emu_qent_t *h, int64_t sf)
             continue;
         done++;
         int na = 0;
+        if (n_peer < 0)
+            n_peer = e->cfg.protect_peer ? peer_subframes(e, i, sf, peer_sf) : 0;
         for (int j = 0; j < o->n_res; j++)
             if (j != r && o->res[j].has_grant && !o->res[j].reselect)
                 avoid[na++] = o->res[j].next_tx;
+        for (int j = 0; j < n_peer; j++)
+            avoid[na++] = peer_sf[j];
         if (ns < 0)
             ns = sl_emu_collect(e, i, sf);
         int prio = h->pkt.priority >= 1 ? h->pkt.priority : 8;

@@ -23,6 +23,8 @@ typedef struct {
     uint64_t hash;
     int64_t last_rx_seq[8];    /* rx_seq of the last delivery per receiver */
     int rx_seq_breaks;         /* deliveries not numbered last + 1 */
+    int ego_lost[4];           /* OBU 1's packets lost at the others: HD, SEN,
+                                  PRO, COL, summed over LINK_STATS */
 } cap_t;
 
 static void capture(void *ctx, const char *channel, const void *buf, int len)
@@ -33,6 +35,15 @@ static void capture(void *ctx, const char *channel, const void *buf, int len)
     if (!strcmp(channel, CP_CH_LINK_STATS)) {
         assert_true(cp_link_stats_t_decode(buf, 0, len, &c->last) > 0);
         c->stats++;
+        for (int i = 0; i < c->last.n_links; i++) {
+            const cp_link_stat_t *l = &c->last.links[i];
+            if (l->tx_id == 1) {
+                c->ego_lost[0] += l->lost_hd;
+                c->ego_lost[1] += l->lost_sen;
+                c->ego_lost[2] += l->lost_pro;
+                c->ego_lost[3] += l->lost_col;
+            }
+        }
         return;
     }
     int id = -1;
@@ -350,6 +361,91 @@ static void test_delay_budget_keeps_bursts(void **state_)
     assert_true(without > 40000);
 }
 
+/* One packet from src to dst (-1: broadcast) of air_bytes in subframe sf,
+ * reserving rsv slots per 100 ms; returns sl_emu_on_ota_tx's result. */
+static int send_rsv(int src, int dst, int air_bytes, int rsv, int64_t sf)
+{
+    static cp_ota_packet_t p;
+    static uint8_t buf[2048];
+    memset(&p, 0, sizeof p);
+    p.utime = T0_US + sf * 1000;
+    p.src_id = src;
+    p.dst_id = dst;
+    p.seq = next_seq[src]++;
+    p.priority = 4;
+    p.air_bytes = (int16_t)air_bytes;
+    p.rsv_slots = (int16_t)rsv;
+    p.rri_ms = 100;
+    p.len = 10;
+    int len = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
+    return sl_emu_on_ota_tx(&emu, buf, len);
+}
+
+/* The live shape over 20 s: the ego (OBU 1) beacons once per 100 ms; three
+ * granted helpers (OBUs 2-4, 20-50 m away) each stream a one-slot fragment
+ * per subframe to it (a full queue drops the rest) on grants of 92-100
+ * slots that change every second, so each reselects its 24-26 resources of
+ * 4 sub-channels then; a fifth OBU only beacons; 0.1 veh/m background.
+ * The channel is nearly full, and the helpers' selections raise the RSRP
+ * threshold far. Returns the ego's packets lost at the four others after
+ * the first 2 s, by cause in lost[4] (HD, SEN, PRO, COL). */
+static int ego_packets_lost(int protect, uint64_t seed, int *lost)
+{
+    sl_emu_cfg_t cfg;
+    sl_emu_cfg_default(&cfg);
+    cfg.protect_peer = protect;
+    cfg.seed = (long long)seed;
+    assert_int_equal(sl_emu_init(&emu, &cfg, T0_NS, T0_US), 0);
+    memset(next_seq, 0, sizeof next_seq);
+    cap_t c = {.min_latency_us = INT64_MAX};
+    const double x[6] = {0, 0, 20, 35, 50, -30};
+    int base[4] = {0};
+    for (int64_t sf = 0; sf < 22000; sf++) {
+        int64_t now = T0_NS + sf * 1000000 + 20000;
+        if (sf % 100 == 0)
+            for (int i = 1; i <= 5; i++)
+                state(i, i == 1 ? CP_VEHICLE_STATE_T_ROLE_EGO : CP_VEHICLE_STATE_T_ROLE_HELPER, x[i], now);
+        if (sf == 2000)
+            memcpy(base, c.ego_lost, sizeof base);   /* the first reservations settle */
+        if (sf % 100 == 7)
+            assert_int_equal(send_rsv(1, -1, 190, 4, sf), 0);
+        if (sf % 100 == 57)
+            assert_int_equal(send_rsv(5, -1, 190, 4, sf), 0);
+        for (int h = 2; h <= 4 && sf >= 1000; h++)
+            (void)send_rsv(h, 1, 190, 4 + ((sf / 1000 + h) % 2 ? 100 : 92), sf);
+        sl_emu_tick(&emu, sf, now, capture, &c);
+    }
+    int n = 0;
+    for (int k = 0; k < 4; k++) {
+        lost[k] += c.ego_lost[k] - base[k];
+        n += c.ego_lost[k] - base[k];
+    }
+    return n;
+}
+
+/* A helper whose streaming resources take the subframe of its ego's
+ * resource transmits whenever the ego does: it hears none of the ego's
+ * packets (half duplex), requests and grants included, and drowns them at
+ * every other receiver (docs/protocol.md). With the channel nearly full,
+ * its selection raises the RSRP threshold above the ego's margin, so the
+ * standard's exclusion no longer keeps it out; protect_peer does. */
+static void test_helpers_keep_out_of_their_egos_subframe(void **state_)
+{
+    (void)state_;
+    int with[4] = {0}, without[4] = {0}, n_with = 0, n_without = 0;
+    for (uint64_t seed = 1; seed <= 3; seed++) {
+        n_with += ego_packets_lost(1, seed, with);
+        n_without += ego_packets_lost(0, seed, without);
+    }
+    print_message("ego packets lost at 4 OBUs over 3 x 20 s (2400 receptions): %d with protect_peer "
+                  "(HD %d, COL %d), %d without (HD %d, COL %d)\n",
+                  n_with, with[0], with[3], n_without, without[0], without[3]);
+    assert_true(n_without >= 300);   /* the harm is there to remove */
+    assert_true(n_with * 3 <= n_without);
+    assert_true(with[0] * 4 <= without[0]);
+    assert_true(with[3] * 2 <= without[3]);
+}
+
 int main(void)
 {
     cp_log_init("test_sl_emu", CP_LOG_ERROR);
@@ -361,6 +457,7 @@ int main(void)
         cmocka_unit_test(test_bad_input_counted),
         cmocka_unit_test(test_background_and_determinism),
         cmocka_unit_test(test_delay_budget_keeps_bursts),
+        cmocka_unit_test(test_helpers_keep_out_of_their_egos_subframe),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
