@@ -75,22 +75,27 @@ static void state(int id, int role, double x, int64_t now_ns)
 
 static int64_t next_seq[16];  /* each OBU numbers its OTA_TX packets (ids 0..15) */
 
-static int send(int src, int dst, int air_bytes, int64_t sf)
+/* One packet from src to dst (-1: broadcast) of air_bytes in subframe sf,
+ * reserving rsv slots per 100 ms; returns sl_emu_on_ota_tx's result. */
+static int send_rsv(int src, int dst, int air_bytes, int rsv, int64_t sf)
 {
     static cp_ota_packet_t p;
     static uint8_t buf[2048];
     memset(&p, 0, sizeof p);
-    p.utime = T0_US + sf * 1000;   /* wall clock of that subframe */
+    p.utime = T0_US + sf * 1000;
     p.src_id = src;
     p.dst_id = dst;
     p.seq = src >= 0 && src < 16 ? next_seq[src]++ : 0;
     p.priority = 4;
     p.air_bytes = (int16_t)air_bytes;
+    p.rsv_slots = (int16_t)rsv;
     p.rri_ms = 100;
     p.len = 10;
     int len = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
     return sl_emu_on_ota_tx(&emu, buf, len);
 }
+
+static int send(int src, int dst, int air_bytes, int64_t sf) { return send_rsv(src, dst, air_bytes, 0, sf); }
 
 /* Runs subframes [from, to); OBUs 1..n_obu send every 100 ms (phase id)
  * and refresh their state every 100 ms. */
@@ -359,26 +364,6 @@ static void test_delay_budget_keeps_bursts(void **state_)
      * delivery at the end of that subframe */
     assert_true(with <= 22000);
     assert_true(without > 40000);
-}
-
-/* One packet from src to dst (-1: broadcast) of air_bytes in subframe sf,
- * reserving rsv slots per 100 ms; returns sl_emu_on_ota_tx's result. */
-static int send_rsv(int src, int dst, int air_bytes, int rsv, int64_t sf)
-{
-    static cp_ota_packet_t p;
-    static uint8_t buf[2048];
-    memset(&p, 0, sizeof p);
-    p.utime = T0_US + sf * 1000;
-    p.src_id = src;
-    p.dst_id = dst;
-    p.seq = next_seq[src]++;
-    p.priority = 4;
-    p.air_bytes = (int16_t)air_bytes;
-    p.rsv_slots = (int16_t)rsv;
-    p.rri_ms = 100;
-    p.len = 10;
-    int len = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
-    return sl_emu_on_ota_tx(&emu, buf, len);
 }
 
 /* The live shape over 20 s: the ego (OBU 1) beacons once per 100 ms; three
