@@ -239,6 +239,19 @@ void DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int
     slot.arrived = now;
 }
 
+void DetectNode::note_seq(cp_seq_track_t &t, long long &lost, const char *channel, int id, std::int64_t seq)
+{
+    const std::int64_t restarts = t.restarts;
+    const std::int64_t gap = cp_seq_note(&t, seq);
+    stats_.seq_restarts += t.restarts - restarts;
+    if (gap == 0)
+        return;
+    lost += gap;
+    if (++bus_gaps_ <= 3 || bus_gaps_ % 100 == 0)   /* a flood of warnings is a load of its own */
+        CP_WARN(EV_BUS_LOSS, "%s_%d: %lld messages lost on the bus before seq %lld (%lld on the channel)", channel, id,
+                static_cast<long long>(gap), static_cast<long long>(seq), static_cast<long long>(t.lost));
+}
+
 void DetectNode::on_camera(const void *buf, int len, cp_mono_ns_t now)
 {
     ++stats_.cam_msgs;
@@ -248,6 +261,7 @@ void DetectNode::on_camera(const void *buf, int len, cp_mono_ns_t now)
         CP_WARN(EV_BAD_MSG, "CAM_%d: malformed or truncated camera_frame_t (%d bytes) dropped", ego_id_, len);
         return;
     }
+    note_seq(cam_seq_, stats_.cam_lost, "CAM", ego_id_, m.seq);
     if (m.jpeg_size <= 0) {
         ++stats_.bad_msgs;
         CP_WARN(EV_BAD_MSG, "CAM_%d: frame %lld has no JPEG", ego_id_, static_cast<long long>(m.frame_id));
@@ -266,6 +280,8 @@ void DetectNode::on_helper(const void *buf, int len, cp_mono_ns_t now)
         CP_WARN(EV_BAD_MSG, "HELPER_FRAME_%d: malformed or truncated helper_frame_t (%d bytes) dropped", ego_id_, len);
         return;
     }
+    if (m.ego_id == ego_id_)   /* our channel's publisher: the ego's OBU */
+        note_seq(helper_seq_, stats_.helper_lost, "HELPER_FRAME", ego_id_, m.seq);
     if (m.ego_id != ego_id_ || m.helper_id == ego_id_ || m.jpeg_size <= 0 || !std::isfinite(m.missing_fraction)) {
         ++stats_.bad_msgs;
         CP_WARN(EV_BAD_MSG, "HELPER_FRAME_%d: frame of helper %d for ego %d (jpeg %d bytes) rejected", ego_id_,
@@ -286,6 +302,8 @@ void DetectNode::on_gt(const void *buf, int len)
         CP_WARN(EV_BAD_MSG, "GT: malformed ground_truth_t (%d bytes) dropped", len);
         return;
     }
+    if (g.vehicle_id >= 0 && g.vehicle_id < CP_MAX_VEHICLES)
+        note_seq(gt_seq_[static_cast<std::size_t>(g.vehicle_id)], stats_.gt_lost, "GT", g.vehicle_id, g.seq);
     if (gt_.put(g))
         ++stats_.gt_evicted;   /* the truth of the vehicle heard longest ago made room */
     /* Truth that arrives after its frame was detected. */
@@ -296,8 +314,11 @@ void DetectNode::on_gt(const void *buf, int len)
 
 void DetectNode::on_cycle(const void *buf, int len, cp_mono_ns_t now)
 {
-    if (!grant_.on_cycle(buf, len, ego_id_, now))
+    std::int64_t seq = 0;
+    if (!grant_.on_cycle(buf, len, ego_id_, now, &seq))
         ++stats_.bad_msgs;
+    else
+        note_seq(cycle_seq_, stats_.cycle_lost, "EGO_CYCLE", ego_id_, seq);
 }
 
 bool DetectNode::pending() const

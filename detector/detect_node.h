@@ -31,6 +31,8 @@
 #include "band_detect.h"
 #include "box.h"
 #include "camera.h"
+#include "cp_limits.h"
+#include "cp_seq.h"
 #include "cp_time.h"
 #include "detect_config.h"
 #include "detect_events.h"
@@ -69,6 +71,10 @@ struct DetectStats {
     long long not_granted = 0;     /* helper frames left out of an evaluated fusion: not in the current grant */
     long long eval_no_gt = 0;      /* frames whose ground truth never came (source and fusion) */
     long long published = 0, publish_fail = 0;
+    /* Messages the bus lost before they reached cp-detect: gaps in each
+     * publisher's sequence numbers (cp_seq.h). A number going back is a
+     * restart of its publisher, counted apart. */
+    long long cam_lost = 0, helper_lost = 0, gt_lost = 0, cycle_lost = 0, seq_restarts = 0;
     double max_wait_ms = 0;        /* arrival -> detection start, high-water mark */
     double max_latency_ms = 0;     /* arrival -> published, high-water mark */
 };
@@ -149,6 +155,10 @@ private:
     std::vector<Source> sources_;    /* kMaxSources */
     GtStore gt_;
     GrantFilter grant_;
+    cp_seq_track_t cam_seq_{}, helper_seq_{}, cycle_seq_{};
+    std::array<cp_seq_track_t, CP_MAX_VEHICLES> gt_seq_{};   /* by vehicle id; others untracked */
+    long long bus_gaps_ = 0;   /* gaps warned about, to rate-limit the warnings */
+    void note_seq(cp_seq_track_t &t, long long &lost, const char *channel, int id, std::int64_t seq);
     cp_wall_us_t (*wall_now_)() = cp_wall_now;
     std::vector<std::uint8_t> enc_;  /* encode buffer for publishing */
     std::array<cv::Mat, kMaxBatchFrames> frames_;

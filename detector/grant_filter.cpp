@@ -8,7 +8,7 @@ namespace cpd {
 
 static_assert(CP_EGO_CYCLE_T_MAX_HELPERS == CP_MAX_HELPERS, "ego_cycle_t.selected_ids holds CP_MAX_HELPERS");
 
-bool GrantFilter::on_cycle(const void *buf, int len, int ego_id, cp_mono_ns_t now)
+bool GrantFilter::on_cycle(const void *buf, int len, int ego_id, cp_mono_ns_t now, std::int64_t *seq)
 {
     ++reports_;
     cp_ego_cycle_t m;
@@ -25,6 +25,8 @@ bool GrantFilter::on_cycle(const void *buf, int len, int ego_id, cp_mono_ns_t no
         ids_[static_cast<std::size_t>(k)] = m.selected_ids[k];
     have_ = true;
     at_ = now;
+    if (seq)
+        *seq = m.seq;
     return true;
 }
 

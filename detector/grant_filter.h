@@ -20,8 +20,9 @@ constexpr cp_mono_ns_t kGrantHoldNs = 5 * CP_NS_PER_S;
 
 class GrantFilter {
 public:
-    /* One raw EGO_CYCLE_<ego> payload; returns false when it was refused. */
-    bool on_cycle(const void *buf, int len, int ego_id, cp_mono_ns_t now);
+    /* One raw EGO_CYCLE_<ego> payload; returns false when it was refused,
+     * else sets *seq (when given) to the report's number. */
+    bool on_cycle(const void *buf, int len, int ego_id, cp_mono_ns_t now, std::int64_t *seq = nullptr);
     /* helper_id is in the newest grant and that grant is not older than kGrantHoldNs. */
     bool allows(int helper_id, cp_mono_ns_t now) const;
     int size() const { return n_; }

@@ -138,6 +138,7 @@ static std::vector<std::uint8_t> cam_msg(Fixture &f, std::int64_t frame_id, cons
     std::memset(&m, 0, sizeof m);
     m.vehicle_id = 1;
     m.frame_id = frame_id;
+    m.seq = frame_id;   /* as cp-world numbers them */
     g_wall_us += 100000;
     m.capture_utime = g_wall_us - age_us;
     camera_to_msg(f.cam, m.camera);
@@ -150,10 +151,11 @@ static std::vector<std::uint8_t> cam_msg(Fixture &f, std::int64_t frame_id, cons
 
 static std::vector<std::uint8_t> helper_msg(Fixture &f, int ego, int helper, std::int64_t frame_id,
                                             const std::vector<std::uint8_t> &jpeg, const Camera &c,
-                                            std::int64_t age_us = 0)
+                                            std::int64_t age_us = 0, std::int64_t seq = 0)
 {
     cp_helper_frame_t m;
     std::memset(&m, 0, sizeof m);
+    m.seq = seq;
     m.ego_id = ego;
     m.helper_id = helper;
     m.frame_id = frame_id;
@@ -561,6 +563,64 @@ static void test_fuses_only_granted(void **state)
     assert_int_equal(m.n_frames, 1);
 }
 
+/* What the bus lost on each input is told from gaps in its publisher's
+ * numbers: the ego's camera, the helper frames of the ego's OBU (not one
+ * addressed to another ego), the ego's cycle reports, each vehicle's truth
+ * on its own; a number going back is a restart, never loss. */
+static void test_bus_loss_counted(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    auto put_cam = [&](std::int64_t id) {
+        auto m = cam_msg(f, id, f.jpeg);
+        f.node->on_camera(m.data(), static_cast<int>(m.size()), cp_mono_now());
+    };
+    auto put_helper = [&](int ego, std::int64_t seq) {
+        auto m = helper_msg(f, ego, 5, seq, f.jpeg, f.cam, 0, seq);
+        f.node->on_helper(m.data(), static_cast<int>(m.size()), cp_mono_now());
+    };
+    auto put_gt = [&](int vehicle, std::int64_t seq) {
+        cp_ground_truth_t g = left_man_truth(vehicle, seq, 1);
+        g.seq = seq;
+        std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_ground_truth_t_encoded_size(&g)));
+        assert_true(cp_ground_truth_t_encode(buf.data(), 0, static_cast<int>(buf.size()), &g) > 0);
+        f.node->on_gt(buf.data(), static_cast<int>(buf.size()));
+    };
+    /* each stream's first number, after the other tests' */
+    put_cam(100);
+    put_helper(1, 7);
+    put_gt(2, 20);
+    put_gt(3, 5);
+    auto put_cycle = [&](std::int64_t seq) {
+        auto m = cycle_msg(1, seq, {5});
+        f.node->on_cycle(m.data(), static_cast<int>(m.size()), cp_mono_now());
+    };
+    put_cycle(30);
+    const DetectStats b = f.node->stats();
+    put_cam(101);
+    put_cam(104);               /* 102 and 103 lost */
+    put_helper(1, 8);
+    put_helper(9, 50);          /* another ego's: not this channel's numbering */
+    put_helper(1, 10);          /* 9 lost */
+    put_gt(2, 21);
+    put_gt(3, 6);               /* vehicle 3 has its own numbers */
+    put_gt(2, 25);              /* 22-24 lost */
+    put_gt(CP_MAX_VEHICLES + 6, 1);   /* beyond the table: untracked */
+    put_cycle(31);
+    put_cycle(33);              /* 32 lost */
+    const DetectStats &s = f.node->stats();
+    assert_int_equal(s.cam_lost - b.cam_lost, 2);
+    assert_int_equal(s.helper_lost - b.helper_lost, 1);
+    assert_int_equal(s.gt_lost - b.gt_lost, 3);
+    assert_int_equal(s.cycle_lost - b.cycle_lost, 1);
+    assert_int_equal(s.seq_restarts - b.seq_restarts, 0);
+    put_cam(0);                 /* cp-world restarted */
+    assert_int_equal(f.node->stats().seq_restarts - b.seq_restarts, 1);
+    assert_int_equal(f.node->stats().cam_lost - b.cam_lost, 2);
+    while (f.node->pending())
+        (void)f.node->step(cp_mono_now());
+    drain(f.lc);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -572,6 +632,7 @@ int main(void)
         cmocka_unit_test(test_fuses_only_granted),
         cmocka_unit_test(test_stale_source_flagged),
         cmocka_unit_test(test_band_mode),
+        cmocka_unit_test(test_bus_loss_counted),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
