@@ -18,7 +18,8 @@ claim with the measured number, and 'N passed, M failed'; exit 1 on failure.
                     during it, and keeps deciding after
   --stall NAME      NAME was paused (SIGSTOP) and resumed: FUSED output
                     catches up within 1 s of the resume; --rss0/--rss1 (kB)
-                    bound its memory growth
+                    bound its memory growth; cp-detect counts the camera
+                    frames and cycle reports its stop lost on the bus
 """
 import argparse
 import csv
@@ -237,6 +238,30 @@ def check_restarts(ck, run_dir, run, evs):
                   f"recovery_s={rec if rec is not None else nan:.3f} channel_lost_cycles={unheard}")
 
 
+def check_stall_bus_loss(ck, run_dir, tp, tr):
+    """cp-detect, stopped, lost what its inputs published meanwhile (its
+    socket buffer full): it counts that from their numbering, never more
+    than was published during the stop (plus half a second's worth queued
+    around it), and no restart."""
+    import re
+
+    log = open(os.path.join(run_dir, "logs", "cp-detect.log"), errors="replace").read()
+    m = re.findall(r"final: .*lost on the bus: cam (\d+) helper (\d+) gt (\d+) cycle (\d+) "
+                   r"\(numbering restarts (\d+)\)", log)
+    ck.check(bool(m), "cp-detect reported its bus loss at the stop")
+    if not m:
+        return
+    cam, helper, gt, cycle, restarts = (int(x) for x in m[-1])
+    print(f"MEASURE stall_bus_loss cam={cam} helper={helper} gt={gt} cycle={cycle} restarts={restarts}")
+    for what, lost, ch in (("camera frames", cam, "CAM_0"), ("cycle reports", cycle, "EGO_CYCLE_0")):
+        t = channel_times(run_dir, ch)
+        sent = sum(1 for x in t if tp <= x <= tr)
+        rate = len(t) / max(max(t) - min(t), 1.0) if t else 0.0
+        ck.check(0 < lost <= sent + 0.5 * rate,
+                 f"cp-detect counted {lost} {what} lost on the bus, of {sent} published during the stop")
+    ck.check(restarts == 0, f"cp-detect counted no numbering restart ({restarts})")
+
+
 def check_stall(ck, run, name, evs, rss0, rss1):
     tp = next(t for t, e, d in evs if e == "pause" and d == name)
     tr = next(t for t, e, d in evs if e == "resume" and d == name)
@@ -362,6 +387,10 @@ def main():
         check_restarts(ck, a.run_dir, run, evs)
     if a.stall:
         check_stall(ck, run, a.stall, evs, a.rss0, a.rss1)
+        if a.stall == "cp-detect":
+            tp = next(t for t, e, d in evs if e == "pause" and d == a.stall)
+            tr = next(t for t, e, d in evs if e == "resume" and d == a.stall)
+            check_stall_bus_loss(ck, a.run_dir, tp, tr)
     if a.bus_loss:
         check_bus_loss(ck, a.run_dir, run, a.bus_loss, evs)
     print(f"{ck.passed} passed, {ck.failed} failed")
