@@ -21,3 +21,7 @@ cp_add_script_test(NAME test_report_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/
   LABEL scenario TIMEOUT 120)
 set_tests_properties(test_demo_short PROPERTIES FIXTURES_SETUP demo_short)
 set_tests_properties(test_mcap_demo test_report_browser PROPERTIES FIXTURES_REQUIRED demo_short)
+# tools/experiments/control_plane.py on a run folder made with real LCM
+# messages, every metric worked out by hand.
+cp_add_script_test(NAME test_control_plane COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_control_plane.sh
+  LABEL unit TIMEOUT 60)
