@@ -197,7 +197,10 @@ def request_fates(run_dir, ego=0):
 
 
 def check_restarts(ck, run_dir, run, evs):
-    cyc, frs, fates = cycles(run), frames(run), request_fates(run_dir)
+    cyc, frs = cycles(run), frames(run)
+    # requests the sidelink delivered to no OBU, or lost an Ack of
+    channel_lost = {rid for rid, (_, reached, acks, got) in request_fates(run_dir).items()
+                    if reached == 0 or got < acks}
     starts = {}
     for t, e, d in evs:
         if e == "stop":
@@ -223,19 +226,18 @@ def check_restarts(ck, run_dir, run, evs):
             # reservation, collisions; docs/protocol.md), is the channel's
             # doing whatever the daemons do: up to two such cycles are
             # allowed on top, as in the kill check.
-            lost = [c.request_id for tc, c in cyc if up is not None and up <= tc < (t_rec or float("inf"))
-                    and c.request_id in fates and (fates[c.request_id][1] == 0 or
-                                                   fates[c.request_id][3] < fates[c.request_id][2])]
-            unheard = len(lost)
-            limit = (2 + min(unheard, 2)) * CYCLE_S + 1.0
+            lost = [c.request_id for tc, c in cyc
+                    if up is not None and up <= tc < (t_rec or float("inf")) and c.request_id in channel_lost]
+            n_lost = len(lost)
+            limit = (2 + min(n_lost, 2)) * CYCLE_S + 1.0
             nan = float("nan")
-            ck.check(rec is not None and rec <= limit and unheard <= 2,
+            ck.check(rec is not None and rec <= limit and n_lost <= 2,
                      f"restart of {d} (down {t - t_stop:.1f} s, up {up - t if up else nan:.1f} s after its start): "
                      f"full selection and helper frames {rec if rec is not None else nan:.2f} s after it was up, "
-                     f"{unheard} cycle(s) before it whose request or an Ack the sidelink lost {lost} (at most 2; "
+                     f"{n_lost} cycle(s) before it whose request or an Ack the sidelink lost {lost} (at most 2; "
                      f"limit two cycles, one per such cycle and 1 s: {limit:.1f} s)")
             print(f"MEASURE restart {d} startup_s={up - t if up else nan:.3f} "
-                  f"recovery_s={rec if rec is not None else nan:.3f} channel_lost_cycles={unheard}")
+                  f"recovery_s={rec if rec is not None else nan:.3f} channel_lost_cycles={n_lost}")
 
 
 def check_stall_bus_loss(ck, run_dir, tp, tr):
