@@ -19,6 +19,8 @@ extern "C" {
 #define CP_CH_OTA_RX        "OTA_RX_"        /* + id: ota_packet_t, cp-chemu -> OBU */
 #define CP_CH_HELPER_FRAME  "HELPER_FRAME_"  /* + ego id: helper_frame_t */
 #define CP_CH_DETECTIONS    "DETECTIONS_"    /* + ego id: detections_t   */
+#define CP_CH_OBJECTS       "OBJECTS_"       /* + id: object_list_t, a vehicle's own perception */
+#define CP_CH_HELPER_OBJECTS "HELPER_OBJECTS_" /* + ego id: object_list_t taken from the air */
 #define CP_CH_FUSED         "FUSED_"         /* + ego id: fused_objects_t */
 #define CP_CH_EVAL          "EVAL_"          /* + ego id: eval_metrics_t */
 #define CP_CH_EGO_CYCLE     "EGO_CYCLE_"     /* + ego id: ego_cycle_t    */
