@@ -5,7 +5,7 @@ pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
 add_library(cp_obu STATIC
   beacon.c ego.c helper.c instance_dump.c jpeg_abbrev.c jpeg_codec.c link_est.c need_inputs.c neighbours.c obu.c
   binding.c obu_config.c obu_sec.c obu_tx.c ota.c plausibility.c reassembly.c stripes.c
-  token_bucket.c cpm_rules.c)
+  token_bucket.c cpm_rules.c helper_objects.c)
 target_include_directories(cp_obu PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(cp_obu PUBLIC cp_common cp_lcmtypes cp_sec cp_select cp_slmodel PkgConfig::TURBOJPEG m)
 cp_warnings(cp_obu)

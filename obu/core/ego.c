@@ -218,6 +218,37 @@ void ego_on_fragment(ego_t *e, const cp_frame_fragment_t *f)
                 st == REASM_INVALID ? "invalid geometry or count" : "stripe does not decode");
 }
 
+static void list_refused(ego_t *e, const cp_object_list_t *l, const char *why)
+{
+    int64_t n = e->lists_ungranted;
+    for (int r = 0; r < OBJL_N_REASONS; r++)
+        n += e->lists_refused[r];
+    if (n <= 3 || n % 100 == 0)
+        CP_WARN(OBU_EV_LIST_BAD, "object list %lld from %d refused: %s (%lld so far)", (long long)l->seq, l->src_id,
+                why, (long long)n);
+}
+
+void ego_on_object_list(ego_t *e, const cp_object_list_t *l)
+{
+    obu_ctx_t *o = e->o;
+    e->lists_rx++;
+    if (!granted(e, l->src_id)) {
+        e->lists_ungranted++;
+        list_refused(e, l, "not a helper this ego granted");
+        return;
+    }
+    objl_reason_t r = objl_check(l);
+    if (r != OBJL_OK) {
+        e->lists_refused[r]++;
+        list_refused(e, l, objl_reason_name(r));
+        return;
+    }
+    char ch[CP_CHANNEL_MAX];
+    if (CP_PUBLISH(o->lc, cp_channel(ch, CP_CH_HELPER_OBJECTS, o->id), cp_object_list_t, l, e->list_buf,
+                   sizeof e->list_buf) == CP_OK)
+        e->lists_published++;
+}
+
 void ego_on_own_persons(ego_t *e, int persons)
 {
     e->own_persons = persons;
@@ -626,4 +657,10 @@ void ego_log_counters(const ego_t *e)
             "frames measured for delivery %lld, delivery entries evicted %lld",
             (long long)ni->fused_msgs, (long long)ni->fused_other_ego, (long long)ni->fused_future,
             (long long)ni->objects_bad, (long long)ni->frames_measured, (long long)ni->delivery_evicted);
+    int64_t bad = 0;
+    for (int k = 0; k < OBJL_N_REASONS; k++)
+        bad += e->lists_refused[k];
+    CP_INFO(OBU_EV_STOP, "ego: object lists %lld (from ungranted senders %lld, refused by the checks %lld), "
+            "published %lld", (long long)e->lists_rx, (long long)e->lists_ungranted, (long long)bad,
+            (long long)e->lists_published);
 }

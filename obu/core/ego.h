@@ -15,6 +15,8 @@
 #include "cp_frame_fragment_t.h"
 #include "cp_grant_t.h"
 #include "cp_helper_frame_t.h"
+#include "cp_object_list.h"
+#include "cp_ota_packet_t.h"
 #include "need_inputs.h"
 #include "obu_ctx.h"
 #include "reassembly.h"
@@ -58,6 +60,10 @@ typedef struct {
         int64_t until_ns;
     } grantees[2 * CP_MAX_HELPERS];
     int64_t fragments_ungranted;
+    /* Object lists from the air (objects mode helpers), passed on to
+     * cp-detect on HELPER_OBJECTS_<id> once checked. */
+    int64_t lists_rx, lists_ungranted, lists_refused[OBJL_N_REASONS], lists_published;
+    uint8_t list_buf[2 * CP_OTA_PACKET_T_MAX_BYTES];   /* a list's full LCM encoding */
 
     sel_instance_t inst;
     sel_params_t params;
@@ -92,6 +98,10 @@ typedef struct {
 int ego_init(ego_t *e, obu_ctx_t *o, ego_frames_t *frames);
 void ego_on_ack(ego_t *e, const cp_beacon_t *b);
 void ego_on_fragment(ego_t *e, const cp_frame_fragment_t *f);
+/* An object list addressed to this ego (decoded from its air encoding):
+ * only from a helper it granted lately, only when it passes objl_check;
+ * published on HELPER_OBJECTS_<id>. */
+void ego_on_object_list(ego_t *e, const cp_object_list_t *l);
 void ego_on_own_persons(ego_t *e, int persons);
 /* FUSED_<ego>: the fused pedestrians become the need objective's sightings. */
 void ego_on_fused(ego_t *e, const cp_fused_objects_t *m);

@@ -5,6 +5,7 @@
 #include "cp_err.h"
 #include "cp_log.h"
 #include "cp_time.h"
+#include "helper_objects.h"
 #include "obu_events.h"
 #include "obu_tx.h"
 
@@ -20,6 +21,7 @@ static int fragment_header_bytes(helper_t *h)
 static int64_t fragment_cost_bits(const helper_t *h, int air_bytes);
 static void send_period(helper_t *h);
 static int helper_streaming(const helper_t *h);
+static int objects_mode(const helper_t *h) { return h->o->rs.share == OBU_SHARE_OBJECTS; }
 static void send_ack(helper_t *h, int64_t request_id, int32_t ego_id);
 
 /* The transmit path reserves for the stream while the grant holds. */
@@ -44,11 +46,14 @@ void helper_init(helper_t *h, obu_ctx_t *o, helper_frames_t *frames)
     h->frag_header_bytes = fragment_header_bytes(h);
     h->camera_hz = 0.0;
     h->last_frame_bits = 0;
+    cpm_rules_init(&h->cpm);
 }
 
 int64_t helper_demand_bits(const helper_t *h)
 {
     const obu_ctx_t *o = h->o;
+    if (objects_mode(h))
+        return helper_list_demand_bits(h);
     /* The demand is what the stream needs at its nominal quality, not at the
      * quality rate control fell back to (else a small grant would shrink the
      * next demand, and the next grant, in a spiral), and enough to put a frame
@@ -63,11 +68,12 @@ int64_t helper_demand_bits(const helper_t *h)
     return (int64_t)per_period;
 }
 
-/* Granted and the camera running: frames set the transmit rhythm. */
+/* Granted and the camera (objects mode: the own perception) running:
+ * frames (lists) set the transmit rhythm. */
 static int helper_streaming(const helper_t *h)
 {
-    return h->granted && h->last_camera_ns > 0 &&
-           h->o->now.mono_ns - h->last_camera_ns < 2 * h->period_ns;
+    int64_t last = objects_mode(h) ? (h->have_percept ? h->percept_ns : 0) : h->last_camera_ns;
+    return h->granted && last > 0 && h->o->now.mono_ns - last < 2 * h->period_ns;
 }
 
 static void send_ack(helper_t *h, int64_t request_id, int32_t ego_id)
@@ -143,6 +149,8 @@ void helper_on_grant(helper_t *h, const cp_grant_t *g)
         return;
     }
     int was = h->granted;
+    if (!was || h->ego_id != g->ego_id)
+        helper_lists_reset(h);   /* a new ego, or a grant after none: every object is new */
     h->ego_id = g->ego_id;
     h->grant_seq = g->seq;
     h->slots = g->slots[k];
@@ -177,7 +185,7 @@ void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
         }
     }
     h->last_camera_ns = o->now.mono_ns;
-    if (!h->granted)
+    if (!h->granted || objects_mode(h))
         return;
     /* The frame rhythm drives the transmissions: a deferred Ack and the
      * beacon go with the frame, so everything this OBU sends falls in the
@@ -329,6 +337,25 @@ static void send_period(helper_t *h)
     }
 }
 
+/* A list goes with each new perception: the grant period restarts there
+ * (unless it began just now), as it does at a frame's capture, so the
+ * list, a deferred Ack and the beacon fall in one burst. */
+void helper_on_percept(helper_t *h, const void *buf, int len)
+{
+    obu_ctx_t *o = h->o;
+    if (!objects_mode(h) || !helper_take_percept(h, buf, len) || !h->granted)
+        return;
+    if (h->ack_pending)
+        send_ack(h, h->ack_request_id, h->ack_ego_id);
+    obu_tx_align_beacon(o, OBU_BEACON_ALIGN_NS);
+    if (h->period_ns > 0 && h->next_period_ns - o->now.mono_ns < h->period_ns - OBU_BEACON_ALIGN_NS) {
+        h->budget_bits = (int64_t)h->slots * h->slot_bits;
+        h->next_period_ns = o->now.mono_ns + h->period_ns;
+        h->periods_at_capture++;
+    }
+    helper_send_list(h, 1);
+}
+
 void helper_tick(helper_t *h)
 {
     const obu_ctx_t *o = h->o;
@@ -345,7 +372,10 @@ void helper_tick(helper_t *h)
     if (o->now.mono_ns >= h->next_period_ns) {
         h->budget_bits = (int64_t)h->slots * h->slot_bits;
         h->manifest_due = h->have_frame;
-        send_period(h);
+        if (objects_mode(h))
+            helper_send_list(h, 0);   /* a list without objects, when due */
+        else
+            send_period(h);
         h->next_period_ns += h->period_ns;
         if (h->next_period_ns <= o->now.mono_ns)
             h->next_period_ns = o->now.mono_ns + h->period_ns;
@@ -370,4 +400,6 @@ void helper_log_counters(const helper_t *h)
             (long long)h->frames_dropped, (long long)h->frames_skipped, (long long)h->fragments_sent,
             (long long)h->encode_failures, h->quality, (long long)h->periods_at_capture,
             (long long)h->budget_exhausted);
+    if (objects_mode(h))
+        helper_lists_log(h);
 }

@@ -1,5 +1,7 @@
 /* Helper role: answers help requests, and while granted streams its camera
- * frames as stripe fragments within the granted slots per period. While it
+ * frames as stripe fragments within the granted slots per period, or, with
+ * share = objects, sends its own perception as object lists under the
+ * generation rules (helper_objects.c, docs/object_lists.md). While it
  * streams, its camera frames set the rhythm: a grant period starts at each
  * capture, the beacon and any Ack go with the frame, so all it sends falls
  * in one burst after the capture and the sidelink's reservations (placed
@@ -14,6 +16,10 @@
 #include "cp_grant_t.h"
 #include "cp_help_request_t.h"
 #include "binding.h"
+#include "cp_object_list.h"
+#include "cp_object_list_t.h"
+#include "cp_seq.h"
+#include "cpm_rules.h"
 #include "obu_ctx.h"
 #include "stripes.h"
 
@@ -61,6 +67,18 @@ typedef struct {
     int64_t budget_exhausted;   /* periods that ended with fragments left */
     int64_t periods_at_capture; /* grant periods begun at a camera frame */
     cp_frame_fragment_t tx_frag; /* encode scratch (kilobytes: kept off the stack) */
+    /* objects mode (helper_objects.c) */
+    cp_object_list_t percept;   /* newest own perception (OBJECTS_<id>), referenced to the camera */
+    int have_percept;           /* percept holds a checked list */
+    int percept_fresh;          /* ... that no list sent yet was built from */
+    int64_t percept_ns;         /* its arrival */
+    cpm_rules_t cpm;            /* what was sent when (cpm_rules.h) */
+    cp_object_list_t tx_list;   /* the list being sent */
+    uint8_t list_air[CP_OTA_PACKET_T_MAX_BYTES];
+    int64_t list_seq;           /* lists sent, the list's seq */
+    cp_seq_track_t percept_seq; /* OBJECTS_<id> seq: gaps are what the bus lost */
+    int64_t percepts_rx, percepts_refused[OBJL_N_REASONS], percepts_not_own, percepts_stale;
+    int64_t lists_sent, lists_empty, lists_trimmed, lists_no_budget, list_objects_sent;
 } helper_t;
 
 void helper_init(helper_t *h, obu_ctx_t *o, helper_frames_t *frames);
@@ -69,9 +87,13 @@ void helper_on_grant(helper_t *h, const cp_grant_t *g);
 /* A camera frame of this vehicle (jpeg points into the receive buffer). */
 void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
                       const cp_camera_model_t *camera, const uint8_t *jpeg, int len);
+/* OBJECTS_<id>: the vehicle's own cp-detect's newest perception (raw
+ * encoding: anything may be in it). objects mode only. */
+void helper_on_percept(helper_t *h, const void *buf, int len);
 void helper_tick(helper_t *h);
 int64_t helper_next_wakeup(const helper_t *h);
-/* Bits per grant period the stream needs at the measured camera rate. */
+/* Bits per grant period the stream needs at the measured camera rate
+ * (objects mode: one list, helper_objects.c). */
 int64_t helper_demand_bits(const helper_t *h);
 /* Logs the helper's counters (at shutdown). */
 void helper_log_counters(const helper_t *h);

@@ -14,6 +14,7 @@
 #include "cp_fused_objects_t.h"
 #include "cp_help_request_t.h"
 #include "cp_lcm.h"
+#include "cp_object_list.h"
 #include "cp_log.h"
 #include "cp_time.h"
 #include "obu_tx.h"
@@ -148,6 +149,21 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p, int64_t rx_wall_us)
         obu_sec_manifest(c, m, deliver_fragment, o);
         return;
     }
+    case OTA_OBJECT_LIST: {
+        cp_object_list_t *l = &o->rx_list;
+        if (objl_decode_air(p->data, len, l) < 0)
+            break;
+        if (l->src_id != p->src_id) {
+            c->cnt.rx_bad_sender++;
+            return;
+        }
+        if (l->dst_id != c->id || c->role != OBU_ROLE_EGO) {
+            c->cnt.rx_not_for_me++;
+            return;
+        }
+        ego_on_object_list(&o->ego, l);
+        return;
+    }
     case OTA_UNKNOWN:
         c->cnt.rx_unknown_kind++;
         CP_WARN(OBU_EV_UNKNOWN_KIND, "OTA packet from %d with unknown inner type (%d bytes)", p->src_id,
@@ -231,6 +247,15 @@ static void on_camera_raw(const lcm_recv_buf_t *rb, const char *channel, void *u
     }
     note_local_seq(&o->ctx.cnt.cam_rx, channel, f.seq);
     helper_on_camera(&o->helper, f.frame_id, f.capture_utime, &f.camera, jpeg, f.jpeg_size);
+}
+
+/* OBJECTS_<id>: the vehicle's own perception (objects mode). */
+static void on_objects_raw(const lcm_recv_buf_t *rb, const char *channel, void *user)
+{
+    obu_t *o = user;
+    (void)channel;
+    o->ctx.cnt.rx_total++;
+    helper_on_percept(&o->helper, rb->data, (int)rb->data_size);
 }
 
 /* GT_<id>: the simulator's visibility serves as the vehicle's fog sensor. */
@@ -333,6 +358,9 @@ int obu_init(obu_t *o, int32_t id, obu_role_t role, const obu_config_t *cfg, lcm
     if (cfg->visibility_from_gt && (rc = subscribe(o, CP_CH_GT, on_gt_raw)) != CP_OK)
         return rc;
     if (role == OBU_ROLE_HELPER && (rc = subscribe(o, CP_CH_CAM, on_camera_raw)) != CP_OK)
+        return rc;
+    if (role == OBU_ROLE_HELPER && c->rs.share == OBU_SHARE_OBJECTS &&
+        (rc = subscribe(o, CP_CH_OBJECTS, on_objects_raw)) != CP_OK)
         return rc;
     if (role == OBU_ROLE_EGO && c->rs.help_mode == OBU_HELP_DETECTIONS &&
         (rc = subscribe(o, CP_CH_DETECTIONS, on_detections_raw)) != CP_OK)

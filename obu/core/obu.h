@@ -20,6 +20,7 @@
 #include "cp_detections_t.h"
 #include "cp_frame_fragment_t.h"
 #include "cp_ground_truth_t.h"
+#include "cp_object_list_t.h"
 #include "cp_ota_packet_t.h"
 #include "ego.h"
 #include "helper.h"
@@ -44,6 +45,7 @@ typedef struct obu {
     cp_ground_truth_t rx_gt;
     cp_detections_t rx_dets;
     cp_fused_objects_t rx_fused;
+    cp_object_list_t rx_list;
     /* The role played; the other stays zero. */
     helper_t helper;
     ego_t ego;

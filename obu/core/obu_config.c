@@ -27,6 +27,7 @@ const cp_cfg_entry_t obu_config_table[] = {
     {"base_delay_ms", CP_CFG_DOUBLE, F(base_delay_ms), 0, 1000, "20", "helper: delay estimate floor in Acks"},
     {"max_frame_age_ms", CP_CFG_INT, F(max_frame_age_ms), 10, 60000, "1500", "helper: a frame in flight longer is replaced by a newer one"},
     {"stream_latency_ms", CP_CFG_INT, F(stream_latency_ms), 10, 60000, "100", "helper: ask for the slots that put a frame on the air within this"},
+    {"share", CP_CFG_STRING, F(share), 0, 0, "frames", "helper: what a granted helper sends, frames (its camera frames) or objects (object lists of its own cp-detect, OBJECTS_<id>; docs/object_lists.md)"},
     {"demand_bits", CP_CFG_INT, F(demand_bits), 1000, 10000000, "80000", "helper: bits per period before a frame is measured"},
     {"cycle_ms", CP_CFG_INT, F(cycle_ms), 200, 60000, "1000", "ego: selection cycle"},
     {"ack_window_ms", CP_CFG_INT, F(ack_window_ms), 10, 5000, "350", "ego: Ack collection window"},
@@ -122,6 +123,14 @@ int obu_config_resolve(const obu_config_t *c, obu_resolved_t *r, char *err, size
         r->help_mode = OBU_HELP_DETECTIONS;
     else {
         (void)snprintf(err, errlen, "help_mode: '%s' is not always, visibility or detections", c->help_mode);
+        return CP_ERR_RANGE;
+    }
+    if (!strcmp(c->share, "frames"))
+        r->share = OBU_SHARE_FRAMES;
+    else if (!strcmp(c->share, "objects"))
+        r->share = OBU_SHARE_OBJECTS;
+    else {
+        (void)snprintf(err, errlen, "share: '%s' is not frames or objects", c->share);
         return CP_ERR_RANGE;
     }
     sel_algo_t a = SEL_ALGO_GA;

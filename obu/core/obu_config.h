@@ -12,6 +12,8 @@
 
 typedef enum { OBU_ROLE_HELPER = 0, OBU_ROLE_EGO = 1 } obu_role_t;
 typedef enum { OBU_HELP_ALWAYS = 0, OBU_HELP_VISIBILITY, OBU_HELP_DETECTIONS } obu_help_mode_t;
+/* What a granted helper sends: its frames, or object lists (docs/object_lists.md). */
+typedef enum { OBU_SHARE_FRAMES = 0, OBU_SHARE_OBJECTS } obu_share_t;
 
 typedef struct {
     /* common */
@@ -30,6 +32,7 @@ typedef struct {
     double base_delay_ms;        /* delay estimate floor reported in Acks */
     long long max_frame_age_ms;  /* a frame in flight longer is replaced by a newer one */
     long long stream_latency_ms; /* the demand asks for a frame on the air within this */
+    char share[CP_CFG_STRING_MAX]; /* frames or objects */
     long long demand_bits;       /* bits per grant period, before a frame was measured */
     /* ego */
     long long cycle_ms;          /* selection cycle */
@@ -88,6 +91,7 @@ extern const size_t obu_config_table_len;
 typedef struct {
     int log_level;
     obu_help_mode_t help_mode;
+    obu_share_t share;
     int algo;      /* sel_algo_t */
     int alloc;     /* sel_alloc_t */
     int coverage;  /* sel_coverage_t */

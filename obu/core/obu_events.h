@@ -27,7 +27,8 @@ enum {
     OBU_EV_SEC_REJECT,          /* a message or fragment failed a security check */
     OBU_EV_IMPLAUSIBLE = 160,   /* a beacon failed a plausibility check (plausibility.h) */
     OBU_EV_UNBOUND,             /* a control message the protocol state does not bind to */
-    OBU_EV_BUS_LOSS = 170       /* messages lost on the bus (gaps in OTA_RX rx_seq, CAM and VEH_STATE seq) */
+    OBU_EV_BUS_LOSS = 170,      /* messages lost on the bus (gaps in OTA_RX rx_seq, CAM and VEH_STATE seq) */
+    OBU_EV_LIST_BAD = 180       /* an object list refused (own perception, or from the air) */
 };
 
 CP_EV_IN_RANGE(OBU_EV_START, CP_EV_OBU_FIRST);
@@ -35,5 +36,6 @@ CP_EV_IN_RANGE(OBU_EV_SELECT_FAIL, CP_EV_OBU_FIRST);
 CP_EV_IN_RANGE(OBU_EV_SEC_REJECT, CP_EV_OBU_FIRST);
 CP_EV_IN_RANGE(OBU_EV_UNBOUND, CP_EV_OBU_FIRST);
 CP_EV_IN_RANGE(OBU_EV_BUS_LOSS, CP_EV_OBU_FIRST);
+CP_EV_IN_RANGE(OBU_EV_LIST_BAD, CP_EV_OBU_FIRST);
 
 #endif

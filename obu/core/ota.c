@@ -8,8 +8,9 @@
 #include "cp_frame_manifest_t.h"
 #include "cp_grant_t.h"
 #include "cp_help_request_t.h"
+#include "cp_object_list_t.h"
 
-static uint8_t fp[OTA_MANIFEST + 1][8];
+static uint8_t fp[OTA_OBJECT_LIST + 1][8];
 
 static void put_be64(uint8_t *b, int64_t v)
 {
@@ -24,13 +25,14 @@ void ota_init(void)
     put_be64(fp[OTA_GRANT], __cp_grant_t_get_hash());
     put_be64(fp[OTA_FRAGMENT], __cp_frame_fragment_t_get_hash());
     put_be64(fp[OTA_MANIFEST], __cp_frame_manifest_t_get_hash());
+    put_be64(fp[OTA_OBJECT_LIST], __cp_object_list_t_get_hash());
 }
 
 ota_kind_t ota_kind(const uint8_t *data, int len)
 {
     if (!data || len < 8)
         return OTA_UNKNOWN;
-    for (int k = OTA_BEACON; k <= OTA_MANIFEST; k++)
+    for (int k = OTA_BEACON; k <= OTA_OBJECT_LIST; k++)
         if (memcmp(data, fp[k], 8) == 0)
             return (ota_kind_t)k;
     return OTA_UNKNOWN;
@@ -38,8 +40,8 @@ ota_kind_t ota_kind(const uint8_t *data, int len)
 
 const char *ota_kind_name(ota_kind_t k)
 {
-    static const char *const names[] = {"unknown", "beacon", "help_request", "grant", "fragment", "manifest"};
-    return (k >= OTA_UNKNOWN && k <= OTA_MANIFEST) ? names[k] : "unknown";
+    static const char *const names[] = {"unknown", "beacon", "help_request", "grant", "fragment", "manifest", "object_list"};
+    return (k >= OTA_UNKNOWN && k <= OTA_OBJECT_LIST) ? names[k] : "unknown";
 }
 
 int ota_wrap(cp_ota_packet_t *pkt, int32_t src, int32_t dst, int64_t seq, const void *inner,

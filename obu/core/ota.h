@@ -14,7 +14,8 @@ typedef enum {
     OTA_HELP_REQUEST,
     OTA_GRANT,
     OTA_FRAGMENT,
-    OTA_MANIFEST          /* frame_manifest_t (security on, obu_sec.h) */
+    OTA_MANIFEST,         /* frame_manifest_t (security on, obu_sec.h) */
+    OTA_OBJECT_LIST       /* object_list_t, its air encoding (cp_object_list.h) */
 } ota_kind_t;
 
 /* Fingerprint bytes are computed once (ota_init) so classification is a

@@ -7,6 +7,7 @@ cp_add_test(NAME test_obu_jpeg_abbrev SOURCES test_obu_jpeg_abbrev.c LIBS obu_te
 cp_add_test(NAME test_obu_reassembly SOURCES test_obu_reassembly.c LIBS obu_testbed LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_obu_link_est SOURCES test_obu_link_est.c LIBS obu_testbed LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_obu_cpm SOURCES test_obu_cpm.c LIBS obu_testbed LABEL unit TIMEOUT 60)
+cp_add_test(NAME test_obu_objects SOURCES test_obu_objects.c LIBS obu_testbed LABEL unit TIMEOUT 60)
 cp_add_test(NAME test_obu_neighbours SOURCES test_obu_neighbours.c LIBS obu_testbed LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_obu_beacon SOURCES test_obu_beacon.c LIBS obu_testbed LABEL unit TIMEOUT 30)
 cp_add_test(NAME test_obu_need SOURCES test_obu_need.c LIBS obu_testbed LABEL unit TIMEOUT 120)
