@@ -15,11 +15,14 @@ struct Pair {
 } // namespace
 
 void GroundTracks::update(const Eigen::Vector2d *pts, const bool *ok, std::size_t n, std::int64_t t_us,
-                          const TrackParams &p, Eigen::Vector2d *vel)
+                          const TrackParams &p, Eigen::Vector2d *vel, TrackOut *out)
 {
     n = std::min(n, kMaxDetections);
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < n; ++i) {
         vel[i] = Eigen::Vector2d::Zero();
+        if (out)
+            out[i] = TrackOut();
+    }
     if (n_ > 0 && t_us <= last_us_)
         return;   /* out of order or repeated: nothing to learn */
     last_us_ = t_us;
@@ -64,6 +67,8 @@ void GroundTracks::update(const Eigen::Vector2d *pts, const bool *ok, std::size_
         ++tr.hits;
         if (tr.hits >= p.min_hits)
             vel[pr.point] = tr.vel;
+        if (out)
+            out[pr.point] = TrackOut{tr.id, t_us - tr.first_us, tr.hits >= p.min_hits};
     }
     /* New tracks for the points left over. */
     for (std::size_t i = 0; i < n; ++i) {
@@ -72,7 +77,11 @@ void GroundTracks::update(const Eigen::Vector2d *pts, const bool *ok, std::size_
         Track &tr = t_[n_++];
         tr = Track();
         tr.pos = pts[i];
-        tr.t_us = t_us;
+        tr.t_us = tr.first_us = t_us;
+        tr.id = next_id_;
+        next_id_ = next_id_ >= kMaxTrackId ? 0 : next_id_ + 1;
+        if (out)
+            out[i] = TrackOut{tr.id, 0, false};
     }
 }
 

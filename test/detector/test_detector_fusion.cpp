@@ -346,6 +346,45 @@ static void test_ground_tracks(void **)
     assert_near(vel[0].norm(), 0, 1e-12);
 }
 
+/* Track ids and ages: a walker keeps its id over three frames 100 ms apart
+ * and its age grows with the capture time; it has a velocity from its
+ * min_hits-th match; a pedestrian appearing at the second frame gets the
+ * next id; an invalid point has none; ids go on after reset. */
+static void test_ground_track_ids(void **)
+{
+    GroundTracks t;
+    TrackParams p;
+    Eigen::Vector2d pt[2], vel[2];
+    bool ok[2] = {true, false};
+    TrackOut out[2];
+    pt[1] = Eigen::Vector2d(30, -5);
+    for (int k = 0; k < 3; ++k) {
+        pt[0] = Eigen::Vector2d(10 + 0.12 * k, 2);
+        t.update(pt, ok, 2, 1000000 + 100000LL * k, p, vel, out);
+        assert_int_equal(out[0].id, 0);
+        assert_true(out[0].age_us == 100000LL * k);
+        assert_int_equal(out[0].has_velocity, k >= p.min_hits);
+        if (k == 0) {
+            assert_int_equal(out[1].id, -1);   /* not valid: no track */
+        } else {
+            assert_int_equal(out[1].id, 1);
+            assert_true(out[1].age_us == 100000LL * (k - 1));
+        }
+        ok[1] = true;
+    }
+    assert_int_equal(t.size(), 2);
+    /* An ignored (older) frame: no track for anyone. */
+    t.update(pt, ok, 2, 1100000, p, vel, out);
+    assert_int_equal(out[0].id, -1);
+    assert_int_equal(out[1].id, -1);
+    t.reset();
+    t.update(pt, ok, 2, 1300000, p, vel, out);
+    assert_int_equal(out[0].id, 2);
+    assert_int_equal(out[1].id, 3);
+    assert_true(out[0].age_us == 0);
+    assert_false(out[0].has_velocity);
+}
+
 /* The band follows the camera's horizon: level camera, horizon at cy, band
  * top (1.7 - 1.5) / 1.7 + 0.03 of the band above it; a camera pitched down
  * sees the horizon higher and gets a higher band; one looking straight down
@@ -377,6 +416,7 @@ int main(void)
         cmocka_unit_test(test_fusion_wrong_pose), cmocka_unit_test(test_fusion_weights),
         cmocka_unit_test(test_oracle_rule),      cmocka_unit_test(test_eval_fused),
         cmocka_unit_test(test_fusion_compensated), cmocka_unit_test(test_ground_tracks),
+        cmocka_unit_test(test_ground_track_ids),
         cmocka_unit_test(test_band_place),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
