@@ -95,28 +95,39 @@ int fuse_ground(const FusionInput *in, int n, const FusionParams &p, FusedList &
     out.no_ground = 0;
     if (!in || n < 1)
         return CP_ERR_ARG;
-    for (int s = 0; s < n; ++s)
-        if (!in[s].camera || !in[s].dets || !camera_valid(*in[s].camera))
+    for (int s = 0; s < n; ++s) {
+        const bool cam_needed = s == 0 || !in[s].ground;
+        if (!in[s].dets || (cam_needed && !in[s].camera) || (in[s].camera && !camera_valid(*in[s].camera)))
             return CP_ERR_ARG;
+    }
 
     std::array<Point, kMaxDetections> pts;
     std::array<Pair, kMaxPairs> pairs;
     std::array<bool, kMaxDetections> used;
     std::array<bool, CP_MAX_FUSED> taken;
     for (int s = 0; s < n; ++s) {
-        const Camera &cam = *in[s].camera;
         const Detections &d = *in[s].dets;
         std::size_t np = 0;
         for (std::size_t i = 0; i < d.n; ++i) {
             Eigen::Vector2d g;
-            double range;
+            double sigma;
             const Box &b = d[i];
-            if (!foot_point(cam, b, p, g, range)) {
-                ++out.no_ground;
-                continue;
+            if (in[s].ground) {
+                g = in[s].ground[i];
+                sigma = in[s].sigma ? in[s].sigma[i] : p.sigma0_m;
+                if (!g.allFinite() || !std::isfinite(sigma) || !(sigma > 0)) {
+                    ++out.no_ground;
+                    continue;
+                }
+            } else {
+                double range;
+                if (!foot_point(*in[s].camera, b, p, g, range)) {
+                    ++out.no_ground;
+                    continue;
+                }
+                sigma = p.sigma0_m + p.sigma_per_m * range;
             }
             const Eigen::Vector2d v = in[s].vel ? in[s].vel[i] : Eigen::Vector2d::Zero();
-            const double sigma = p.sigma0_m + p.sigma_per_m * range;
             pts[np++] = Point{g + v * in[s].dt_s, std::max(1e-6, static_cast<double>(b.score)) / (sigma * sigma),
                               b.score, v, in[s].capture_utime};
         }

@@ -35,7 +35,10 @@ struct FusionParams {
 /* One vehicle's detections of one frame. With vel set (one world-frame
  * velocity per detection, m/s) each foot point is moved dt_s seconds at its
  * velocity before association: motion compensation from the frame's capture
- * to the output time. */
+ * to the output time. With ground set the points are given (a received
+ * object list, docs/object_lists.md): ground[i] is detection i's world point
+ * and sigma[i] its sigma (null: sigma0_m), used instead of casting the box's
+ * foot point; such an input needs no camera unless it is the ego's (in[0]). */
 struct FusionInput {
     int source_id = 0;
     const Camera *camera = nullptr;
@@ -43,6 +46,8 @@ struct FusionInput {
     std::int64_t capture_utime = 0;            /* of the frame (us) */
     double dt_s = 0;                           /* output time - capture time (s) */
     const Eigen::Vector2d *vel = nullptr;      /* dets->n entries, or null: static */
+    const Eigen::Vector2d *ground = nullptr;   /* dets->n world points (m), or null: cast from the boxes */
+    const double *sigma = nullptr;             /* dets->n sigmas of the given points (m), or null */
 };
 
 struct FusedObject {
@@ -71,7 +76,9 @@ struct FusedList {
 bool foot_point(const Camera &cam, const Box &b, const FusionParams &p, Eigen::Vector2d &xy, double &range);
 
 /* Fuses in[0..n) (in[0] is the ego). Returns 0, or CP_ERR_ARG when the ego
- * input or any camera is missing or invalid (camera_valid). */
+ * input or its camera is missing, a camera given is invalid (camera_valid),
+ * or an input k > 0 has neither a camera nor given ground points. A given
+ * point that is not finite is counted in no_ground. */
 int fuse_ground(const FusionInput *in, int n, const FusionParams &p, FusedList &out);
 
 } // namespace cpd

@@ -346,6 +346,69 @@ static void test_ground_tracks(void **)
     assert_near(vel[0].norm(), 0, 1e-12);
 }
 
+/* Given ground points (a received object list): a helper input with no
+ * camera whose point is where the ego sees a pedestrian fuses with the
+ * ego's box into one object of both sources; a point 5 m away stays its
+ * own object, at its point moved dt_s at its velocity. An input with
+ * neither camera nor points, and an ego input without its camera, are
+ * refused. */
+static void test_fusion_given_points(void **)
+{
+    const Camera ego = make_camera(640, 480, 60 * kPi / 180, 0, 0, 1.5, 0, 0);
+    Detections de, dl;
+    de.push(seen(ego, 18, 1.0, 0.8f));
+    Box b;   /* a list's boxes are in the helper's image: never cast here */
+    b.x = 5;
+    b.y = 400;
+    b.w = 10;
+    b.h = 30;
+    b.score = 0.6f;
+    dl.push(b);
+    dl.push(b);
+    const Eigen::Vector2d ground[2] = {Eigen::Vector2d(18.2, 1.1), Eigen::Vector2d(18, 6.0)};
+    const Eigen::Vector2d vel[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d(1.0, 0)};
+    const double sigma[2] = {0.5, 0.5};
+    FusionInput in[2] = {{1, &ego, &de}, {7, nullptr, &dl}};
+    in[1].ground = ground;
+    in[1].sigma = sigma;
+    in[1].vel = vel;
+    in[1].dt_s = 0.5;
+    FusionParams p;
+    FusedList out;
+    assert_int_equal(fuse_ground(in, 2, p, out), 0);
+    assert_int_equal(out.n, 2);
+    assert_int_equal(out.no_ground, 0);
+    const FusedObject &a = out.v[0], &c = out.v[1];
+    assert_int_equal(a.n_sources, 2);
+    assert_int_equal(a.source_ids[0], 1);
+    assert_int_equal(a.source_ids[1], 7);
+    /* ego range 18.03 m: sigma 0.2 + 0.03 * 18.03; weights score / sigma^2 */
+    const double se = 0.2 + 0.03 * std::hypot(18.0, 1.0), we = 0.8 / (se * se), wl = 0.6 / (0.5 * 0.5);
+    assert_near(a.world.x(), (18.0 * we + 18.2 * wl) / (we + wl), 1e-3);
+    assert_near(a.world.y(), (1.0 * we + 1.1 * wl) / (we + wl), 1e-3);
+    assert_int_equal(c.n_sources, 1);
+    assert_int_equal(c.source_ids[0], 7);
+    assert_near(c.world.x(), 18.5, 1e-9);   /* moved 0.5 s at 1 m/s */
+    assert_near(c.world.y(), 6.0, 1e-9);
+    assert_near(c.ego.y(), 6.0, 1e-9);
+    /* A point that is not finite is not fused (counted). */
+    const Eigen::Vector2d bad[2] = {Eigen::Vector2d(std::nan(""), 1), Eigen::Vector2d(18, 6)};
+    in[1].ground = bad;
+    assert_int_equal(fuse_ground(in, 2, p, out), 0);
+    assert_int_equal(out.n, 2);
+    assert_int_equal(out.no_ground, 1);
+    assert_int_equal(out.v[0].n_sources, 1);
+    /* No camera and no points; the ego without its camera even with points. */
+    in[1].ground = nullptr;
+    assert_int_equal(fuse_ground(in, 2, p, out), CP_ERR_ARG);
+    in[1].ground = ground;
+    FusionInput no_ego[2] = {{1, nullptr, &de}, in[1]};
+    no_ego[0].ground = ground;
+    assert_int_equal(fuse_ground(no_ego, 2, p, out), CP_ERR_ARG);
+    no_ego[0].ground = nullptr;
+    assert_int_equal(fuse_ground(no_ego, 2, p, out), CP_ERR_ARG);
+}
+
 /* Track ids and ages: a walker keeps its id over three frames 100 ms apart
  * and its age grows with the capture time; it has a velocity from its
  * min_hits-th match; a pedestrian appearing at the second frame gets the
@@ -416,7 +479,7 @@ int main(void)
         cmocka_unit_test(test_fusion_wrong_pose), cmocka_unit_test(test_fusion_weights),
         cmocka_unit_test(test_oracle_rule),      cmocka_unit_test(test_eval_fused),
         cmocka_unit_test(test_fusion_compensated), cmocka_unit_test(test_ground_tracks),
-        cmocka_unit_test(test_ground_track_ids),
+        cmocka_unit_test(test_ground_track_ids), cmocka_unit_test(test_fusion_given_points),
         cmocka_unit_test(test_band_place),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);
