@@ -19,6 +19,7 @@ add_library(cp_detect STATIC
   coco.cpp
   detect_config.cpp
   detect_eval.cpp
+  detect_lists.cpp
   detect_msgs.cpp
   detect_node.cpp
   eval_run.cpp
