@@ -55,6 +55,10 @@ const cp_cfg_entry_t kTable[] = {
     {"stats_every_s", CP_CFG_INT, F(stats_every_s), 0, 3600, "10", "log counters every N s (0: never)"},
     {"deadline_ms", CP_CFG_INT, F(deadline_ms), 1, 10000, "150",
      "an output later than this after its frame's capture is counted late (deadline accounting)"},
+    {"publish_objects", CP_CFG_BOOL, F(publish_objects), 0, 1, "0",
+     "publish the vehicle's own perception of each detected frame as an object list on OBJECTS_<id>"},
+    {"own_max_hz", CP_CFG_DOUBLE, F(own_max_hz), 0.0, 100.0, "0",
+     "take the vehicle's own frames at most this often, skipping (and counting) the rest (0: every frame)"},
 };
 #undef F
 

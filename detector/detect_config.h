@@ -46,6 +46,8 @@ struct DetectConfig {
     long long eval_every;
     long long stats_every_s;
     long long deadline_ms;
+    int publish_objects;
+    double own_max_hz;
 };
 
 const cp_cfg_entry_t *detect_config_table(std::size_t *n);

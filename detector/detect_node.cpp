@@ -17,9 +17,11 @@
 #include "cp_channels.h"
 #include "cp_decode_safe.h"
 #include "cp_ground_truth_t.h"
+#include "cp_object_list.h"
 #include "detect_eval.h"
 #include "band_place.h"
 #include "detect_msgs.h"
+#include "detect_lists.h"
 #include "jpeg_header.h"
 #include "model_resolve.h"
 
@@ -40,6 +42,7 @@ struct DetectNode::Slot {
 struct DetectNode::Source {
     bool used = false;
     bool helper = false;
+    bool list = false;      /* its newest detections are a received object list: points given, no camera */
     int vehicle_id = 0;
     bool have_dets = false;
     bool cam_ok = false;
@@ -52,6 +55,9 @@ struct DetectNode::Source {
     cp_mono_ns_t last_ns = 0;    /* its newest frame's arrival */
     GroundTracks tracks;         /* its pedestrians on the ground, for compensation */
     std::array<Eigen::Vector2d, kMaxDetections> vel{};   /* per detection in dets */
+    std::array<TrackOut, kMaxDetections> trk{};          /* per detection: its ground track */
+    std::array<Eigen::Vector2d, kMaxDetections> ground{};   /* list: per detection, its world point */
+    std::array<double, kMaxDetections> sigma{};             /* list: per detection, its sigma */
     long long detected = 0, dropped = 0;
 };
 
@@ -72,6 +78,11 @@ void helper_cb(const lcm_recv_buf_t *rb, const char *, void *user)
 void cycle_cb(const lcm_recv_buf_t *rb, const char *, void *user)
 {
     static_cast<DetectNode *>(user)->on_cycle(rb->data, static_cast<int>(rb->data_size), cp_mono_now());
+}
+
+void objects_cb(const lcm_recv_buf_t *rb, const char *, void *user)
+{
+    static_cast<DetectNode *>(user)->on_helper_objects(rb->data, static_cast<int>(rb->data_size), cp_mono_now());
 }
 
 void gt_cb(const lcm_recv_buf_t *rb, const char *, void *user)
@@ -155,6 +166,7 @@ int DetectNode::subscribe(std::string &err)
     char ch[CP_CHANNEL_MAX];
     if (!lcm_subscribe(lc_, cp_channel(ch, CP_CH_CAM, ego_id_), cam_cb, this) ||
         !lcm_subscribe(lc_, cp_channel(ch, CP_CH_HELPER_FRAME, ego_id_), helper_cb, this) ||
+        !lcm_subscribe(lc_, cp_channel(ch, CP_CH_HELPER_OBJECTS, ego_id_), objects_cb, this) ||
         !lcm_subscribe(lc_, CP_CH_GT ".*", gt_cb, this) ||
         !lcm_subscribe(lc_, cp_channel(ch, CP_CH_EGO_CYCLE, ego_id_), cycle_cb, this)) {
         err = "lcm_subscribe failed";
@@ -198,7 +210,7 @@ DetectNode::Source *DetectNode::source(int vehicle_id, bool create, cp_mono_ns_t
     return take;
 }
 
-void DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
+bool DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
                               std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now)
 {
     /* The pixel count is checked before anything is decoded or copied. */
@@ -207,21 +219,25 @@ void DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int
         ++stats_.bad_jpeg;
         CP_WARN(EV_BAD_JPEG, "frame %lld of vehicle %d: no JPEG frame header (%d bytes); dropped",
                 static_cast<long long>(frame_id), vehicle_id, jpeg_size);
-        return;
+        return false;
     }
     if (!jpeg_size_acceptable(static_cast<const std::uint8_t *>(jpeg), jpeg_size, w, h)) {
         ++stats_.too_large;
         CP_WARN(EV_BAD_JPEG, "frame %lld of vehicle %d: JPEG claims %dx%d, beyond %dx%d or %lld px; dropped undecoded",
                 static_cast<long long>(frame_id), vehicle_id, w, h, kMaxImageSide, kMaxImageSide, kMaxImagePixels);
-        return;
+        return false;
     }
     Source *s = source(vehicle_id, true, now);
     if (!s) {
         if (stats_.sources_full++ == 0)
             CP_WARN(EV_SOURCES_FULL, "more than %d sources: frames of vehicle %d ignored", kMaxSources, vehicle_id);
-        return;
+        return false;
     }
     s->last_ns = now;
+    if (s->list) {   /* a helper back to frames: its list is not fused with a camera it lacks */
+        s->list = false;
+        s->have_dets = false;
+    }
     Slot &slot = slots_[static_cast<std::size_t>(s - sources_.data())];
     if (slot.full) {
         ++stats_.dropped;
@@ -237,6 +253,7 @@ void DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int
     slot.missing = missing;
     std::memcpy(&slot.cam, camera_model, sizeof slot.cam);
     slot.arrived = now;
+    return true;
 }
 
 void DetectNode::note_seq(cp_seq_track_t &t, long long &lost, const char *channel, int id, std::int64_t seq)
@@ -262,11 +279,17 @@ void DetectNode::on_camera(const void *buf, int len, cp_mono_ns_t now)
         return;
     }
     note_seq(cam_seq_, stats_.cam_lost, "CAM", ego_id_, m.seq);
+    /* own_max_hz: a frame sooner than its period after the last one taken is skipped. */
+    const cp_mono_ns_t period =
+        cfg_.own_max_hz > 0 ? static_cast<cp_mono_ns_t>(static_cast<double>(CP_NS_PER_S) / cfg_.own_max_hz) : 0;
     if (m.jpeg_size <= 0) {
         ++stats_.bad_msgs;
         CP_WARN(EV_BAD_MSG, "CAM_%d: frame %lld has no JPEG", ego_id_, static_cast<long long>(m.frame_id));
-    } else {
-        accept_frame(ego_id_, false, m.jpeg, m.jpeg_size, m.frame_id, m.capture_utime, 0.0f, &m.camera, now);
+    } else if (period > 0 && own_taken_ && now - own_taken_ns_ < period) {
+        ++stats_.own_skipped;
+    } else if (accept_frame(ego_id_, false, m.jpeg, m.jpeg_size, m.frame_id, m.capture_utime, 0.0f, &m.camera, now)) {
+        own_taken_ = true;
+        own_taken_ns_ = now;
     }
     cp_camera_frame_t_decode_cleanup(&m);
 }
@@ -319,6 +342,78 @@ void DetectNode::on_cycle(const void *buf, int len, cp_mono_ns_t now)
         ++stats_.bad_msgs;
     else
         note_seq(cycle_seq_, stats_.cycle_lost, "EGO_CYCLE", ego_id_, seq);
+}
+
+void DetectNode::bad_list(const char *why, int src_id, int dst_id)
+{
+    if (++stats_.lists_bad <= 3 || stats_.lists_bad % 100 == 0)   /* a flood of warnings is a load of its own */
+        CP_WARN(EV_BAD_MSG, "HELPER_OBJECTS_%d: list of vehicle %d for ego %d refused: %s (%lld refused)", ego_id_,
+                src_id, dst_id, why, stats_.lists_bad);
+}
+
+/* A helper's object list: a source whose detections are the list's boxes
+ * and whose points are given, fused at once (no detector run). */
+void DetectNode::on_helper_objects(const void *buf, int len, cp_mono_ns_t now)
+{
+    ++stats_.lists_msgs;
+    cp_object_list_t l;   /* fixed arrays: decoding never allocates */
+    if (len <= 0 || cp_object_list_t_decode(buf, 0, len, &l) < 0) {
+        bad_list("malformed or truncated object_list_t", -1, -1);
+        return;
+    }
+    const objl_reason_t why = objl_check(&l);
+    if (why != OBJL_OK) {
+        bad_list(objl_reason_name(why), l.src_id, l.dst_id);
+        return;
+    }
+    if (l.dst_id != ego_id_) {
+        bad_list("for another ego", l.src_id, l.dst_id);
+        return;
+    }
+    if (l.src_id == ego_id_ || l.src_id < 0) {
+        bad_list("not from a helper", l.src_id, l.dst_id);
+        return;
+    }
+    if (l.grant_seq < 0) {
+        bad_list("under no grant", l.src_id, l.dst_id);
+        return;
+    }
+    Source *s = source(l.src_id, false);
+    if (s && s->list && s->have_dets && l.reference_utime < s->capture_utime) {
+        ++stats_.lists_old;   /* out of order: its newer list stays */
+        return;
+    }
+    if (!s)
+        s = source(l.src_id, true, now);
+    if (!s) {
+        if (stats_.sources_full++ == 0)
+            CP_WARN(EV_SOURCES_FULL, "more than %d sources: lists of vehicle %d ignored", kMaxSources, l.src_id);
+        return;
+    }
+    s->last_ns = now;
+    /* A list source never has a pending frame: one it had gives way. */
+    Slot &slot = slots_[static_cast<std::size_t>(s - sources_.data())];
+    if (slot.full) {
+        ++stats_.dropped;
+        ++s->dropped;
+        slot.full = false;
+    }
+    if (s->eval_pending)
+        ++stats_.eval_no_gt;   /* the previous frame's truth never came */
+    s->eval_pending = false;
+    s->list = true;
+    s->cam_ok = false;
+    s->tracks.reset();
+    (void)list_points(l, cfg_.fuse_compensate != 0, s->dets, s->ground.data(), s->sigma.data(), s->vel.data());
+    s->have_dets = true;
+    s->frame_id = l.frame_id;
+    s->capture_utime = l.reference_utime;
+    ++s->detected;
+    ++stats_.lists_used;
+    if (cfg_.fuse_granted_only && !grant_.allows(s->vehicle_id, now))
+        ++stats_.lists_not_granted;   /* taken, not fused */
+    evaluate_source(*s);
+    fuse_and_publish(*s, wall_now_(), now);
 }
 
 bool DetectNode::pending() const
@@ -389,8 +484,12 @@ int DetectNode::fusion_inputs(std::int64_t t_ref_us, bool by_output_age, std::ar
         return by_output_age ? age <= max_age_us : std::llabs(age) <= max_age_us;
     };
     auto input = [&](const Source &s, bool with_dets) {
-        FusionInput f{s.vehicle_id, &s.cam, with_dets ? &s.dets : &no_dets_};
+        FusionInput f{s.vehicle_id, s.list ? nullptr : &s.cam, with_dets ? &s.dets : &no_dets_};
         f.capture_utime = s.capture_utime;
+        if (s.list) {   /* a received list: its points are given */
+            f.ground = s.ground.data();
+            f.sigma = s.sigma.data();
+        }
         if (cfg_.fuse_compensate && with_dets) {
             f.dt_s = static_cast<double>(t_ref_us - s.capture_utime) * 1e-6;
             f.vel = s.vel.data();
@@ -410,7 +509,7 @@ int DetectNode::fusion_inputs(std::int64_t t_ref_us, bool by_output_age, std::ar
     used[0] = &ego;
     int n = 1;
     for (const Source &s : sources_) {
-        if (!s.used || !s.helper || !s.have_dets || !s.cam_ok || !fresh(s))
+        if (!s.used || !s.helper || !s.have_dets || !(s.cam_ok || s.list) || !fresh(s))
             continue;
         if (cfg_.fuse_granted_only && !grant_.allows(s.vehicle_id, now)) {
             if (!by_output_age)
@@ -587,6 +686,7 @@ int DetectNode::step(cp_mono_ns_t now)
         if (s.eval_pending)
             ++stats_.eval_no_gt;   /* the previous frame's truth never came */
         s.eval_pending = false;
+        s.list = false;
         s.dets = dets[static_cast<std::size_t>(k)];
         s.have_dets = true;
         s.served = ++serve_count_;
@@ -601,6 +701,8 @@ int DetectNode::step(cp_mono_ns_t now)
             ++stats_.bad_camera;
         s.cam_ok = ok;
         track_source(s);
+        if (!s.helper && cfg_.publish_objects)
+            publish_own_list(s);
         ++s.detected;
         publish_detections(s, slot, s.dets, times[static_cast<std::size_t>(k)]);
         evaluate_source(s);
@@ -624,17 +726,38 @@ void DetectNode::track_source(Source &s)
     std::array<Eigen::Vector2d, kMaxDetections> pts;
     std::array<bool, kMaxDetections> ok{};
     const std::size_t n = std::min(s.dets.n, kMaxDetections);
-    if (!s.cam_ok) {
+    if (!s.cam_ok || s.list) {
         s.tracks.reset();
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = 0; i < n; ++i) {
             s.vel[i] = Eigen::Vector2d::Zero();
+            s.trk[i] = TrackOut();
+        }
         return;
     }
     for (std::size_t i = 0; i < n; ++i) {
         double range;
         ok[i] = foot_point(s.cam, s.dets[i], fusion_, pts[i], range);
     }
-    s.tracks.update(pts.data(), ok.data(), n, s.capture_utime, track_, s.vel.data());
+    s.tracks.update(pts.data(), ok.data(), n, s.capture_utime, track_, s.vel.data(), s.trk.data());
+}
+
+/* The own perception of a detected frame on OBJECTS_<id> (detect_lists.h);
+ * none without a usable camera (its points would be anywhere). */
+void DetectNode::publish_own_list(const Source &s)
+{
+    if (!lc_ || !s.cam_ok)
+        return;
+    cp_object_list_t m;
+    const OwnListHeader h{wall_now_(), seq_objects_++, s.vehicle_id, s.frame_id, s.capture_utime};
+    (void)build_own_list(s.cam, s.dets, s.trk.data(), s.vel.data(), fusion_, h, m);
+    char ch[CP_CHANNEL_MAX];
+    if (CP_PUBLISH(lc_, cp_channel(ch, CP_CH_OBJECTS, s.vehicle_id), cp_object_list_t, &m, enc_.data(), enc_.size()) <
+        0) {
+        ++stats_.publish_fail;
+    } else {
+        ++stats_.published;
+        ++stats_.own_lists;
+    }
 }
 
 /* Band mode: the whole frame on a source's first frame and every

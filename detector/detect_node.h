@@ -14,8 +14,16 @@
  * the bus it evaluates per ego frame (fusion compensated to the ego frame's
  * capture) and publishes EVAL_<ego> every eval_every ego frames: one report
  * per source vehicle, SOURCE_FUSED (fusion vs world positions) and
- * SOURCE_ORACLE (the paper's max-IoU rule). Every malformed input is counted
- * and logged, never fatal. Time comes in as arguments. */
+ * SOURCE_ORACLE (the paper's max-IoU rule). With publish_objects set, each
+ * detected frame of the vehicle's own camera also goes out as an object list
+ * on OBJECTS_<id>, referenced to the camera (detect_lists.h); own_max_hz
+ * bounds the rate its own frames are taken at. Object lists the ego's OBU
+ * took from the air (HELPER_OBJECTS_<ego>) are sources of their own: checked
+ * (objl_check, addressed to this ego under a grant), their points fused as
+ * given (no detector run) with a FUSED output per list, their boxes
+ * evaluated as a helper frame's detections (docs/object_lists.md). Every
+ * malformed input is counted and logged, never fatal. Time comes in as
+ * arguments. */
 #ifndef CP_DETECT_NODE_H
 #define CP_DETECT_NODE_H
 
@@ -75,6 +83,13 @@ struct DetectStats {
      * publisher's sequence numbers (cp_seq.h). A number going back is a
      * restart of its publisher, counted apart. */
     long long cam_lost = 0, helper_lost = 0, gt_lost = 0, cycle_lost = 0, seq_restarts = 0;
+    /* Object lists: the own perception published on OBJECTS_<id>, own
+     * frames skipped by own_max_hz; lists heard on HELPER_OBJECTS_<ego>,
+     * fused, refused (malformed, failing objl_check or not for this ego
+     * under a grant), older than their source's newest, from a helper
+     * outside the grant (fused_granted_only: taken but not fused). */
+    long long own_lists = 0, own_skipped = 0;
+    long long lists_msgs = 0, lists_used = 0, lists_bad = 0, lists_old = 0, lists_not_granted = 0;
     double max_wait_ms = 0;        /* arrival -> detection start, high-water mark */
     double max_latency_ms = 0;     /* arrival -> published, high-water mark */
 };
@@ -96,6 +111,9 @@ public:
     void on_gt(const void *buf, int len);
     /* EGO_CYCLE_<ego>: the grant whose helpers may be fused. */
     void on_cycle(const void *buf, int len, cp_mono_ns_t now);
+    /* HELPER_OBJECTS_<ego>: a helper's object list (full LCM encoding of
+     * cp_object_list_t), fused at once when it passes the checks. */
+    void on_helper_objects(const void *buf, int len, cp_mono_ns_t now);
 
     /* Detects pending frames (one forward batch: batch_max / tiles per frame,
      * 1..kMaxBatchFrames frames; sources in round-robin order) and publishes
@@ -109,7 +127,7 @@ public:
      * (default cp_wall_now); tests inject a fake one. */
     void set_wall_clock(cp_wall_us_t (*now)()) { wall_now_ = now; }
     int ego_id() const { return ego_id_; }
-    /* Subscribes the three inputs on lc (raw lcm_subscribe). */
+    /* Subscribes the inputs on lc (raw lcm_subscribe). */
     int subscribe(std::string &err);
 
     /* Accumulated evaluation of a source (vehicle id, or SOURCE_FUSED /
@@ -127,7 +145,7 @@ private:
     struct Slot;
     struct Source;
     Source *source(int vehicle_id, bool create, cp_mono_ns_t now = 0);
-    void accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
+    bool accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
                       std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now);
     void publish_detections(const Source &s, const Slot &slot, const Detections &d, const StageTimes &t);
     void evaluate_source(Source &s);
@@ -139,6 +157,8 @@ private:
     void publish_eval();
     int detect_one_band(int slot_index, Detections &d, StageTimes &t, std::string &err);
     void track_source(Source &s);
+    void publish_own_list(const Source &s);
+    void bad_list(const char *why, int src_id, int dst_id);
 
     DetectConfig cfg_{};
     int ego_id_ = 0;
@@ -158,6 +178,8 @@ private:
     cp_seq_track_t cam_seq_{}, helper_seq_{}, cycle_seq_{};
     std::array<cp_seq_track_t, CP_MAX_VEHICLES> gt_seq_{};   /* by vehicle id; others untracked */
     long long bus_gaps_ = 0;   /* gaps warned about, to rate-limit the warnings */
+    bool own_taken_ = false;           /* an own frame was accepted (own_max_hz) */
+    cp_mono_ns_t own_taken_ns_ = 0;    /* its arrival */
     void note_seq(cp_seq_track_t &t, long long &lost, const char *channel, int id, std::int64_t seq);
     cp_wall_us_t (*wall_now_)() = cp_wall_now;
     std::vector<std::uint8_t> enc_;  /* encode buffer for publishing */
@@ -170,7 +192,7 @@ private:
     long long ego_frames_ = 0;
     long long serve_count_ = 0;
     int frames_per_step_ = 1;
-    long long seq_det_ = 0, seq_fused_ = 0, seq_eval_ = 0;
+    long long seq_det_ = 0, seq_fused_ = 0, seq_eval_ = 0, seq_objects_ = 0;
     DetectStats stats_;
 };
 

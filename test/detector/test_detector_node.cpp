@@ -22,6 +22,8 @@
 #include "cp_ground_truth_t.h"
 #include "cp_camera_frame_t.h"
 #include "cp_helper_frame_t.h"
+#include "cp_object_list.h"
+#include "cp_object_list_t.h"
 #include "detect_node.h"
 #include "testdata.h"
 
@@ -621,6 +623,383 @@ static void test_bus_loss_counted(void **state)
     drain(f.lc);
 }
 
+/* A node of its own (vehicle 1) on a bus of its own, with extra settings. */
+struct OwnBus {
+    lcm_t *lc = nullptr;
+    DetectNode node;
+    std::vector<cp_object_list_t> lists;
+    std::vector<cp_detections_t> dets;
+    cp_object_list_t_subscription_t *so = nullptr;
+    cp_detections_t_subscription_t *sd = nullptr;
+    ~OwnBus()
+    {
+        if (so)
+            cp_object_list_t_unsubscribe(lc, so);
+        if (sd)
+            cp_detections_t_unsubscribe(lc, sd);
+        if (lc)
+            lcm_destroy(lc);
+    }
+};
+
+static void on_list(const lcm_recv_buf_t *, const char *, const cp_object_list_t *m, void *u)
+{
+    static_cast<OwnBus *>(u)->lists.push_back(*m);
+}
+static void on_own_det(const lcm_recv_buf_t *, const char *, const cp_detections_t *m, void *u)
+{
+    static_cast<OwnBus *>(u)->dets.push_back(*m);
+}
+
+static void own_bus(OwnBus &b, std::initializer_list<const char *> sets)
+{
+    std::size_t n;
+    const cp_cfg_entry_t *tab = detect_config_table(&n);
+    DetectConfig cfg;
+    assert_int_equal(cp_config_defaults(tab, n, &cfg), 0);
+    char err[128];
+    for (const char *kv : sets)
+        assert_int_equal(cp_config_set_pair(tab, n, &cfg, kv, err, sizeof err), 0);
+    b.lc = lcm_create("memq://");
+    assert_non_null(b.lc);
+    b.node.set_wall_clock(fake_wall);
+    std::string e;
+    assert_int_equal(b.node.init(cfg, 1, b.lc, e), 0);
+    b.so = cp_object_list_t_subscribe(b.lc, "OBJECTS_1", on_list, &b);
+    b.sd = cp_detections_t_subscribe(b.lc, "DETECTIONS_1", on_own_det, &b);
+}
+
+/* publish_objects: each detected own frame goes out on OBJECTS_1 as a list
+ * referenced to the camera that passes objl_check; its objects are the
+ * person boxes with a ground point, highest score first, each at its box's
+ * foot point; the same pedestrians keep their ids and age with the
+ * captures; the numbering counts lists. */
+static void test_publish_objects(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    OwnBus b;
+    own_bus(b, {"publish_objects=1"});
+    const FusionParams fp = fusion_params(b.node.config());
+    const std::int64_t first = g_wall_us + 100000;   /* the first frame's capture (cam_msg) */
+    for (int k = 0; k < 3; ++k) {
+        auto m = cam_msg(f, 300 + k, f.jpeg);
+        b.node.on_camera(m.data(), static_cast<int>(m.size()), cp_mono_now());
+        assert_int_equal(b.node.step(cp_mono_now()), 1);
+        drain(b.lc);
+    }
+    assert_int_equal(b.lists.size(), 3);
+    assert_int_equal(b.dets.size(), 3);
+    assert_int_equal(b.node.stats().own_lists, 3);
+    for (int k = 0; k < 3; ++k) {
+        const cp_object_list_t &l = b.lists[static_cast<std::size_t>(k)];
+        const cp_detections_t &d = b.dets[static_cast<std::size_t>(k)];
+        assert_int_equal(objl_check(&l), OBJL_OK);
+        assert_true(l.seq == k);
+        assert_int_equal(l.src_id, 1);
+        assert_int_equal(l.dst_id, -1);
+        assert_true(l.grant_seq == -1);
+        assert_true(l.frame_id == 300 + k);
+        assert_true(l.reference_utime == d.capture_utime);
+        assert_true(l.reference_utime == first + 100000LL * k);
+        assert_true(l.utime == l.reference_utime);   /* the fake wall clock, at the frame's capture */
+        /* the camera: at the origin, 1.5 m up, looking along +x, pitched 0.02 rad down, 60 degrees wide */
+        assert_true(std::fabs(l.ref_x) < 1e-9 && std::fabs(l.ref_y) < 1e-9);
+        assert_true(std::fabs(l.heading_rad) < 1e-6f);
+        assert_true(std::fabs(l.sensor_z - 1.5f) < 1e-6f);
+        assert_true(std::fabs(l.sensor_pitch_rad - 0.02f) < 1e-6f);
+        assert_true(std::fabs(l.hfov_rad - static_cast<float>(60 * kPi / 180)) < 1e-5f);
+        assert_true(l.sensor_dx == 0 && l.sensor_dy == 0 && l.sensor_yaw_rad == 0 && l.speed_mps == 0);
+        assert_true(std::fabs(l.range_m - 120.0f) < 1e-6f);
+        assert_int_equal(l.image_w, 640);
+        assert_int_equal(l.image_h, 480);
+        /* n = the person boxes whose foot point is on the ground within range */
+        int expect = 0;
+        for (int i = 0; i < d.n; ++i) {
+            Box bx;
+            bx.x = d.dets[i].x, bx.y = d.dets[i].y, bx.w = d.dets[i].w, bx.h = d.dets[i].h;
+            Eigen::Vector2d g;
+            double range;
+            expect += d.dets[i].class_id == 0 && foot_point(f.cam, bx, fp, g, range);
+        }
+        assert_true(expect >= 2);   /* the two big men at least */
+        assert_int_equal(l.n, expect);
+        for (int o = 0; o < l.n; ++o) {
+            const cp_list_object_t &ob = l.objects[o];
+            if (o > 0)
+                assert_true(ob.score <= l.objects[o - 1].score);
+            int found = -1;
+            for (int i = 0; i < d.n && found < 0; ++i)
+                if (std::lround(d.dets[i].x) == ob.box[0] && std::lround(d.dets[i].y) == ob.box[1] &&
+                    std::lround(d.dets[i].w) == ob.box[2] && std::lround(d.dets[i].h) == ob.box[3])
+                    found = i;
+            assert_true(found >= 0);
+            Box bx;
+            bx.x = d.dets[found].x, bx.y = d.dets[found].y, bx.w = d.dets[found].w, bx.h = d.dets[found].h;
+            Eigen::Vector2d g;
+            double range, wx, wy;
+            assert_true(foot_point(f.cam, bx, fp, g, range));
+            objl_world(&l, o, &wx, &wy);
+            assert_true(std::hypot(wx - g.x(), wy - g.y()) < 1e-3);
+            assert_true(std::fabs(ob.sigma_m - static_cast<float>(fp.sigma0_m + fp.sigma_per_m * range)) < 1e-5f);
+            assert_true(std::fabs(ob.score - d.dets[found].score) < 1e-6f);
+            assert_int_equal(ob.class_id, 0);
+            assert_int_equal(ob.meas_delta_ms, 0);
+            /* the same image each frame: the same tracks, aging 100 ms a frame, a velocity (zero) from the third */
+            assert_true(ob.object_id >= 0);
+            assert_int_equal(ob.object_id, b.lists[0].objects[o].object_id);
+            assert_int_equal(ob.age_ms, 100 * k);
+            assert_int_equal(ob.has_velocity, k >= 2);
+            assert_true(std::fabs(ob.vx_mps) < 1e-3f && std::fabs(ob.vy_mps) < 1e-3f);
+        }
+        for (int o = 1; o < l.n; ++o)
+            assert_int_not_equal(l.objects[o].object_id, l.objects[0].object_id);
+    }
+    assert_int_equal(b.node.stats().own_skipped, 0);
+}
+
+/* own_max_hz = 5: own frames arriving sooner than 200 ms after the last one
+ * taken are skipped and counted; the others are detected and listed. */
+static void test_own_max_hz(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    OwnBus b;
+    own_bus(b, {"publish_objects=1", "own_max_hz=5"});
+    const cp_mono_ns_t t0 = cp_mono_now();
+    const int at_ms[] = {0, 100, 199, 250, 400, 460, 700};   /* taken: 0, 250, 460, 700 */
+    int detected = 0;
+    for (int k = 0; k < 7; ++k) {
+        const cp_mono_ns_t now = t0 + at_ms[k] * CP_NS_PER_MS;
+        auto m = cam_msg(f, 400 + k, f.jpeg);
+        b.node.on_camera(m.data(), static_cast<int>(m.size()), now);
+        detected += b.node.step(now);
+    }
+    drain(b.lc);
+    assert_int_equal(detected, 4);
+    assert_int_equal(b.node.stats().own_skipped, 3);
+    assert_int_equal(b.node.stats().cam_msgs, 7);
+    assert_int_equal(b.node.stats().dropped, 0);
+    assert_int_equal(b.lists.size(), 4);
+    assert_true(b.lists[0].frame_id == 400 && b.lists[1].frame_id == 403 && b.lists[2].frame_id == 405 &&
+                b.lists[3].frame_id == 406);
+    assert_true(b.lists[0].seq == 0);
+    assert_true(b.lists[3].seq == 3);
+}
+
+/* A helper's object list as on HELPER_OBJECTS_<ego>: from helper, for ego
+ * 1 under grant 5, referenced to the helper's vehicle at (10, -20) heading
+ * +y; object 0 at (25, 5) ahead/left = world (5, 5) walking 1 m/s ahead
+ * (world +y), object 1 at (10, 20) = world (-10, -10) walking 1 m/s left
+ * (world -x), measured 100 ms before the reference time. */
+static cp_object_list_t helper_list(int helper, std::int64_t reference_utime)
+{
+    cp_object_list_t l;
+    std::memset(&l, 0, sizeof l);
+    l.utime = reference_utime + 20000;
+    l.seq = 7;
+    l.src_id = helper;
+    l.dst_id = 1;
+    l.grant_seq = 5;
+    l.frame_id = 200;
+    l.reference_utime = reference_utime;
+    l.ref_x = 10;
+    l.ref_y = -20;
+    l.heading_rad = static_cast<float>(kPi / 2);
+    l.speed_mps = 3;
+    l.sensor_dx = 1.5f;
+    l.sensor_z = 1.4f;
+    l.sensor_pitch_rad = 0.02f;
+    l.hfov_rad = 1.0f;
+    l.range_m = 120;
+    l.image_w = 640;
+    l.image_h = 480;
+    l.n = 2;
+    const float xy[2][2] = {{25, 5}, {10, 20}}, v[2][2] = {{1, 0}, {0, 1}};
+    for (int k = 0; k < 2; ++k) {
+        cp_list_object_t &o = l.objects[k];
+        o.object_id = static_cast<int16_t>(40 + k);
+        o.has_velocity = 1;
+        o.score = 0.7f;
+        o.age_ms = 500;
+        o.meas_delta_ms = static_cast<int16_t>(k == 0 ? 0 : -100);
+        o.x_m = xy[k][0];
+        o.y_m = xy[k][1];
+        o.sigma_m = 0.5f;
+        o.vx_mps = v[k][0];
+        o.vy_mps = v[k][1];
+        o.box[0] = 100;
+        o.box[1] = 200;
+        o.box[2] = 40;
+        o.box[3] = 120;
+    }
+    return l;
+}
+
+static std::vector<std::uint8_t> list_msg(const cp_object_list_t &l)
+{
+    std::vector<std::uint8_t> buf(static_cast<std::size_t>(cp_object_list_t_encoded_size(&l)));
+    assert_true(cp_object_list_t_encode(buf.data(), 0, static_cast<int>(buf.size()), &l) > 0);
+    return buf;
+}
+
+/* The fused object at world (x, y) within 1 cm, or null. */
+static const FusedObject *fused_at(const FusedList &fl, double x, double y)
+{
+    for (std::size_t i = 0; i < fl.n; ++i)
+        if (std::hypot(fl.v[i].world.x() - x, fl.v[i].world.y() - y) < 0.01)
+            return &fl.v[i];
+    return nullptr;
+}
+
+static bool has_source(const FusedObject &o, int id)
+{
+    for (int k = 0; k < o.n_sources; ++k)
+        if (o.source_ids[static_cast<std::size_t>(k)] == id)
+            return true;
+    return false;
+}
+
+static bool any_from(const FusedList &fl, int id)
+{
+    for (std::size_t i = 0; i < fl.n; ++i)
+        if (has_source(fl.v[i], id))
+            return true;
+    return false;
+}
+
+/* HELPER_OBJECTS_<ego>: a granted helper's list is fused at once (a FUSED
+ * output, no detector run), its objects at their world points moved to the
+ * output time at their velocities; a helper outside the grant is taken but
+ * left out and counted, in the list's output and in the ego frame's
+ * evaluated fusion; an older list than the newest is refused. */
+static void test_helper_objects_fused(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    auto e = cam_msg(f, 500, f.jpeg);   /* the ego's camera, for the output frame */
+    f.node->on_camera(e.data(), static_cast<int>(e.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    auto c = cycle_msg(1, 200, {31});
+    f.node->on_cycle(c.data(), static_cast<int>(c.size()), cp_mono_now());
+    const DetectStats b = f.node->stats();
+    const std::int64_t ref = g_wall_us - 200000;   /* 200 ms before the output time */
+    auto m = list_msg(helper_list(31, ref));
+    f.node->on_helper_objects(m.data(), static_cast<int>(m.size()), cp_mono_now());
+    assert_false(f.node->pending());   /* no detector run for a list */
+    const DetectStats &s = f.node->stats();
+    assert_int_equal(s.lists_msgs - b.lists_msgs, 1);
+    assert_int_equal(s.lists_used - b.lists_used, 1);
+    assert_int_equal(s.lists_bad - b.lists_bad, 0);
+    assert_int_equal(s.fused_outputs - b.fused_outputs, 1);
+    assert_int_equal(s.frames_detected - b.frames_detected, 0);
+    const FusedList &fl = f.node->last_fused();
+    /* object 0: world (5, 5) + 0.2 s x (0, 1); object 1: (-10, -10) + 0.3 s x (-1, 0) */
+    const FusedObject *o0 = fused_at(fl, 5.0, 5.2), *o1 = fused_at(fl, -10.3, -10.0);
+    assert_non_null(o0);
+    assert_non_null(o1);
+    assert_int_equal(o0->n_sources, 1);
+    assert_int_equal(o0->source_ids[0], 31);
+    assert_int_equal(o1->source_ids[0], 31);
+    assert_true(std::fabs(o0->vel.y() - 1.0) < 1e-6 && std::fabs(o0->vel.x()) < 1e-6);
+    assert_true(o0->capture_utime == ref);
+    assert_true(any_from(fl, 1));   /* the ego's own detections too */
+    int ids[kMaxSources];
+    long long det[kMaxSources], drop[kMaxSources];
+    const int ns = f.node->source_counts(ids, det, drop, kMaxSources);
+    bool listed = false;
+    for (int k = 0; k < ns; ++k)
+        if (ids[k] == 31) {
+            listed = true;
+            assert_int_equal(det[k], 1);   /* a list counts as detected */
+        }
+    assert_true(listed);
+    /* An older list than the newest: refused, nothing fused. */
+    auto old = list_msg(helper_list(31, ref - 100000));
+    f.node->on_helper_objects(old.data(), static_cast<int>(old.size()), cp_mono_now());
+    assert_int_equal(f.node->stats().lists_old - b.lists_old, 1);
+    assert_int_equal(f.node->stats().fused_outputs - b.fused_outputs, 1);
+    /* The grant moves to 32: the same helper's newer list is taken, not fused. */
+    auto c2 = cycle_msg(1, 201, {32});
+    f.node->on_cycle(c2.data(), static_cast<int>(c2.size()), cp_mono_now());
+    auto m2 = list_msg(helper_list(31, ref + 50000));
+    f.node->on_helper_objects(m2.data(), static_cast<int>(m2.size()), cp_mono_now());
+    assert_int_equal(f.node->stats().lists_used - b.lists_used, 2);
+    assert_int_equal(f.node->stats().lists_not_granted - b.lists_not_granted, 1);
+    assert_int_equal(f.node->stats().fused_outputs - b.fused_outputs, 2);
+    assert_false(any_from(f.node->last_fused(), 31));
+    assert_true(any_from(f.node->last_fused(), 1));
+    /* The next ego frame's evaluated fusion leaves it out too, counted. */
+    const long long ng = f.node->stats().not_granted;
+    auto e2 = cam_msg(f, 501, f.jpeg);
+    f.node->on_camera(e2.data(), static_cast<int>(e2.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    assert_int_equal(f.node->stats().not_granted, ng + 1);
+    assert_false(any_from(f.node->last_fused(), 31));
+    /* Granted again: the list source is fused in the ego frame's output. */
+    auto c3 = cycle_msg(1, 202, {31});
+    f.node->on_cycle(c3.data(), static_cast<int>(c3.size()), cp_mono_now());
+    auto e3 = cam_msg(f, 502, f.jpeg);
+    f.node->on_camera(e3.data(), static_cast<int>(e3.size()), cp_mono_now());
+    assert_int_equal(f.node->step(cp_mono_now()), 1);
+    assert_true(any_from(f.node->last_fused(), 31));
+    drain(f.lc);
+}
+
+/* Hostile lists: each refused and counted, nothing fused, FUSED unchanged. */
+static void test_helper_objects_hostile(void **state)
+{
+    Fixture &f = *static_cast<Fixture *>(*state);
+    auto c = cycle_msg(1, 210, {33});
+    f.node->on_cycle(c.data(), static_cast<int>(c.size()), cp_mono_now());
+    const std::int64_t ref = g_wall_us;
+    const FusedList before = f.node->last_fused();
+    const DetectStats b = f.node->stats();
+    std::vector<std::vector<std::uint8_t>> bad;
+    cp_object_list_t l = helper_list(33, ref);
+    l.objects[1].x_m = std::nanf("");
+    bad.push_back(list_msg(l));   /* NaN position */
+    l = helper_list(33, ref);
+    l.n = 25;
+    bad.push_back(list_msg(l));   /* more objects than a list holds */
+    l = helper_list(33, ref);
+    l.dst_id = 2;
+    bad.push_back(list_msg(l));   /* for another ego */
+    l = helper_list(33, ref);
+    l.src_id = 1;
+    bad.push_back(list_msg(l));   /* from the ego itself */
+    l = helper_list(33, ref);
+    l.grant_seq = -1;
+    bad.push_back(list_msg(l));   /* under no grant */
+    l = helper_list(33, ref);
+    l.objects[0].sigma_m = 0;
+    bad.push_back(list_msg(l));   /* out of range */
+    std::vector<std::uint8_t> cut = list_msg(helper_list(33, ref));
+    cut.resize(cut.size() - 1);
+    bad.push_back(cut);           /* truncated */
+    std::vector<std::uint8_t> junk(1074, 0x5a);
+    bad.push_back(junk);          /* not an object list */
+    for (const auto &m : bad)
+        f.node->on_helper_objects(m.data(), static_cast<int>(m.size()), cp_mono_now());
+    f.node->on_helper_objects(junk.data(), 0, cp_mono_now());
+    f.node->on_helper_objects(nullptr, 0, cp_mono_now());
+    const DetectStats &s = f.node->stats();
+    assert_int_equal(s.lists_msgs - b.lists_msgs, 10);
+    assert_int_equal(s.lists_bad - b.lists_bad, 10);
+    assert_int_equal(s.lists_used - b.lists_used, 0);
+    assert_int_equal(s.fused_outputs - b.fused_outputs, 0);
+    assert_false(f.node->pending());
+    assert_null(f.node->eval_counts(33));   /* no source was made */
+    const FusedList &after = f.node->last_fused();
+    assert_int_equal(after.n, before.n);
+    for (std::size_t i = 0; i < after.n; ++i) {
+        assert_true(after.v[i].world == before.v[i].world);
+        assert_int_equal(after.v[i].n_sources, before.v[i].n_sources);
+    }
+    /* The valid list from the same helper is taken. */
+    auto good = list_msg(helper_list(33, ref));
+    f.node->on_helper_objects(good.data(), static_cast<int>(good.size()), cp_mono_now());
+    assert_int_equal(f.node->stats().lists_used - b.lists_used, 1);
+    assert_non_null(fused_at(f.node->last_fused(), 5.0, 5.0));
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -633,6 +1012,10 @@ int main(void)
         cmocka_unit_test(test_stale_source_flagged),
         cmocka_unit_test(test_band_mode),
         cmocka_unit_test(test_bus_loss_counted),
+        cmocka_unit_test(test_publish_objects),
+        cmocka_unit_test(test_own_max_hz),
+        cmocka_unit_test(test_helper_objects_fused),
+        cmocka_unit_test(test_helper_objects_hostile),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }
