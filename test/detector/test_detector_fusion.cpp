@@ -10,6 +10,8 @@
 #include "fusion_ground.h"
 #include "fusion_oracle.h"
 #include "band_place.h"
+#include "cp_object_list.h"
+#include "detect_lists.h"
 #include "ground_track.h"
 
 extern "C" {
@@ -409,6 +411,78 @@ static void test_fusion_given_points(void **)
     assert_int_equal(fuse_ground(no_ego, 2, p, out), CP_ERR_ARG);
 }
 
+/* The own list of a turned camera: 26 pedestrians, a box of another class
+ * (the surest) and one above the horizon; 24 go out, the surest persons
+ * first, each on its box's foot point with the fusion's sigma, tracked ids
+ * and ages, velocities turned into the list frame where the track has one.
+ * Read back (list_points), the points, boxes and world velocities return. */
+static void test_own_list(void **)
+{
+    const double yaw = 0.7;
+    const Camera cam = make_camera(640, 480, 60 * kPi / 180, 3, -2, 1.5, yaw, 0.02);
+    const Eigen::Vector2d fwd(std::cos(yaw), std::sin(yaw)), left(-std::sin(yaw), std::cos(yaw));
+    Detections d;
+    std::array<Eigen::Vector2d, kMaxDetections> at{}, vel{};
+    std::array<TrackOut, kMaxDetections> trk{};
+    for (int k = 0; k < 26; ++k) {
+        at[d.n] = Eigen::Vector2d(3, -2) + fwd * (10.0 + k) + left * (((k % 5) - 2) * 0.8);
+        vel[d.n] = Eigen::Vector2d(1.0, 0.5);
+        trk[d.n] = TrackOut{100 + k, 1000LL * k, k % 2 == 0};
+        d.push(seen(cam, at[d.n].x(), at[d.n].y(), 0.3f + 0.02f * static_cast<float>(k)));
+    }
+    Box other = d[0];
+    other.cls = 2;
+    other.score = 0.99f;
+    d.push(other);
+    Box sky = d[1];
+    sky.y = 10;
+    sky.h = 20;   /* foot above the horizon */
+    sky.score = 0.98f;
+    d.push(sky);
+    FusionParams p;
+    cp_object_list_t l;
+    const OwnListHeader h{5000, 3, 4, 77, 4000};
+    assert_int_equal(build_own_list(cam, d, trk.data(), vel.data(), p, h, l), CP_MAX_LIST_OBJECTS);
+    assert_int_equal(objl_check(&l), OBJL_OK);
+    assert_true(l.utime == 5000 && l.seq == 3 && l.src_id == 4 && l.frame_id == 77 && l.reference_utime == 4000);
+    assert_near(l.heading_rad, yaw, 1e-6);
+    for (int o = 0; o < l.n; ++o) {
+        const int k = 25 - o;   /* the surest person first: k = 25, 24, ... 2 */
+        const cp_list_object_t &ob = l.objects[o];
+        assert_int_equal(ob.object_id, 100 + k);
+        assert_int_equal(ob.age_ms, k);
+        assert_near(ob.score, 0.3 + 0.02 * k, 1e-6);
+        double wx, wy;
+        objl_world(&l, o, &wx, &wy);
+        assert_near(wx, at[static_cast<std::size_t>(k)].x(), 1e-3);
+        assert_near(wy, at[static_cast<std::size_t>(k)].y(), 1e-3);
+        const double range = (at[static_cast<std::size_t>(k)] - Eigen::Vector2d(3, -2)).norm();
+        assert_near(ob.sigma_m, 0.2 + 0.03 * range, 1e-4);
+        assert_int_equal(ob.has_velocity, k % 2 == 0);
+        if (k % 2 == 0) {   /* (1, 0.5) in the frame turned by yaw */
+            assert_near(ob.vx_mps, 1.0 * std::cos(yaw) + 0.5 * std::sin(yaw), 1e-6);
+            assert_near(ob.vy_mps, -1.0 * std::sin(yaw) + 0.5 * std::cos(yaw), 1e-6);
+        }
+        assert_int_equal(ob.box[2], std::lround(d[static_cast<std::size_t>(k)].w));
+    }
+    Detections back;
+    std::array<Eigen::Vector2d, kMaxDetections> g{}, v{};
+    std::array<double, kMaxDetections> sg{};
+    l.objects[1].meas_delta_ms = -500;
+    assert_int_equal(list_points(l, true, back, g.data(), sg.data(), v.data()), CP_MAX_LIST_OBJECTS);
+    assert_near(g[0].x(), at[25].x(), 1e-3);
+    assert_near(g[0].y(), at[25].y(), 1e-3);
+    assert_near(v[0].norm(), 0, 1e-12);   /* k = 25: no velocity */
+    assert_near(v[1].x(), 1.0, 1e-6);
+    assert_near(v[1].y(), 0.5, 1e-6);
+    assert_near(g[1].x(), at[24].x() + 0.5, 1e-3);   /* measured 0.5 s before the reference */
+    assert_near(g[1].y(), at[24].y() + 0.25, 1e-3);
+    assert_near(sg[0], l.objects[0].sigma_m, 1e-9);
+    assert_near(back[0].w, l.objects[0].box[2], 1e-9);
+    assert_near(back[0].score, l.objects[0].score, 1e-9);
+    assert_int_equal(back[0].cls, 0);
+}
+
 /* Track ids and ages: a walker keeps its id over three frames 100 ms apart
  * and its age grows with the capture time; it has a velocity from its
  * min_hits-th match; a pedestrian appearing at the second frame gets the
@@ -480,6 +554,7 @@ int main(void)
         cmocka_unit_test(test_oracle_rule),      cmocka_unit_test(test_eval_fused),
         cmocka_unit_test(test_fusion_compensated), cmocka_unit_test(test_ground_tracks),
         cmocka_unit_test(test_ground_track_ids), cmocka_unit_test(test_fusion_given_points),
+        cmocka_unit_test(test_own_list),
         cmocka_unit_test(test_band_place),
     };
     return cmocka_run_group_tests(tests, nullptr, nullptr);

@@ -680,6 +680,9 @@ static void test_publish_objects(void **state)
     OwnBus b;
     own_bus(b, {"publish_objects=1"});
     const FusionParams fp = fusion_params(b.node.config());
+    /* The camera away from the origin and turned, so the list frame is not the world's. */
+    const Camera keep = f.cam;
+    f.cam = make_camera(640, 480, 60 * kPi / 180, 3, -2, 1.5, 0.7, 0.02);
     const std::int64_t first = g_wall_us + 100000;   /* the first frame's capture (cam_msg) */
     for (int k = 0; k < 3; ++k) {
         auto m = cam_msg(f, 300 + k, f.jpeg);
@@ -702,9 +705,9 @@ static void test_publish_objects(void **state)
         assert_true(l.reference_utime == d.capture_utime);
         assert_true(l.reference_utime == first + 100000LL * k);
         assert_true(l.utime == l.reference_utime);   /* the fake wall clock, at the frame's capture */
-        /* the camera: at the origin, 1.5 m up, looking along +x, pitched 0.02 rad down, 60 degrees wide */
-        assert_true(std::fabs(l.ref_x) < 1e-9 && std::fabs(l.ref_y) < 1e-9);
-        assert_true(std::fabs(l.heading_rad) < 1e-6f);
+        /* the camera: at (3, -2), 1.5 m up, heading 0.7 rad, pitched 0.02 rad down, 60 degrees wide */
+        assert_true(std::fabs(l.ref_x - 3) < 1e-9 && std::fabs(l.ref_y + 2) < 1e-9);
+        assert_true(std::fabs(l.heading_rad - 0.7f) < 1e-6f);
         assert_true(std::fabs(l.sensor_z - 1.5f) < 1e-6f);
         assert_true(std::fabs(l.sensor_pitch_rad - 0.02f) < 1e-6f);
         assert_true(std::fabs(l.hfov_rad - static_cast<float>(60 * kPi / 180)) < 1e-5f);
@@ -755,6 +758,7 @@ static void test_publish_objects(void **state)
             assert_int_not_equal(l.objects[o].object_id, l.objects[0].object_id);
     }
     assert_int_equal(b.node.stats().own_skipped, 0);
+    f.cam = keep;
 }
 
 /* own_max_hz = 5: own frames arriving sooner than 200 ms after the last one
