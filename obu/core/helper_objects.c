@@ -97,9 +97,9 @@ void helper_send_list(helper_t *h, int at_percept)
     obu_ctx_t *o = h->o;
     if (!h->granted || !h->have_percept || !o->have_self)
         return;   /* a list without sensor information says nothing */
+    if (!at_percept && h->percept.n > 0)
+        return;   /* objects go with a perception, never from an older one between */
     int fresh = h->percept_fresh && o->now.mono_ns - h->percept_ns < OBU_PERCEPT_MAX_AGE_NS;
-    if (fresh && !at_percept)
-        return;   /* its objects wait for the next perception */
     const cp_object_list_t *p = fresh ? &h->percept : NULL;
     uint8_t include[CP_MAX_LIST_OBJECTS];
     int count = cpm_rules_decide(&h->cpm, p, o->now.mono_ns, include);
@@ -138,8 +138,6 @@ void helper_send_list(helper_t *h, int at_percept)
     l->dst_id = h->ego_id;
     l->grant_seq = h->grant_seq;
     l->speed_mps = (float)o->self.speed_mps;
-    if (!p)   /* sensor information only: the perception it came with is old */
-        l->reference_utime = o->now.wall_us;
     int len = objl_encode_air(l, h->list_air, (int)sizeof h->list_air);
     if (len < 0 || obu_tx_send(o, h->ego_id, h->list_air, len, len) != CP_OK)
         return;

@@ -22,10 +22,14 @@ int helper_take_percept(helper_t *h, const void *buf, int len);
 int64_t helper_list_demand_bits(const helper_t *h);
 /* Sends the list the rules make due now, if its cost fits h->budget_bits
  * (trimmed by lowest score when only part fits); takes its cost from the
- * budget. Objects go only with a new perception (at_percept): between
- * perceptions the rules are asked for a list without objects alone, once
- * the perception kept is older than OBU_PERCEPT_MAX_AGE_NS or was sent,
- * so no list carries a perception older than a newer one about to come. */
+ * budget. Every list is of the newest perception, with its reference time.
+ * Objects go only when a perception arrives (at_percept), so none is sent
+ * from a perception older than the next one about to come; between
+ * perceptions (the grant period's tick) only a list without objects goes
+ * (T_GenCpmMax after the last list), and only when the newest perception
+ * saw nobody: a helper whose perception stalls while it saw someone goes
+ * quiet rather than claim it sees nobody, and the ego flags its last list
+ * stale. */
 void helper_send_list(helper_t *h, int at_percept);
 /* A new grant after none, or a new ego: every object is new again. */
 void helper_lists_reset(helper_t *h);

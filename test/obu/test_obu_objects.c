@@ -262,37 +262,46 @@ static void test_lists_follow_the_rules_to_the_ego(void **state)
     assert_int_equal(ego.ego.lists_published, n_lists);
 }
 
-/* Perception stops after one list: T_GenCpmMax (1 s) later a list without
- * objects tells the ego the helper's sensor is there and sees nobody; none
- * goes before. */
+/* The helper sees nobody after one list with objects: T_GenCpmMax (1 s)
+ * after that list a list without objects, of the newest perception, tells
+ * the ego its sensor is there and sees nobody; none goes before. A helper
+ * whose perception stalls while it saw someone sends nothing more. */
 static void test_list_without_objects_after_a_second(void **state)
 {
     (void)state;
     bed_up();
     first_decision();
     tb_run(&tb, 300);
-    int id = last_cycle.selected_ids[0];
-    obu_t *h = helper_by_id(id);
-    static cp_object_list_t p;
+    int a = last_cycle.selected_ids[0], b = last_cycle.selected_ids[1];
+    static cp_object_list_t p, nobody;
     publish_states();
-    make_percept(&p, id, 2, 0);
+    make_percept(&p, a, 2, 0);
     int64_t t0 = tb.mono_ns;
-    publish_percept(&p, id);
-    tb_run(&tb, 1100);
-    assert_true(h->helper.granted);
-    int mine[MAX_LISTS], n = 0;
-    for (int i = 0; i < n_lists; i++)
-        if (lists[i].src_id == id)
+    publish_percept(&p, a);
+    make_percept(&p, b, 3, 0);
+    publish_percept(&p, b);
+    tb_run(&tb, 100);
+    make_percept(&nobody, a, 0, 0);
+    publish_percept(&nobody, a);
+    tb_run(&tb, 1000);
+    assert_true(helper_by_id(a)->helper.granted && helper_by_id(b)->helper.granted);
+    int mine[MAX_LISTS], n = 0, of_b = 0;
+    for (int i = 0; i < n_lists; i++) {
+        if (lists[i].src_id == a)
             mine[n++] = i;
+        of_b += lists[i].src_id == b;
+    }
     assert_int_equal(n, 2);
     assert_int_equal(lists[mine[0]].n, 2);
     assert_int_equal(list_at_ns[mine[0]], t0);
     const cp_object_list_t *e = &lists[mine[1]];
     assert_int_equal(e->n, 0);
     assert_int_equal(list_at_ns[mine[1]], t0 + 1000 * CP_NS_PER_MS);
-    assert_int_equal(e->reference_utime, tb.wall_us - 100 * 1000);   /* sent 100 ms ago, stamped then */
+    assert_int_equal(e->reference_utime, nobody.reference_utime);
     assert_int_equal(objl_check(e), OBJL_OK);
-    assert_int_equal(h->helper.lists_empty, 1);
+    assert_int_equal(helper_by_id(a)->helper.lists_empty, 1);
+    assert_int_equal(of_b, 1);   /* stalled after seeing three: quiet */
+    assert_int_equal(helper_by_id(b)->helper.lists_empty, 0);
 }
 
 /* A grant too small for the whole perception: the list carries the best
