@@ -1,11 +1,15 @@
 /* cp-detect: the ego's perception daemon. Thin main over DetectNode
  * (detect_node.h): arguments (cp_cli.h over the config table), LCM, the loop that
  * drains the bus without blocking while frames are pending and detects the
- * newest frame of each source, clean stop on SIGINT/SIGTERM. */
+ * newest frame of each source, clean stop on SIGINT/SIGTERM. With several
+ * vehicle ids one process hosts one node per vehicle on one LCM instance
+ * (the bench's helpers sharing objects: one socket takes the multicast
+ * traffic once instead of once per vehicle), stepped in turn. */
 #include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -25,34 +29,53 @@
 namespace {
 
 const cp_cli_opt_t kOpts[] = {
-    {"--ego-id", nullptr, "N", "the ego vehicle whose frames are detected (required)"},
+    {"--ego-id", nullptr, "N[,N...]", "the vehicle whose frames are detected (required); several ids: one node each, in one process"},
     {"--model", "model", "NAME|PATH", "the same as --set model=NAME|PATH"},
 };
 
+constexpr int kMaxNodes = CP_MAX_HELPERS;   /* vehicles one process perceives for */
+
 struct Args {
     const cpd::DetectConfig *cfg;
-    long ego = -1;
+    long ids[kMaxNodes] = {};
+    int n_ids = 0;
     int level = -1;
 };
 
 int on_option(void *ctx, const char *, const char *v, char *err, std::size_t errlen)
 {
     Args &a = *static_cast<Args *>(ctx);
-    char *end = nullptr;
-    errno = 0;
-    a.ego = std::strtol(v, &end, 10);
-    if (end == v || *end || errno || a.ego < 0 || a.ego > 1000000) {
-        std::snprintf(err, errlen, "needs a vehicle id (0..1000000), got '%s'", v);
-        return -1;
+    a.n_ids = 0;
+    const char *p = v;
+    for (;;) {
+        char *end = nullptr;
+        errno = 0;
+        const long id = std::strtol(p, &end, 10);
+        if (end == p || (*end && *end != ',') || errno || id < 0 || id > 1000000) {
+            std::snprintf(err, errlen, "needs vehicle ids (0..1000000, comma-separated), got '%s'", v);
+            return -1;
+        }
+        for (int k = 0; k < a.n_ids; ++k)
+            if (a.ids[k] == id) {
+                std::snprintf(err, errlen, "vehicle %ld named twice in '%s'", id, v);
+                return -1;
+            }
+        if (a.n_ids >= kMaxNodes) {
+            std::snprintf(err, errlen, "more than %d vehicle ids in '%s'", kMaxNodes, v);
+            return -1;
+        }
+        a.ids[a.n_ids++] = id;
+        if (!*end)
+            return 0;
+        p = end + 1;
     }
-    return 0;
 }
 
 int check(void *ctx, char *err, std::size_t errlen)
 {
     Args &a = *static_cast<Args *>(ctx);
     std::string e;
-    if (a.ego < 0)
+    if (a.n_ids == 0)
         e = "--ego-id is required";
     else if ((a.level = cpd::config_log_level(*a.cfg, e)) >= 0)
         return 0;
@@ -60,8 +83,14 @@ int check(void *ctx, char *err, std::size_t errlen)
     return -1;
 }
 
-void log_stats(const cpd::DetectNode &node, const char *when)
+void log_stats(const cpd::DetectNode &node, const char *when_one, bool several)
 {
+    char when_buf[64];
+    const char *when = when_one;
+    if (several) {   /* which vehicle's node, when one process hosts several */
+        std::snprintf(when_buf, sizeof when_buf, "%s vehicle %d", when_one, node.ego_id());
+        when = when_buf;
+    }
     const cpd::DetectStats &s = node.stats();
     CP_INFO(cpd::EV_STATS,
             "%s: cam %lld helper %lld gt %lld | detected %lld (band %lld, whole %lld) dropped %lld bad_msg %lld "
@@ -91,8 +120,16 @@ void log_stats(const cpd::DetectNode &node, const char *when)
     CP_INFO(cpd::EV_STATS, "%s: per source detected/dropped:%s", when, n ? line : " none");
 }
 
+bool any_pending(cpd::DetectNode *const *nodes, int n)
+{
+    for (int k = 0; k < n; ++k)
+        if (nodes[k]->pending())
+            return true;
+    return false;
+}
+
 /* Until a signal: returns 0, or 1 when LCM receiving failed. */
-int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg, cp_service_t &svc)
+int run(cpd::DetectNode *const *nodes, int n_nodes, lcm_t *lc, const cpd::DetectConfig &cfg, cp_service_t &svc)
 {
     const cp_mono_ns_t stats_period = static_cast<cp_mono_ns_t>(cfg.stats_every_s) * CP_NS_PER_S;
     cp_mono_ns_t next_stats = cp_mono_now() + stats_period;
@@ -103,7 +140,8 @@ int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg, cp_servi
         int got;
         int drained = 0;
         do {
-            got = cp_lcm_handle_once(lc, node.pending() ? cp_mono_now() : cp_mono_now() + 100 * CP_NS_PER_MS);
+            got = cp_lcm_handle_once(lc, any_pending(nodes, n_nodes) ? cp_mono_now()
+                                                                     : cp_mono_now() + 100 * CP_NS_PER_MS);
             drained += got > 0;
         } while (got > 0 && drained < 256 && !cp_stop_signal);
         if (got < 0) {
@@ -111,10 +149,12 @@ int run(cpd::DetectNode &node, lcm_t *lc, const cpd::DetectConfig &cfg, cp_servi
             rc = 1;
             break;
         }
-        (void)node.step(cp_mono_now());
+        for (int k = 0; k < n_nodes; ++k)   /* one forward each, then the bus again */
+            (void)nodes[k]->step(cp_mono_now());
         cp_service_kick(&svc, cp_mono_now(), 1);   /* the loop came round: healthy */
         if (stats_period > 0 && cp_mono_now() >= next_stats) {
-            log_stats(node, "stats");
+            for (int k = 0; k < n_nodes; ++k)
+                log_stats(*nodes[k], "stats", n_nodes > 1);
             next_stats += stats_period;
         }
     }
@@ -134,7 +174,7 @@ int main(int argc, char **argv)
         return 1;
     Args args;
     args.cfg = &cfg;
-    cli.synopsis = "--ego-id N [options]";
+    cli.synopsis = "--ego-id N[,N...] [options]";
     cli.about = "Detects pedestrians in CAM_<N> and HELPER_FRAME_<N>, fuses the object lists of HELPER_OBJECTS_<N>,\n"
                 "publishes DETECTIONS_<N>, FUSED_<N>, OBJECTS_<N> (publish_objects) and EVAL_<N> when\n"
                 "GT_<vehicle> is on the bus.";
@@ -146,7 +186,6 @@ int main(int argc, char **argv)
     const int prc = cp_cli_parse(&cli, argc, argv);
     if (prc != CP_CLI_RUN)
         return prc;
-    const long ego = args.ego;
     cp_log_init("cp-detect", args.level);
     std::string e;
 
@@ -155,26 +194,36 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "cp-detect: cannot create LCM instance (url '%s')\n", cfg.lcm_url);
         return 1;
     }
-    cpd::DetectNode node;
-    if (node.init(cfg, static_cast<int>(ego), lc, e) < 0 || node.subscribe(e) < 0) {
-        std::fprintf(stderr, "cp-detect: %s\n", e.c_str());
-        lcm_destroy(lc);
-        return 2;
+    std::vector<std::unique_ptr<cpd::DetectNode>> owned;
+    cpd::DetectNode *nodes[kMaxNodes];
+    for (int k = 0; k < args.n_ids; ++k) {
+        owned.emplace_back(new cpd::DetectNode());
+        nodes[k] = owned.back().get();
+        if (nodes[k]->init(cfg, static_cast<int>(args.ids[k]), lc, e) < 0 || nodes[k]->subscribe(e) < 0) {
+            std::fprintf(stderr, "cp-detect: vehicle %ld: %s\n", args.ids[k], e.c_str());
+            owned.clear();
+            lcm_destroy(lc);
+            return 2;
+        }
     }
     if (cp_signal_install() < 0) {
         std::fprintf(stderr, "cp-detect: cannot install signal handlers\n");
         lcm_destroy(lc);
         return 1;
     }
-    CP_INFO(cpd::EV_START, "ego %ld: detecting CAM_%ld and HELPER_FRAME_%ld", ego, ego, ego);
+    for (int k = 0; k < args.n_ids; ++k)
+        CP_INFO(cpd::EV_START, "ego %ld: detecting CAM_%ld and HELPER_FRAME_%ld", args.ids[k], args.ids[k],
+                args.ids[k]);
 
     cp_service_t svc;
     cp_service_init(&svc, cp_mono_now());
     (void)cp_service_ready(&svc, "detecting");
-    const int rc = run(node, lc, cfg, svc);
+    const int rc = run(nodes, args.n_ids, lc, cfg, svc);
     cp_service_stopping(&svc);
-    log_stats(node, "final");
+    for (int k = 0; k < args.n_ids; ++k)
+        log_stats(*nodes[k], "final", args.n_ids > 1);
     CP_INFO(cpd::EV_STOP, "stopped (signal %d)", static_cast<int>(cp_stop_signal));
+    owned.clear();   /* the nodes go before the LCM instance they subscribed on */
     lcm_destroy(lc);
     return rc;
 }
