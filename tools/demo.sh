@@ -7,10 +7,12 @@
 # partial, detection metrics, the paper's Tables I and II side by side,
 # deadline statistics). Phases: perfect channel, then the emulated channel with
 # our selection (the need objective, cp-obu's default), random, nearest and
-# farthest; on request also the paper's own objective (phase "paper").
+# farthest, then our selection with helpers sharing object lists instead of
+# frames (phase "objects": each helper runs its own cp-detect,
+# docs/object_lists.md); on request also the paper's own objective (phase "paper").
 #
 # usage: tools/demo.sh [--duration SECONDS] [--scenario FILE] [--seed N] [--out DIR]
-#                      [--phases "perfect emulated random nearest farthest [paper]"]
+#                      [--phases "perfect emulated random nearest farthest objects [paper]"]
 #                      [--experiment DIR] [--no-build]
 #   --duration  seconds per phase (default 30)
 #   --out       the run folder (default runs/demo-<time>); each phase's LCM log
@@ -27,7 +29,7 @@
 # why) and the demo goes on; either way the exit status is non-zero.
 set -uo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-DURATION=30 SCENARIO=$ROOT/tools/scenarios/demo_foggy_n10.json SEED=1 OUT="" PHASES="perfect emulated random nearest farthest"
+DURATION=30 SCENARIO=$ROOT/tools/scenarios/demo_foggy_n10.json SEED=1 OUT="" PHASES="perfect emulated random nearest farthest objects"
 EXPERIMENT="" BUILD=1
 die() { echo "demo.sh: $*" >&2; exit 2; }
 need() { [ $# -ge 2 ] || die "$1 needs a value"; }
@@ -48,7 +50,7 @@ done
 [[ "$SEED" =~ ^[0-9]+$ ]] || die "--seed must be a non-negative integer"
 [ -f "$SCENARIO" ] || die "no such scenario file: $SCENARIO"
 for p in $PHASES; do
-  case "$p" in perfect|emulated|random|nearest|farthest|paper) ;; *) die "--phases: unknown phase '$p'" ;; esac
+  case "$p" in perfect|emulated|random|nearest|farthest|paper|objects) ;; *) die "--phases: unknown phase '$p'" ;; esac
 done
 SCENARIO=$(cd "$(dirname "$SCENARIO")" && pwd)/$(basename "$SCENARIO")
 [ -n "$OUT" ] || OUT=$ROOT/runs/demo-$(date +%Y%m%d-%H%M%S)
@@ -80,6 +82,7 @@ for p in $PHASES; do
     perfect) args+=(--channel perfect --algo auto) ;;
     emulated) args+=(--channel emulated --algo auto) ;;
     paper) args+=(--channel emulated --algo ga --obu-set objective=paper) ;;
+    objects) args+=(--channel emulated --algo auto --share objects) ;;
     *) args+=(--channel emulated --algo "$p") ;;
   esac
   echo "demo: phase '$p'"

@@ -37,6 +37,7 @@ ROI_AHEAD_M = 100.0        # the region of interest: 0..100 m ahead of the ego c
 ROI_HALF_WIDTH_M = 7.25    # the demo road's three 3.5 m lanes and 2 m shoulders either side
 EGO_CAMERA_MOUNT_M = 1.2   # cp-world's camera ahead of the vehicle centre
 FUSED_GATE_M = 1.5         # a fused object within this of a foot point found that pedestrian
+LIST_FIXED_BYTES, LIST_OBJECT_BYTES = 114, 40   # an object list's air encoding (docs/object_lists.md)
 
 
 def pct(values, q):
@@ -245,6 +246,40 @@ def summarize_phase(run_dir, ego_id):
         c["missing"] += f.n_missing
     s["frames"] = {str(h): dict(c, fragment_loss=c["missing"] / c["fragments"] if c["fragments"] else None)
                    for h, c in sorted(frames.items())}
+    # --- object lists that crossed the air (helpers sharing objects): what
+    # the ego passed on to cp-detect, its air bytes (without the signature),
+    # and the time from the helper's capture to the ego's bus
+    lists, list_lat, list_t = defaultdict(lambda: Counter()), defaultdict(list), defaultdict(list)
+    list_dets, list_time, list_capture = {}, {}, {}
+    for t, ch, l in run.by_type.get("object_list_t", []):
+        if ch != f"HELPER_OBJECTS_{ego_id}" or l.dst_id != ego_id:
+            continue
+        c = lists[l.src_id]
+        c["lists"] += 1
+        c["objects"] += l.n
+        c["air_bytes"] += LIST_FIXED_BYTES + LIST_OBJECT_BYTES * l.n
+        c["empty"] += l.n == 0
+        list_lat[l.src_id].append((t - l.reference_utime) / 1000.0)
+        list_t[l.src_id].append(t)
+        list_dets[(l.src_id, l.frame_id)] = [(float(o.box[0]), float(o.box[1]), float(o.box[2]), float(o.box[3]),
+                                             o.score) for o in l.objects[: l.n] if o.class_id == 0]
+        list_time[(l.src_id, l.frame_id)] = t
+        list_capture[(l.src_id, l.frame_id)] = l.reference_utime
+    s["lists"] = {}
+    for h, c in sorted(lists.items()):
+        span_s = (max(list_t[h]) - min(list_t[h])) / 1e6 if len(list_t[h]) > 1 else 0.0
+        s["lists"][str(h)] = dict(c, air_bytes_per_s=c["air_bytes"] / span_s if span_s > 0 else None,
+                                  lists_per_s=(c["lists"] - 1) / span_s if span_s > 0 else None,
+                                  capture_to_ego_ms_p50=pct(list_lat[h], 50), capture_to_ego_ms_p95=pct(list_lat[h], 95))
+    # helper capture to fused output: every FUSED a helper's frame or list triggered
+    captures = dict(list_capture)
+    for f in run.msgs("helper_frame_t"):
+        if f.ego_id == ego_id:
+            captures[(f.helper_id, f.frame_id)] = f.capture_utime
+    h2f = [(m.output_utime - captures[(m.trigger_source_id, m.trigger_frame_id)]) / 1000.0
+           for m in run.msgs("fused_objects_t")
+           if m.ego_id == ego_id and m.trigger_source_id != ego_id and (m.trigger_source_id, m.trigger_frame_id) in captures]
+    s["helper_to_fused_ms"] = {"p50": pct(h2f, 50), "p95": pct(h2f, 95), "n": len(h2f)}
     # --- detection metrics published by cp-detect (accumulated; last wins)
     ev, ev_steps, ev_last = {}, defaultdict(list), {}
     for m in run.msgs("eval_metrics_t"):
@@ -269,15 +304,16 @@ def summarize_phase(run_dir, ego_id):
         gt[(g.vehicle_id, g.frame_id)] = [
             (p.ped_id, list(p.box)) for p in g.pedestrians[: g.n]
             if p.in_view and p.box[2] > 0 and p.box[3] > 0 and p.visible_fraction >= MIN_VISIBLE]
-    dets = {}
+    dets = dict(list_dets)   # a helper's list: its own detector's boxes in its own frame
     for d in run.msgs("detections_t"):
         if d.ego_id == ego_id:
             dets[(d.source_id, d.frame_id)] = [
                 (x.x, x.y, x.w, x.h, x.score) for x in d.dets[: d.n] if x.class_id == 0]
-    helpers = sorted({int(h) for h in s["frames"]})
+    helpers = sorted({int(h) for h in s["frames"]} | {int(h) for h in s["lists"]})
     roi = region_of_interest(run, ego_id)
     ego_frames = sorted(f for (v, f) in dets if v == ego_id and (ego_id, f) in gt and f in roi)
     det_time = {(d.source_id, d.frame_id): t for t, _, d in run.by_type.get("detections_t", []) if d.ego_id == ego_id}
+    det_time.update(list_time)
     g_ts, g_sets = grants_over_time(run, ego_id)
     table = {}
     alone = {ego_id: Oracle()}
@@ -327,7 +363,26 @@ def summarize_phase(run_dir, ego_id):
                 "pedestrian_frames": sum(len(r) for r, _ in roi.values()),
                 "pedestrians": len(set().union(*[r for r, _ in roi.values()])) if roi else 0}
     s["ego_frames_evaluated"] = len(ego_frames)
+    s["cpu_cores"] = cpu_cores(run_dir)
     return s
+
+
+def cpu_cores(run_dir):
+    """Mean cores per kind of daemon over the run (run_phase.sh's cpu.csv):
+    cp-obu.3 counts as cp-obu, the helpers' cp-detect.<id> as cp-detect.helpers."""
+    path = os.path.join(run_dir, "cpu.csv")
+    if not os.path.exists(path):
+        return {}
+    out, n = Counter(), Counter()
+    for line in open(path).read().splitlines()[1:]:
+        parts = line.split(",")
+        if len(parts) != 3 or float(parts[2]) <= 0:
+            continue
+        name = parts[0]
+        kind = "cp-detect.helpers" if name.startswith("cp-detect.") else name.split(".")[0]
+        out[kind] += float(parts[1]) / float(parts[2])
+        n[kind] += 1
+    return {k: {"cores": round(v, 3), "processes": n[k]} for k, v in sorted(out.items())}
 
 
 def read_failure(run_dir):
@@ -391,10 +446,26 @@ def print_phase(name, s, out):
               f"{l['lost']['pro']}/{l['lost']['col']}", file=out)
     ch = s["channel"]
     print(f"channel: mean CBR {fmt(ch['cbr_mean'])}, worst delivery lateness p99 {fmt(ch['late_p99_us_max'], 0)} us", file=out)
-    print("helper frames at the ego:", file=out)
+    if s["frames"] or not s.get("lists"):
+        print("helper frames at the ego:", file=out)
     for h, f in s["frames"].items():
         print(f"  helper {h}: {f['frames']} frames ({f.get('whole', 0)} whole, {f.get('partial', 0)} partial), "
               f"fragment loss {fmt(f['fragment_loss'])}", file=out)
+    if s.get("lists"):
+        print("helper object lists at the ego:", file=out)
+    for h, l in s.get("lists", {}).items():
+        print(f"  helper {h}: {l['lists']} lists ({l['empty']} without objects, {fmt(l['lists_per_s'], 1)}/s), "
+              f"{l['objects']} objects, {fmt(l['air_bytes_per_s'], 0)} B/s on the air (signature aside); "
+              f"capture to the ego p50/p95 {fmt(l['capture_to_ego_ms_p50'], 0)}/{fmt(l['capture_to_ego_ms_p95'], 0)} ms",
+              file=out)
+    if s.get("cpu_cores"):
+        print("CPU (mean cores over the run): " + ", ".join(
+            f"{k} {v['cores']:.2f}" + (f" ({v['processes']})" if v["processes"] > 1 else "")
+            for k, v in s["cpu_cores"].items()), file=out)
+    hf = s.get("helper_to_fused_ms", {})
+    if hf.get("n"):
+        print(f"helper capture to fused output: p50 {fmt(hf['p50'], 0)} ms, p95 {fmt(hf['p95'], 0)} ms "
+              f"({hf['n']} outputs)", file=out)
     if not s["ego_frames_evaluated"]:
         print("detection: no ego frame was evaluated in this phase (no detections of an ego frame that has "
               "ground truth): no detection metrics", file=out)
@@ -491,7 +562,7 @@ def main():
             print(f"  ({sample_size(p['table1']['ego'])})", file=out)
             for k, m in p["table1"].items():
                 print(f"  {k:>10}: {m['mean_iou']:.2f} / {m['recall']:.3f} / {m['f1']:.3f}", file=out)
-    cols = [n for n in ("emulated", "paper", "random", "nearest", "farthest") if n in ph]
+    cols = [n for n in ("emulated", "paper", "random", "nearest", "farthest", "objects") if n in ph]
     if cols:
         print("\nTable II (emulated channel): ego + granted helpers, oracle rule (ground-plane fusion)", file=out)
         print("            " + "".join(f"{c:>22}" for c in cols), file=out)

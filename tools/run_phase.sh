@@ -15,17 +15,23 @@
 #          [--channel emulated|perfect] [--algo auto|ga|exact|random|nearest|farthest|slowest]
 #          [--no-detect] [--obu-set KEY=VALUE]... [--chemu-set KEY=VALUE]...
 #          [--detect-set KEY=VALUE]... [--world-set KEY=VALUE]... [--rss-every S]
-#          [--security on|off] [--quiet]
+#          [--security on|off] [--share frames|objects] [--objects-hz HZ] [--quiet]
 #   --security   signed over-the-air messages (docs/security.md; default off,
 #                tools/demo.sh turns it on): tools/sec_keys.sh makes the
 #                scenario's keys in DIR/keys
 #   --rss-every  sample every daemon's resident memory each S seconds into
 #                DIR/rss.csv (seconds, daemon, VmRSS kB)
+#   --share      what granted helpers send (docs/object_lists.md): frames
+#                (default) or objects, their own perception as object lists;
+#                with objects every helper gets its own cp-detect node (all in
+#                one process, log cp-detect.helpers) publishing OBJECTS_<id>, on the horizon band,
+#                at most --objects-hz frames a second each (default 1: ten
+#                helpers' detectors share this machine's two cores)
 set -uo pipefail
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
 BIN=${CPOBU_BUILD_DIR:-$ROOT/build}/bin
 OUT="" DURATION=30 SCENARIO=$ROOT/tools/scenarios/paper_foggy.json SEED=1 CHANNEL=emulated ALGO=ga
-DETECT=1 QUIET=0 RSS_EVERY=0 SECURITY=off
+DETECT=1 QUIET=0 RSS_EVERY=0 SECURITY=off SHARE=frames OBJECTS_HZ=1 LOW_CAMERA_HZ=1
 OBU_SETS=() CHEMU_SETS=() DETECT_SETS=() WORLD_SETS=()
 die() { echo "run_phase.sh: $*" >&2; exit 2; }
 need() { [ $# -ge 2 ] || die "$1 needs a value"; }
@@ -45,6 +51,8 @@ while [ $# -gt 0 ]; do
     --quiet) QUIET=1; shift ;;
     --rss-every) need "$@"; RSS_EVERY=$2; shift 2 ;;
     --security) need "$@"; SECURITY=$2; shift 2 ;;
+    --share) need "$@"; SHARE=$2; shift 2 ;;
+    --objects-hz) need "$@"; OBJECTS_HZ=$2; shift 2 ;;
     -h|--help) sed -n '2,/^[^#]/{/^#/p}' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     *) die "unknown option '$1' (see --help)" ;;
   esac
@@ -56,6 +64,9 @@ done
 [ -f "$SCENARIO" ] || die "no such scenario file: $SCENARIO"
 case "$CHANNEL" in emulated|perfect) ;; *) die "--channel must be emulated or perfect" ;; esac
 case "$SECURITY" in on|off) ;; *) die "--security must be on or off" ;; esac
+case "$SHARE" in frames|objects) ;; *) die "--share must be frames or objects" ;; esac
+[[ "$OBJECTS_HZ" =~ ^[0-9]+([.][0-9]+)?$ ]] || die "--objects-hz must be a number of frames per second"
+[ "$SHARE" = objects ] && [ $DETECT = 0 ] && die "--share objects needs cp-detect (not --no-detect)"
 case "$ALGO" in auto|ga|exact|greedy|random|nearest|farthest|slowest) ;; *) die "--algo: unknown algorithm '$ALGO'" ;; esac
 [ "${CPOBU_NETNS:-}" = 1 ] || die "must run inside tools/netns.sh (LCM multicast stays on a private loopback)"
 for b in cp-world cp-chemu cp-obu; do [ -x "$BIN/$b" ] || die "$BIN/$b missing: build first"; done
@@ -157,6 +168,22 @@ CHEMU_ARGS=(--seed "$SEED" --set rt_priority=20 --set obu_pdb_ms=25 "${CHEMU_SET
 [ "$CHANNEL" = perfect ] && CHEMU_ARGS+=(--perfect)
 start cp-chemu "$BIN/cp-chemu" "${CHEMU_ARGS[@]}"
 [ $DETECT = 1 ] && start cp-detect "$BIN/cp-detect" --ego-id "$EGO" "${DETECT_SETS[@]}"
+if [ "$SHARE" = objects ]; then
+  # Each helper's own perception: a cp-detect node on its own camera, on
+  # the horizon band (the real-time path, detector/README.md: 44 ms a frame
+  # on one thread against 102 for the whole frame), at most OBJECTS_HZ
+  # frames a second, its lists on OBJECTS_<id>. On this one machine all of
+  # them live in one process on one thread (cp-detect.helpers): ten
+  # processes each took the multicast traffic again, and with the whole
+  # frame at 5 Hz they held 0.97 of the two cores and their lists left
+  # 1.8 s after the capture.
+  OBU_SETS+=(--set share=objects)
+  LOW_CAMERA_HZ=0.2
+  ids=""
+  for l in "${OBUS[@]}"; do set -- $l; [ "$2" = helper ] && ids="$ids${ids:+,}$1"; done
+  start cp-detect.helpers "$BIN/cp-detect" --ego-id "$ids" "${DETECT_SETS[@]}" --set publish_objects=true \
+    --set "own_max_hz=$OBJECTS_HZ" --set threads=1 --set band=true
+fi
 sleep 0.5
 for l in "${OBUS[@]}"; do
   set -- $l
@@ -166,9 +193,11 @@ for l in "${OBUS[@]}"; do
 done
 sleep 0.3
 # The cameras that matter (the ego's and its granted helpers') at the
-# scenario's camera rate, the others at 1 Hz (cp-world logs which).
+# scenario's camera rate, the others at 1 Hz (cp-world logs which); with
+# helpers sharing objects at 0.2 Hz, since each of those frames costs a
+# detection too (only a granted helper's perception is sent).
 start cp-world "$BIN/cp-world" --scenario "$SCENARIO" --live --seed "$SEED" --duration $((DURATION + 60)) \
-  --set low_camera_hz=1 "${WORLD_SETS[@]}"
+  --set "low_camera_hz=$LOW_CAMERA_HZ" "${WORLD_SETS[@]}"
 
 # Start-up: over when every daemon has said its first line (each logs one
 # when it is up, or its error and exits) or died; a loaded machine can take
@@ -191,7 +220,7 @@ if ! reap_dead start-up 0; then
   exit 10
 fi
 
-say "run: $((${#OBUS[@]})) OBUs (ego $EGO), channel $CHANNEL, selection $ALGO, ${DURATION} s -> $OUT"
+say "run: $((${#OBUS[@]})) OBUs (ego $EGO), channel $CHANNEL, selection $ALGO, helpers share $SHARE, ${DURATION} s -> $OUT"
 sample_rss() { # seconds
   for ((i=0; i<${#PIDS[@]}; i++)); do
     local kb; kb=$(awk '/^VmRSS:/ {print $2}' "/proc/${PIDS[$i]}/status" 2>/dev/null) || continue
@@ -199,6 +228,19 @@ sample_rss() { # seconds
   done
 }
 [ "$RSS_EVERY" -gt 0 ] && echo "seconds,daemon,rss_kb" >"$OUT/rss.csv"
+# CPU seconds (user + system) per daemon since it started, at the end of the
+# run, before the stop: DIR/cpu.csv (daemon, cpu_s, run_s).
+CLK_TCK=$(getconf CLK_TCK)
+sample_cpu() { # run seconds
+  local run_s=$1
+  echo "daemon,cpu_s,run_s" >"$OUT/cpu.csv"
+  for ((i=0; i<${#PIDS[@]}; i++)); do
+    local st; st=$(cat "/proc/${PIDS[$i]}/stat" 2>/dev/null) || continue
+    st=${st##*) }     # the fields after the command name
+    set -- $st        # utime and stime are fields 14 and 15 of stat, 12 and 13 here
+    echo "${NAMES[$i]},$(awk -v u="${12}" -v s="${13}" -v hz="$CLK_TCK" 'BEGIN {printf "%.2f", (u + s) / hz}'),$run_s" >>"$OUT/cpu.csv"
+  done
+}
 dead=0 t=0 last_rss=0
 START=$SECONDS      # the run's length counts from the end of start-up
 while [ $((SECONDS - START)) -lt "$DURATION" ]; do
@@ -215,6 +257,7 @@ while [ $((SECONDS - START)) -lt "$DURATION" ]; do
 done
 [ $QUIET = 1 ] || [ ! -t 1 ] || echo
 if [ $dead = 1 ]; then echo "run_phase.sh: the run ended early at t = $t of $DURATION s because a daemon died (above)" >&2; fi
+sample_cpu $((SECONDS - START))
 stop_all; unclean=$?
 trap - INT TERM
 [ $dead = 1 ] && exit 11
