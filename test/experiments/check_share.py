@@ -58,6 +58,26 @@ def main(d, n_eps):
             fail("by_load denominators do not add up")
         if sum(b["modes"][name]["tp"] for b in loads) != s["modes"][name]["tp"]:
             fail("by_load hits do not add up")
+    dist = s["by_distance"]
+    if len(dist) < 2 or dist[0]["min_m"] != 0 or dist[-1]["max_m"] is not None:
+        fail("by_distance bands do not cover 0 m to any distance")
+    for a, b in zip(dist, dist[1:]):
+        if a["max_m"] != b["min_m"]:
+            fail("by_distance bands not contiguous")
+    for name in MODES:
+        m = s["modes"][name]
+        sent = sum(b["modes"][name]["sent"] for b in dist)
+        lost = sum(b["modes"][name]["lost"] for b in dist)
+        want = (m["fragments_sent"] + m["lists_sent"], m["fragments_lost"] + m["lists_lost"])
+        if (sent, lost) != want:
+            fail("by_distance %s: sent/lost %d/%d, the mode's %d/%d" % ((name, sent, lost) + want))
+        for b in dist:
+            x = b["modes"][name]
+            lo, hi = x["recall_ci95"]
+            if x["roi_pedestrian_frames"] and not lo - 1e-9 <= x["recall"] <= hi + 1e-9:
+                fail("by_distance %s: recall outside its interval" % name)
+            if x["tp"] > x["roi_pedestrian_frames"] or (x["sent"] and not 0 <= x["loss"] <= 1):
+                fail("by_distance %s: hits beyond the denominator or a loss outside [0, 1]" % name)
     for k, p in s["paired"].items():
         lo, hi = p["ci95"]
         if not lo - 1e-9 <= p["mean"] <= hi + 1e-9:

@@ -31,6 +31,19 @@ void ShareAcc::add(const ShareAcc &o)
     lists_unfit += o.lists_unfit;
     frags_sent += o.frags_sent;
     frags_lost += o.frags_lost;
+    for (int b = 0; b < kDistBands; ++b) {
+        pair_by_dist[static_cast<std::size_t>(b)].add(o.pair_by_dist[static_cast<std::size_t>(b)]);
+        sent_by_dist[static_cast<std::size_t>(b)] += o.sent_by_dist[static_cast<std::size_t>(b)];
+        lost_by_dist[static_cast<std::size_t>(b)] += o.lost_by_dist[static_cast<std::size_t>(b)];
+    }
+}
+
+int dist_band(double distance_m)
+{
+    for (int b = 0; b < kDistBands - 1; ++b)
+        if (distance_m <= kDistBandMaxM[b])
+            return b;
+    return kDistBands - 1;
 }
 
 namespace {
@@ -81,6 +94,7 @@ int run_plan(const RunConfig &cfg, Worker &w, const Scene &sc, int f0, const Pla
                 continue;   /* granted nothing: not served */
             Source &s = fz.src[fz.n];
             s = Source{v, nullptr, nullptr};
+            const std::size_t band = static_cast<std::size_t>(dist_band(distance_to_ego(sc, f, v)));
             if (plan.frame[v]) {
                 Delivery d;
                 s.dets = helper_detections(cfg, w, sc, f, v, slots, false, &d, err);
@@ -92,6 +106,8 @@ int run_plan(const RunConfig &cfg, Worker &w, const Scene &sc, int f0, const Pla
                 acc.blocks += d.blocks;
                 acc.frags_sent += d.n_sent;
                 acc.frags_lost += d.n_lost - (d.n_frag - d.n_sent);
+                acc.sent_by_dist[band] += d.n_sent;
+                acc.lost_by_dist[band] += d.n_lost - (d.n_frag - d.n_sent);
             } else {
                 const cpd::Detections *own = own_detections(w, sc, f, v, err);
                 if (!own)
@@ -107,8 +123,16 @@ int run_plan(const RunConfig &cfg, Worker &w, const Scene &sc, int f0, const Pla
                     acc.bytes += ld.air_bytes;
                     acc.blocks += ld.blocks;
                     acc.lists_lost += ld.lost;
+                    ++acc.sent_by_dist[band];
+                    acc.lost_by_dist[band] += ld.lost;
                 }
                 s = list_source(v, ld, fz.got, fz.list_dets[v], fz.list_cam[v]);
+            }
+            const Source pair[2] = {fz.src[0], s};
+            const int prc = eval_tick(sc, f, pair, 2, acc.pair_by_dist[band], nullptr);
+            if (prc < 0) {
+                err = "share evaluation (by distance) failed";
+                return prc;
             }
             ++fz.n;
         }

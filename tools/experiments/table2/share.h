@@ -32,6 +32,12 @@ enum class Share { Frames = 0, Objects, ObjectsAll, Mix };
 constexpr int kShares = 4;
 const char *share_name(Share s);
 
+/* The split by distance: a served helper's frames (or lists) by its
+ * distance to the ego, bands up to these bounds (m). */
+constexpr int kDistBands = 4;
+constexpr double kDistBandMaxM[kDistBands] = {25.0, 50.0, 100.0, 1e9};
+int dist_band(double distance_m);
+
 /* One mode's sums over cycles (and episodes). */
 struct ShareAcc {
     Acc acc;
@@ -40,6 +46,12 @@ struct ShareAcc {
     int64_t blocks = 0;        /* sub-channel slots those bytes occupy */
     int64_t lists_sent = 0, lists_lost = 0, lists_unfit = 0;
     int64_t frags_sent = 0, frags_lost = 0;
+    /* By the helper's distance band: the ego fused with that one helper
+     * (the oracle rule and ground fusion, the fixed denominator, per
+     * helper-frame), and what it put on the air and lost there (fragments
+     * in frames mode, lists in objects mode). */
+    std::array<Acc, kDistBands> pair_by_dist;
+    std::array<int64_t, kDistBands> sent_by_dist{}, lost_by_dist{};
     void add(const ShareAcc &o);
 };
 using ShareSums = std::array<ShareAcc, kShares>;

@@ -72,6 +72,33 @@ std::string ci_json(const Interval &i)
     return "[" + g6(i.lo) + ", " + g6(i.hi) + "]";
 }
 
+/* One mode in one distance band: the ego with one helper there, pooled
+ * over helper-frames, its 95 % bootstrap CI over episodes. */
+struct DistRow {
+    Acc acc;
+    Interval ci, g_ci;
+    int64_t sent = 0, lost = 0;
+};
+
+DistRow dist_row_of(const std::vector<EpisodeResult> &eps, int s, int b, int resamples, uint64_t seed)
+{
+    DistRow r;
+    std::vector<double> tp, gtp, den;
+    for (const EpisodeResult &e : eps) {
+        const ShareAcc &a = e.share[static_cast<std::size_t>(s)];
+        const Acc &x = a.pair_by_dist[static_cast<std::size_t>(b)];
+        r.acc.add(x);
+        r.sent += a.sent_by_dist[static_cast<std::size_t>(b)];
+        r.lost += a.lost_by_dist[static_cast<std::size_t>(b)];
+        tp.push_back(static_cast<double>(x.tp));
+        gtp.push_back(static_cast<double>(x.g_tp));
+        den.push_back(static_cast<double>(x.n_roi));
+    }
+    r.ci = bootstrap_ratio(tp, den, resamples, seed);
+    r.g_ci = bootstrap_ratio(gtp, den, resamples, seed + 1);
+    return r;
+}
+
 /* The pairs reported: (a, b) as a - b. */
 constexpr int kPairs[][2] = {{1, 0}, {2, 0}, {3, 0}, {2, 1}, {3, 2}};
 
@@ -99,6 +126,12 @@ int write_share_report(const RunConfig &cfg, const std::vector<EpisodeResult> &e
             by_load[static_cast<std::size_t>(l)][static_cast<std::size_t>(s)] =
                 row_of(sub, s, resamples, cfg.seed * 73 + static_cast<uint64_t>(l * kShares + s) * 2);
     }
+    /* By the helper's distance to the ego. */
+    std::array<std::array<DistRow, kShares>, kDistBands> by_dist;
+    for (int b = 0; b < kDistBands; ++b)
+        for (int s = 0; s < kShares; ++s)
+            by_dist[static_cast<std::size_t>(b)][static_cast<std::size_t>(s)] =
+                dist_row_of(eps, s, b, resamples, cfg.seed * 83 + static_cast<uint64_t>(b * kShares + s) * 2);
     std::array<std::array<Paired, 2>, sizeof kPairs / sizeof kPairs[0]> pairs;
     for (std::size_t p = 0; p < pairs.size(); ++p)
         for (int g = 0; g < 2; ++g)
@@ -151,6 +184,24 @@ int write_share_report(const RunConfig &cfg, const std::vector<EpisodeResult> &e
         }
         std::fprintf(o, "}}%s\n", l + 1 < kNumDensities ? "," : "");
     }
+    std::fprintf(o, "  ],\n  \"by_distance\": [\n");
+    for (int b = 0; b < kDistBands; ++b) {
+        std::fprintf(o, "    {\"min_m\": %s, \"max_m\": %s, \"modes\": {", g6(b ? kDistBandMaxM[b - 1] : 0.0).c_str(),
+                     b + 1 < kDistBands ? g6(kDistBandMaxM[b]).c_str() : "null");
+        for (int s = 0; s < kShares; ++s) {
+            const DistRow &r = by_dist[static_cast<std::size_t>(b)][static_cast<std::size_t>(s)];
+            std::fprintf(o,
+                         "%s\"%s\": {\"recall\": %s, \"recall_ci95\": %s, \"ground_recall\": %s, "
+                         "\"ground_recall_ci95\": %s, \"roi_pedestrian_frames\": %lld, \"tp\": %lld, \"ground_tp\": %lld, "
+                         "\"sent\": %lld, \"lost\": %lld, \"loss\": %s}",
+                         s ? ", " : "", share_name(static_cast<Share>(s)), g6(r.acc.recall()).c_str(),
+                         ci_json(r.ci).c_str(), g6(ratio(r.acc.g_tp, r.acc.n_roi)).c_str(), ci_json(r.g_ci).c_str(),
+                         static_cast<long long>(r.acc.n_roi), static_cast<long long>(r.acc.tp),
+                         static_cast<long long>(r.acc.g_tp), static_cast<long long>(r.sent),
+                         static_cast<long long>(r.lost), g6(ratio(r.lost, r.sent)).c_str());
+        }
+        std::fprintf(o, "}}%s\n", b + 1 < kDistBands ? "," : "");
+    }
     std::fprintf(o, "  ],\n  \"paired\": {\n");
     for (std::size_t p = 0; p < pairs.size(); ++p)
         for (int g = 0; g < 2; ++g) {
@@ -197,6 +248,28 @@ int write_share_report(const RunConfig &cfg, const std::vector<EpisodeResult> &e
         for (int s = 0; s < kShares; ++s)
             std::fprintf(o, " %.3f [%.3f, %.3f] |", br[static_cast<std::size_t>(s)].m.recall,
                          br[static_cast<std::size_t>(s)].ci.lo, br[static_cast<std::size_t>(s)].ci.hi);
+        std::fprintf(o, "\n");
+    }
+    std::fprintf(o, "\nThe ego with one served helper, by that helper's distance to the ego (oracle recall over the "
+                    "region pedestrian-frames of its helper-frames, 95 %% bootstrap CI over episodes; loss: fragments "
+                    "in frames mode, lists in objects modes):\n\n");
+    std::fprintf(o, "| distance (m) |");
+    for (int s = 0; s < kShares; ++s)
+        std::fprintf(o, " %s: ped-frames | recall | loss |", share_name(static_cast<Share>(s)));
+    std::fprintf(o, "\n|---|");
+    for (int s = 0; s < kShares; ++s)
+        std::fprintf(o, "---|---|---|");
+    std::fprintf(o, "\n");
+    for (int b = 0; b < kDistBands; ++b) {
+        if (b + 1 < kDistBands)
+            std::fprintf(o, "| %.0f-%.0f |", b ? kDistBandMaxM[b - 1] : 0.0, kDistBandMaxM[b]);
+        else
+            std::fprintf(o, "| > %.0f |", kDistBandMaxM[b - 1]);
+        for (int s = 0; s < kShares; ++s) {
+            const DistRow &r = by_dist[static_cast<std::size_t>(b)][static_cast<std::size_t>(s)];
+            std::fprintf(o, " %lld | %.3f [%.3f, %.3f] | %s |", static_cast<long long>(r.acc.n_roi), r.acc.recall(),
+                         r.ci.lo, r.ci.hi, r.sent ? g6(ratio(r.lost, r.sent)).c_str() : "-");
+        }
         std::fprintf(o, "\n");
     }
     std::fprintf(o, "\nPaired per-episode recall differences (episodes with region pedestrians):\n\n");
