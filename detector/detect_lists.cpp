@@ -86,12 +86,10 @@ int build_own_list(const Camera &cam, const Detections &d, const TrackOut *trk, 
     return out.n;
 }
 
-int list_points(const cp_object_list_t &l, bool to_reference, Detections &dets, Eigen::Vector2d *ground,
-                double *sigma, Eigen::Vector2d *vel)
+void list_boxes(const cp_object_list_t &l, Detections &dets)
 {
     dets.clear();
     const int n = std::clamp(static_cast<int>(l.n), 0, CP_MAX_LIST_OBJECTS);
-    const double hd = static_cast<double>(l.heading_rad), c = std::cos(hd), s = std::sin(hd);
     for (int k = 0; k < n; ++k) {
         const cp_list_object_t &o = l.objects[k];
         Box b;
@@ -102,6 +100,17 @@ int list_points(const cp_object_list_t &l, bool to_reference, Detections &dets, 
         b.score = o.score;
         b.cls = o.class_id;
         (void)dets.push(b);
+    }
+}
+
+int list_points(const cp_object_list_t &l, bool to_reference, Detections &dets, Eigen::Vector2d *ground,
+                double *sigma, Eigen::Vector2d *vel)
+{
+    list_boxes(l, dets);
+    const int n = static_cast<int>(dets.n);
+    const double hd = static_cast<double>(l.heading_rad), c = std::cos(hd), s = std::sin(hd);
+    for (int k = 0; k < n; ++k) {
+        const cp_list_object_t &o = l.objects[k];
         const std::size_t i = static_cast<std::size_t>(k);
         double wx, wy;
         objl_world(&l, k, &wx, &wy);

@@ -47,6 +47,9 @@ int build_own_list(const Camera &cam, const Detections &d, const TrackOut *trk, 
  * each point is moved from its measurement time to the list's reference
  * time at its velocity (motion compensation; meas_delta_ms). Returns the
  * objects, dets.n. */
+/* A received list's boxes as sent (the helper's image, its scores and
+ * classes), the first min(n, CP_MAX_LIST_OBJECTS) objects. */
+void list_boxes(const cp_object_list_t &l, Detections &dets);
 int list_points(const cp_object_list_t &l, bool to_reference, Detections &dets, Eigen::Vector2d *ground,
                 double *sigma, Eigen::Vector2d *vel);
 

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "detect_lists.h"
 #include "fusion_ground.h"
 #include "vehicle_camera.h"
 
@@ -108,26 +109,18 @@ cpd::Camera list_camera(const cp_object_list_t &l)
 void list_detections(const cp_object_list_t &l, const cpd::Camera &cam, cpd::Detections &out)
 {
     out = cpd::Detections();
-    const int n = std::clamp(static_cast<int>(l.n), 0, CP_MAX_LIST_OBJECTS);
-    for (int k = 0; k < n; ++k) {
-        const cp_list_object_t &o = l.objects[k];
-        cpd::Box b;
-        b.x = o.box[0];
-        b.y = o.box[1];
-        b.w = o.box[2];
-        b.h = o.box[3];
-        b.score = o.score;
-        b.cls = o.class_id;
+    cpd::list_boxes(l, out);
+    for (std::size_t k = 0; k < out.n; ++k) {
+        cpd::Box &b = out[k];
         /* Foot pixel = the object's ground point seen by the list's camera,
          * so the ground fusion's cast lands on the point the list carries
          * (whole-pixel boxes alone would move a point 60 m out by metres). */
         double wx, wy, u, v;
-        objl_world(&l, k, &wx, &wy);
+        objl_world(&l, static_cast<int>(k), &wx, &wy);
         if (cpd::world_to_pixel(cam, Eigen::Vector3d(wx, wy, 0), u, v)) {
             b.x = static_cast<float>(u - b.w / 2.0);
             b.y = static_cast<float>(v - b.h);
         }
-        (void)out.push(b);
     }
 }
 
