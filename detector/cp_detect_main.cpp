@@ -96,15 +96,21 @@ void log_stats(const cpd::DetectNode &node, const char *when_one, bool several)
             "%s: cam %lld helper %lld gt %lld | detected %lld (band %lld, whole %lld) dropped %lld bad_msg %lld "
             "bad_jpeg %lld too_large %lld bad_camera %lld detect_fail %lld sources_full %lld | fused %lld (helper "
             "frames not granted %lld) outputs %lld (no ego camera %lld, stale inputs %lld, late %lld > %lld ms, max age %.1f ms) published %lld "
-            "publish_fail %lld eval_no_gt %lld | own frames skipped %lld, own lists %lld | lists %lld used %lld "
-            "bad %lld old %lld not granted %lld | max wait %.1f ms, max latency %.1f ms | lost on the bus: cam %lld "
+            "publish_fail %lld eval_no_gt %lld | max wait %.1f ms, max latency %.1f ms | lost on the bus: cam %lld "
             "helper %lld gt %lld cycle %lld (numbering restarts %lld)",
             when, s.cam_msgs, s.helper_msgs, s.gt_msgs, s.frames_detected, s.band_frames, s.full_frames, s.dropped,
             s.bad_msgs, s.bad_jpeg, s.too_large, s.bad_camera, s.detect_fail, s.sources_full, s.fused_cycles,
             s.not_granted, s.fused_outputs, s.fuse_no_ego, s.stale_inputs, s.late_outputs, node.config().deadline_ms,
-            s.max_output_age_ms, s.published, s.publish_fail, s.eval_no_gt, s.own_skipped, s.own_lists, s.lists_msgs,
-            s.lists_used, s.lists_bad, s.lists_old, s.lists_not_granted, s.max_wait_ms,
+            s.max_output_age_ms, s.published, s.publish_fail, s.eval_no_gt, s.max_wait_ms,
             s.max_latency_ms, s.cam_lost, s.helper_lost, s.gt_lost, s.cycle_lost, s.seq_restarts);
+    /* Object lists on a line of their own: one line holds at most 511
+     * characters (cp_log.c), and the line above comes close to it with
+     * large counts. */
+    CP_INFO(cpd::EV_STATS,
+            "%s: object lists: own frames skipped %lld, own lists %lld | received %lld, used %lld, bad %lld, "
+            "old %lld, not granted %lld",
+            when, s.own_skipped, s.own_lists, s.lists_msgs, s.lists_used, s.lists_bad, s.lists_old,
+            s.lists_not_granted);
     /* Per source: frames detected / replaced while pending. */
     int ids[cpd::kMaxSources];
     long long det[cpd::kMaxSources], drop[cpd::kMaxSources];

@@ -11,6 +11,7 @@ int cp_log_level = CP_LOG_INFO;
 const char *cp_log_component = "cp";
 uint64_t cp_log_count[4];
 int cp_log_last_event;
+uint64_t cp_log_truncated;
 
 static const char *const level_names[4] = {"ERROR", "WARN", "INFO", "DEBUG"};
 /* syslog priorities (err, warning, info, debug) as journald's "<N>" prefix. */
@@ -46,11 +47,15 @@ void cp_log_emit(int level, int event, const char *fmt, ...)
         level = 3;
     cp_log_count[level]++;
     cp_log_last_event = event;
-    char line[512];
+    char line[CP_LOG_LINE_MAX];
     va_list ap;
     va_start(ap, fmt);
-    (void)vsnprintf(line, sizeof line, fmt, ap);
+    int n = vsnprintf(line, sizeof line, fmt, ap);
     va_end(ap);
+    if (n >= (int)sizeof line) {
+        cp_log_truncated++;
+        memcpy(line + sizeof line - sizeof CP_LOG_TRUNCATED, CP_LOG_TRUNCATED, sizeof CP_LOG_TRUNCATED);
+    }
     double t = (double)cp_mono_now() / 1e9;
     (void)fprintf(stderr, "%s%.6f %s %s[%d] %s\n", to_journal ? journal_prefix[level] : "", t,
                   level_names[level], cp_log_component, event, line);

@@ -24,6 +24,13 @@ extern uint64_t cp_log_count[4];
 /* Last event id emitted (tests). */
 extern int cp_log_last_event;
 
+/* A message longer than one line holds (CP_LOG_LINE_MAX - 1 characters)
+ * is cut and ends in CP_LOG_TRUNCATED, so a reader never takes a cut line
+ * for a whole one; counted here. */
+#define CP_LOG_LINE_MAX 512
+#define CP_LOG_TRUNCATED " [truncated]"
+extern uint64_t cp_log_truncated;
+
 void cp_log_init(const char *component, int level);
 /* Parses "error|warn|info|debug" or a digit; returns the level or -1. */
 int cp_log_parse_level(const char *s);

@@ -39,7 +39,8 @@ cat "$LOG"
 [ $rc -eq 0 ] || { echo "live_objects: lists missing or on the wrong channel"; fail=1; }
 [ $drc -eq 0 ] || { echo "live_objects: cp-detect exit $drc"; fail=1; }
 for v in 2 3; do
-  grep -q "final vehicle $v: cam 4 .*own lists 4" "$LOG" || { echo "live_objects: no final line of vehicle $v with 4 frames and 4 lists"; fail=1; }
+  grep -q "final vehicle $v: cam 4 " "$LOG" && grep -q "final vehicle $v: object lists: own frames skipped 0, own lists 4 " "$LOG" \
+    || { echo "live_objects: no final lines of vehicle $v with 4 frames and 4 lists"; fail=1; }
 done
 grep -q 'stopped (signal 15)' "$LOG" || { echo "live_objects: no clean stop"; fail=1; }
 rm -f "$LOG"
