@@ -356,12 +356,17 @@ def check_bus_loss(ck, run_dir, run, name, evs):
     ck.check(bool(t) and st_lost <= sent + 0.5 * rate,
              f"vehicle state: {st_lost} counted lost on the bus, of {sent} published during the stop")
     ck.check(st_restarts == 0, f"vehicle state: no numbering restart counted ({st_restarts})")
-    # Each warned gap ends at a delivery the logger saw at or after the stop:
-    # what the air lost before it (there is plenty) was not taken for bus loss.
-    warned = [int(s) for s in re.findall(r"messages lost on the bus before OTA_RX seq (\d+)", log)]
-    early = [s for s in warned if s in when and when[s] < tp]
-    ck.check(bool(warned) and not early, f"{len(warned)} bus-loss warnings, none for a delivery before the "
-                                         f"stop ({early})")
+    # What the air lost (there is plenty) is never taken for bus loss: a
+    # warned gap either ends at a delivery the logger saw at or after the
+    # stop, or, before it, skipped only numbers cp-chemu did deliver (the
+    # logger saw them: the ego's own socket lost them on this loaded
+    # machine, as one CI run showed: 1 delivery 3.1 s before the stop).
+    warned = [(int(n), int(s)) for n, s in re.findall(r"(\d+) messages lost on the bus before OTA_RX seq (\d+)", log)]
+    early = [(n, s) for n, s in warned if s in when and when[s] < tp]
+    unexplained = [(n, s) for n, s in early if not all(s - k in when for k in range(1, n + 1))]
+    ck.check(bool(warned) and not unexplained and len(early) <= 3,
+             f"{len(warned)} bus-loss warnings; {len(early)} before the stop (at most 3), each skipping only "
+             f"deliveries cp-chemu made ({early}; not delivered: {unexplained})")
     after = [t for t, c in cycles(run) if t > tr]
     ck.check(bool(after) and after[0] - tr <= CYCLE_S + 1.0,
              f"the ego reported a cycle {after[0] - tr if after else float('nan'):.2f} s after its resume "
