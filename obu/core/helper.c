@@ -172,6 +172,18 @@ void helper_on_grant(helper_t *h, const cp_grant_t *g)
             g->ego_id, g->slots[k], g->slot_bits, g->period_ms);
 }
 
+/* A grant period begins now, with its whole budget, unless one began
+ * within the beacon alignment (a capture or perception sets the rhythm). */
+static void restart_period(helper_t *h)
+{
+    const int64_t now = h->o->now.mono_ns;
+    if (h->period_ns > 0 && h->next_period_ns - now < h->period_ns - OBU_BEACON_ALIGN_NS) {
+        h->budget_bits = (int64_t)h->slots * h->slot_bits;
+        h->next_period_ns = now + h->period_ns;
+        h->periods_at_capture++;
+    }
+}
+
 void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
                       const cp_camera_model_t *camera, const uint8_t *jpeg, int len)
 {
@@ -236,11 +248,7 @@ void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
     /* The grant period starts at the capture (when no frame is left over),
      * so the whole frame goes out in one burst on reservations the sidelink
      * placed right after the captures. */
-    if (h->period_ns > 0 && h->next_period_ns - o->now.mono_ns < h->period_ns - OBU_BEACON_ALIGN_NS) {
-        h->budget_bits = (int64_t)h->slots * h->slot_bits;
-        h->next_period_ns = o->now.mono_ns + h->period_ns;
-        h->periods_at_capture++;
-    }
+    restart_period(h);
     send_period(h);   /* what this period's budget carries goes now */
     /* Rate control: a frame should fit the budget of the periods until the
      * next frame; step the quality toward that. */
@@ -261,13 +269,10 @@ void helper_on_camera(helper_t *h, int64_t frame_id, int64_t capture_utime,
     }
 }
 
-/* What a fragment takes from the budget: its whole sub-channel slots. The
- * sidelink packs the queue into each reserved occurrence (the rest of one
- * packet, then the next), so a fragment does not round up to a resource. */
+/* What a fragment takes from the budget (helper_slot_cost_bits). */
 static int64_t fragment_cost_bits(const helper_t *h, int air_bytes)
 {
-    int64_t bits = (int64_t)air_bytes * 8;
-    return (bits + h->slot_bits - 1) / h->slot_bits * h->slot_bits;
+    return helper_slot_cost_bits(h->slot_bits, air_bytes);
 }
 
 /* Fragment k of the frame in flight, as it goes on the air (ctx: the helper;
@@ -348,11 +353,7 @@ void helper_on_percept(helper_t *h, const void *buf, int len)
     if (h->ack_pending)
         send_ack(h, h->ack_request_id, h->ack_ego_id);
     obu_tx_align_beacon(o, OBU_BEACON_ALIGN_NS);
-    if (h->period_ns > 0 && h->next_period_ns - o->now.mono_ns < h->period_ns - OBU_BEACON_ALIGN_NS) {
-        h->budget_bits = (int64_t)h->slots * h->slot_bits;
-        h->next_period_ns = o->now.mono_ns + h->period_ns;
-        h->periods_at_capture++;
-    }
+    restart_period(h);
     helper_send_list(h, 1);
 }
 

@@ -81,6 +81,16 @@ typedef struct {
     int64_t lists_sent, lists_empty, lists_trimmed, lists_no_budget, list_objects_sent;
 } helper_t;
 
+/* What air_bytes take from a grant's budget: whole sub-channel slots of
+ * slot_bits (the sidelink packs the queue into each reserved occurrence,
+ * so a packet does not round up to a whole resource); bits as they are
+ * when slot_bits is not positive. */
+static inline int64_t helper_slot_cost_bits(int64_t slot_bits, int air_bytes)
+{
+    int64_t bits = (int64_t)air_bytes * 8;
+    return slot_bits > 0 ? (bits + slot_bits - 1) / slot_bits * slot_bits : bits;
+}
+
 void helper_init(helper_t *h, obu_ctx_t *o, helper_frames_t *frames);
 void helper_on_request(helper_t *h, const cp_help_request_t *req);
 void helper_on_grant(helper_t *h, const cp_grant_t *g);

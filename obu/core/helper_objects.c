@@ -62,17 +62,10 @@ static int list_air_bytes(const helper_t *h, int n)
     return objl_air_bytes(n) + (h->o->sec.on ? sec_trailer_bytes(1) : 0);
 }
 
-static int64_t cost_bits(int64_t slot_bits, int air_bytes)
-{
-    if (slot_bits <= 0)
-        return (int64_t)air_bytes * 8;
-    return ((int64_t)air_bytes * 8 + slot_bits - 1) / slot_bits * slot_bits;
-}
-
 int64_t helper_list_demand_bits(const helper_t *h)
 {
     int n = h->have_percept && h->percept.n > OBU_LIST_DEMAND_OBJECTS ? h->percept.n : OBU_LIST_DEMAND_OBJECTS;
-    return cost_bits(h->o->cfg.slot_bits, list_air_bytes(h, n));
+    return helper_slot_cost_bits(h->o->cfg.slot_bits, list_air_bytes(h, n));
 }
 
 void helper_lists_reset(helper_t *h) { cpm_rules_reset(&h->cpm); }
@@ -108,7 +101,7 @@ void helper_send_list(helper_t *h, int at_percept)
     /* The objects that fit: the perception is best first, so the cut drops
      * the least sure. */
     int n_in = p ? p->n : 0, trimmed = 0;
-    while (count > 0 && cost_bits(h->slot_bits, list_air_bytes(h, count)) > h->budget_bits) {
+    while (count > 0 && helper_slot_cost_bits(h->slot_bits, list_air_bytes(h, count)) > h->budget_bits) {
         for (int k = n_in - 1; k >= 0; k--)
             if (include[k]) {
                 include[k] = 0;
@@ -117,7 +110,7 @@ void helper_send_list(helper_t *h, int at_percept)
         count--;
         trimmed = 1;
     }
-    int64_t cost = cost_bits(h->slot_bits, list_air_bytes(h, count));
+    int64_t cost = helper_slot_cost_bits(h->slot_bits, list_air_bytes(h, count));
     if (cost > h->budget_bits || (trimmed && count == 0)) {   /* "nobody seen" would be false */
         h->lists_no_budget++;
         return;
