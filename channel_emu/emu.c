@@ -84,6 +84,9 @@ void sl_emu_on_vehicle_state(sl_emu_t *e, const cp_vehicle_state_t *s, int64_t n
             return;
         }
         memset(&e->obu[i], 0, sizeof e->obu[i]);
+        for (int s2 = 0; s2 < SL_EMU_MAX_OBU; s2++)   /* a new receiver: nothing meant for it yet */
+            for (int k = 0; k < CP_MSG_KINDS; k++)
+                e->obu[s2].link_count[k][i] = (sl_emu_link_count_t){0, 0};
         e->obu[i].used = 1;
         e->obu[i].vehicle_id = s->vehicle_id;
         e->obu[i].peer_id = -1;
@@ -151,7 +154,9 @@ int sl_emu_on_ota_tx(sl_emu_t *e, const void *buf, int len)
     note_tx_seq(e, o, p.seq);
     if (p.dst_id >= 0 && p.dst_id != p.src_id)
         o->peer_id = p.dst_id;
+    int kind = cp_msg_kind(&e->kinds, p.data, p.len);
     if (o->q_len == SL_EMU_QUEUE_CAP) {
+        sl_emu_count_decided(e, i, kind, sl_emu_intended(e, i, &p), 0);
         o->overflow++;
         e->q_overflow++;
         CP_WARN(EV_OVERFLOW, "queue of OBU %d full (%d), %lld dropped", o->vehicle_id,
@@ -165,6 +170,7 @@ int sl_emu_on_ota_tx(sl_emu_t *e, const void *buf, int len)
     q->slots = sl_grid_slots(&e->grid, p.air_bytes);
     q->sent_slots = 0;
     q->alive = 0;
+    q->kind = (uint8_t)kind;
     return CP_OK;
 }
 

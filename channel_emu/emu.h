@@ -48,6 +48,7 @@
 #include "cp_config.h"
 #include "cp_limits.h"
 #include "cp_link_stats_t.h"
+#include "cp_msg_kind.h"
 #include "cp_ota_packet_t.h"
 #include "cp_rng.h"
 #include "cp_seq.h"
@@ -113,7 +114,12 @@ typedef struct {
     int sent_slots;      /* slots already on the air                */
     uint64_t alive;      /* receivers (OBU index bits) still intact */
     uint8_t cause[SL_EMU_MAX_OBU];  /* first loss cause per receiver   */
+    uint8_t kind;        /* its inner message type (cp_msg_kind.h)  */
 } sl_emu_qent_t;
+
+typedef struct {
+    int64_t decided, lost;
+} sl_emu_link_count_t;
 
 typedef struct {
     int used;
@@ -135,12 +141,16 @@ typedef struct {
     int64_t tx_packets;
     cp_seq_track_t tx_seq;     /* its OTA_TX numbers: gaps are bus loss */
     int64_t rx_seq;            /* deliveries published to it (ota rx_seq) */
+    /* Its packets of each inner message type decided for each receiver
+     * (OBU index), and those of them not delivered (ota link_seq, link_lost). */
+    sl_emu_link_count_t link_count[CP_MSG_KINDS][SL_EMU_MAX_OBU];
 } sl_emu_obu_t;
 
 typedef struct {
     int64_t due_ns;               /* modelled delivery time (monotonic)     */
     uint64_t mask;                /* receivers (OBU index bits)             */
     cp_ota_packet_t pkt;
+    sl_emu_link_count_t count[SL_EMU_MAX_OBU];   /* per receiver, before it */
 } sl_emu_deliv_t;
 
 typedef struct {
@@ -181,6 +191,7 @@ typedef struct {
     sl_sense_t sense[SL_EMU_SENSE_CAP];
     int64_t own[SL_TXLOG_CAP];
     sl_sps_work_t work;
+    cp_msg_kinds_t kinds;        /* inner message types, by fingerprint */
     /* delivery ring */
     sl_emu_deliv_t deliv[SL_EMU_DELIV_CAP];
     int d_head, d_len;

@@ -27,6 +27,10 @@ void sl_emu_deliver_due(sl_emu_t *e, int64_t now_ns, sl_emu_publish_fn pub, void
 
 /* emu_stats.c */
 sl_emu_link_t *sl_emu_link_of(sl_emu_t *e, int tx_id, int rx_id);
+/* Counts a packet of sender OBU s and inner type kind as decided for each
+ * receiver in the bit mask `meant`, and delivered to those in `alive`
+ * (ota link_seq, link_lost). */
+void sl_emu_count_decided(sl_emu_t *e, int s, int kind, uint64_t meant, uint64_t alive);
 void sl_emu_publish_stats(sl_emu_t *e, int64_t sf, sl_emu_publish_fn pub, void *ctx);
 
 #endif /* SL_EMU_INTERNAL_H */

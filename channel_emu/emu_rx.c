@@ -10,7 +10,18 @@
 #include "cp_log.h"
 #include "sl_events.h"
 
-/* Accounts a packet whose last part went out and queues its delivery. */
+void sl_emu_count_decided(sl_emu_t *e, int s, int kind, uint64_t meant, uint64_t alive)
+{
+    for (int r = 0; r < SL_EMU_MAX_OBU; r++)
+        if (meant >> r & 1) {
+            sl_emu_link_count_t *n = &e->obu[s].link_count[kind][r];
+            n->decided++;
+            n->lost += !(alive >> r & 1);
+        }
+}
+
+/* Accounts a packet whose last part went out and queues its delivery,
+ * numbered per receiver among the sender's packets of its type. */
 static void complete(sl_emu_t *e, int s, sl_emu_qent_t *h, int64_t sf)
 {
     sl_emu_obu_t *o = &e->obu[s];
@@ -30,11 +41,14 @@ static void complete(sl_emu_t *e, int s, sl_emu_qent_t *h, int64_t sf)
     }
     e->sent_total++;
     o->tx_packets++;
-    if (!(h->alive & meant))
+    if (!(h->alive & meant)) {
+        sl_emu_count_decided(e, s, h->kind, meant, 0);
         return;
+    }
     if (e->d_len == SL_EMU_DELIV_CAP) {
         if (e->deliv_overflow++ == 0)
             CP_WARN(EV_DELIV_FULL, "delivery ring full (%d)", SL_EMU_DELIV_CAP);
+        sl_emu_count_decided(e, s, h->kind, meant, 0);
         return;
     }
     sl_emu_deliv_t *d = &e->deliv[(e->d_head + e->d_len) % SL_EMU_DELIV_CAP];
@@ -42,6 +56,10 @@ static void complete(sl_emu_t *e, int s, sl_emu_qent_t *h, int64_t sf)
     d->due_ns = sl_emu_subframe_ns(e, sf + 1) + (int64_t)llround(e->cfg.proc_delay_ms * 1e6);
     d->mask = h->alive & meant;
     d->pkt = h->pkt;
+    for (int r = 0; r < SL_EMU_MAX_OBU; r++)
+        if (d->mask >> r & 1)
+            d->count[r] = o->link_count[h->kind][r];
+    sl_emu_count_decided(e, s, h->kind, meant, d->mask);
 }
 
 /* Decides every OBU part at its intended receivers, then completes the
@@ -93,6 +111,8 @@ void sl_emu_deliver_due(sl_emu_t *e, int64_t now_ns, sl_emu_publish_fn pub, void
                 continue;
             /* numbered per receiver, so it can tell the bus's losses from the air's */
             d->pkt.rx_seq = ++e->obu[r].rx_seq;
+            d->pkt.link_seq = d->count[r].decided + 1;
+            d->pkt.link_lost = d->count[r].lost;
             int len = cp_ota_packet_t_encode(e->enc, 0, (int)sizeof e->enc, &d->pkt);
             if (len <= 0)
                 continue;

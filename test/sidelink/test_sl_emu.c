@@ -25,6 +25,10 @@ typedef struct {
     int rx_seq_breaks;         /* deliveries not numbered last + 1 */
     int ego_lost[4];           /* OBU 1's packets lost at the others: HD, SEN,
                                   PRO, COL, summed over LINK_STATS */
+    int64_t stat_sent[8][8], stat_lost[8][8];   /* [tx][rx], summed over LINK_STATS */
+    /* per [tx][rx][first payload byte, the inner type's stand-in here] */
+    int64_t link_seq[8][8][2], link_lost[8][8][2], link_rx[8][8][2];
+    int link_seq_breaks;       /* a gap in link_seq not matched by link_lost */
 } cap_t;
 
 static void capture(void *ctx, const char *channel, const void *buf, int len)
@@ -37,6 +41,10 @@ static void capture(void *ctx, const char *channel, const void *buf, int len)
         c->stats++;
         for (int i = 0; i < c->last.n_links; i++) {
             const cp_link_stat_t *l = &c->last.links[i];
+            if (l->tx_id >= 0 && l->tx_id < 8 && l->rx_id >= 0 && l->rx_id < 8) {
+                c->stat_sent[l->tx_id][l->rx_id] += l->sent;
+                c->stat_lost[l->tx_id][l->rx_id] += l->sent - l->delivered;
+            }
             if (l->tx_id == 1) {
                 c->ego_lost[0] += l->lost_hd;
                 c->ego_lost[1] += l->lost_sen;
@@ -55,6 +63,15 @@ static void capture(void *ctx, const char *channel, const void *buf, int len)
     if (p.rx_seq != c->last_rx_seq[id] + 1)
         c->rx_seq_breaks++;
     c->last_rx_seq[id] = p.rx_seq;
+    if (p.src_id >= 0 && p.src_id < 8 && p.len > 0 && p.data[0] < 2) {
+        int k = p.data[0];
+        /* in-process there is no bus: every number skipped is one not delivered */
+        if (p.link_seq - c->link_seq[p.src_id][id][k] - 1 != p.link_lost - c->link_lost[p.src_id][id][k])
+            c->link_seq_breaks++;
+        c->link_seq[p.src_id][id][k] = p.link_seq;
+        c->link_lost[p.src_id][id][k] = p.link_lost;
+        c->link_rx[p.src_id][id][k]++;
+    }
     int64_t lat = p.deliver_utime - p.utime;
     if (lat > c->max_latency_us)
         c->max_latency_us = lat;
@@ -74,6 +91,7 @@ static void state(int id, int role, double x, int64_t now_ns)
 }
 
 static int64_t next_seq[16];  /* each OBU numbers its OTA_TX packets (ids 0..15) */
+static uint8_t next_type;     /* first payload byte: stands in for the inner type's fingerprint */
 
 /* One packet from src to dst (-1: broadcast) of air_bytes in subframe sf,
  * reserving rsv slots per 100 ms; returns sl_emu_on_ota_tx's result. */
@@ -91,6 +109,7 @@ static int send_rsv(int src, int dst, int air_bytes, int rsv, int64_t sf)
     p.rsv_slots = (int16_t)rsv;
     p.rri_ms = 100;
     p.len = 10;
+    memset(p.data, next_type, 8);
     int len = cp_ota_packet_t_encode(buf, 0, (int)sizeof buf, &p);
     return sl_emu_on_ota_tx(&emu, buf, len);
 }
@@ -231,6 +250,49 @@ static void test_losses_by_distance(void **state_)
     run(&c, 0, 10001, y, 2, -1, 190, sent);
     run(&c, 10001, 10201, y, 2, -1, 190, NULL);
     assert_true(c.rx[2] >= sent[1] - 3);
+}
+
+/* Each delivery is numbered among its sender's packets of its inner type
+ * decided for that receiver, with how many of those before it were lost
+ * (ota link_seq, link_lost): per type apart, and adding up to the link
+ * statistics. */
+static void test_link_numbers_per_type(void **state_)
+{
+    (void)state_;
+    init(0, 0.0, 5);
+    cap_t c = {.min_latency_us = INT64_MAX};
+    double x[4] = {0, 0, 400, 550};
+    int sent[4] = {0};
+    for (int64_t t = 0; t < 10000; t += 100) {
+        next_type = (uint8_t)(t / 100 % 3 == 0);   /* a third of the packets of type 1 */
+        run(&c, t, t + 100, x, 3, -1, 190, sent);
+    }
+    next_type = 0;
+    run(&c, 10000, 10400, x, 3, -1, 190, NULL);   /* drain, and a last statistics period */
+    assert_int_equal(c.link_seq_breaks, 0);
+    int64_t lost_all = 0, rx_all = 0;
+    for (int s = 1; s <= 3; s++)
+        for (int r = 1; r <= 3; r++) {
+            if (s == r)
+                continue;
+            int64_t seq = 0, lost = 0, rx = 0;
+            for (int k = 0; k < 2; k++) {
+                assert_true(c.link_rx[s][r][k] > 0);
+                /* numbered 1, 2, 3 ... per type: deliveries and losses make the last number */
+                assert_int_equal(c.link_rx[s][r][k] + c.link_lost[s][r][k], c.link_seq[s][r][k]);
+                seq += c.link_seq[s][r][k];
+                lost += c.link_lost[s][r][k];
+                rx += c.link_rx[s][r][k];
+            }
+            /* losses after a type's last delivery are not yet numbered
+             * (at 550 m, a run of ten is rare) */
+            assert_true(lost <= c.stat_lost[s][r] && c.stat_lost[s][r] <= lost + 10);
+            assert_int_equal(c.stat_sent[s][r] - seq, c.stat_lost[s][r] - lost);
+            lost_all += lost;
+            rx_all += rx;
+        }
+    printf("link numbers: %lld delivered, %lld numbered lost\n", (long long)rx_all, (long long)lost_all);
+    assert_true(lost_all > 50 && rx_all > 200);
 }
 
 static void test_bad_input_counted(void **state_)
@@ -439,6 +501,7 @@ int main(void)
         cmocka_unit_test(test_unicast_and_parts),
         cmocka_unit_test(test_bus_loss_told_apart),
         cmocka_unit_test(test_losses_by_distance),
+        cmocka_unit_test(test_link_numbers_per_type),
         cmocka_unit_test(test_bad_input_counted),
         cmocka_unit_test(test_background_and_determinism),
         cmocka_unit_test(test_delay_budget_keeps_bursts),
