@@ -54,23 +54,24 @@ static nbr_entry_t *slot(nbr_table_t *t, int32_t id, int64_t now_ns, int *fresh)
     return free_e;
 }
 
-nbr_entry_t *nbr_observe(nbr_table_t *t, const cp_beacon_t *b, int64_t now_ns)
+nbr_entry_t *nbr_observe(nbr_table_t *t, const cp_beacon_t *b, int64_t now_ns, link_est_air_t air)
 {
     int fresh;
     nbr_entry_t *n = slot(t, b->vehicle_id, now_ns, &fresh);
     if (!n)
         return NULL;
     if (fresh) {
-        link_est_start(&n->link, b->seq, now_ns);
+        link_est_start(&n->link, b->seq, now_ns, air);
         memset(&n->track, 0, sizeof n->track);
         n->beacons = 0;
     } else if (b->seq < n->last.seq && b->utime > n->last.utime) {
         t->restarts++;                       /* numbered from the start again, sent later */
-        int64_t resets = n->link.resets + 1;
-        link_est_start(&n->link, b->seq, now_ns);
+        int64_t resets = n->link.resets + 1, unobserved = n->link.unobserved;
+        link_est_start(&n->link, b->seq, now_ns, air);
         n->link.resets = resets;
+        n->link.unobserved = unobserved;
     } else {
-        link_est_observe(&t->est, &n->link, b->seq, now_ns);
+        link_est_observe(&t->est, &n->link, b->seq, now_ns, air);
     }
     n->last = *b;
     n->last_rx_ns = now_ns;

@@ -38,9 +38,10 @@ typedef struct {
 void nbr_init(nbr_table_t *t, double prior_weight, double link_memory);
 void nbr_set_evict_after(nbr_table_t *t, int64_t evict_after_ns);
 /* Records a beacon of b->vehicle_id received at now_ns: its entry's newest
- * beacon and link evidence. Returns the entry, or NULL when the vehicle is
- * new and every entry is live. */
-nbr_entry_t *nbr_observe(nbr_table_t *t, const cp_beacon_t *b, int64_t now_ns);
+ * beacon and link evidence (air: cp-chemu's numbers its envelope carried,
+ * link_est.h, or LINK_EST_UNCOUNTED). Returns the entry, or NULL when the
+ * vehicle is new and every entry is live. */
+nbr_entry_t *nbr_observe(nbr_table_t *t, const cp_beacon_t *b, int64_t now_ns, link_est_air_t air);
 /* The entry of id, live or not (NULL if none). */
 nbr_entry_t *nbr_find(nbr_table_t *t, int32_t id);
 /* The entry of id if heard within silent_ns of now_ns, else NULL. */

@@ -38,8 +38,9 @@ static void implausible(obu_ctx_t *c, const cp_beacon_t *b, plaus_reason_t r)
 
 /* A beacon passes the field checks before anything is recorded; a sender
  * over the beacon rate is dropped unrecorded; the track checks then judge
- * it against the sender's previous claims (plausibility.h). */
-static void on_beacon(obu_t *o, const cp_beacon_t *b)
+ * it against the sender's previous claims (plausibility.h). air: cp-chemu's
+ * numbers that came with it (link_est.h). */
+static void on_beacon(obu_t *o, const cp_beacon_t *b, link_est_air_t air)
 {
     obu_ctx_t *c = &o->ctx;
     plaus_reason_t r = plaus_beacon_fields(b);
@@ -52,7 +53,7 @@ static void on_beacon(obu_t *o, const cp_beacon_t *b)
         implausible(c, b, PLAUS_RATE);
         return;
     }
-    n = nbr_observe(&c->nb, b, c->now.mono_ns);
+    n = nbr_observe(&c->nb, b, c->now.mono_ns, air);
     if (!n)
         return;
     double self_xy[2] = {c->self.x, c->self.y};
@@ -91,7 +92,7 @@ static void on_ota(obu_t *o, const cp_ota_packet_t *p, int64_t rx_wall_us)
         if (b.vehicle_id == c->id)
             return;
         c->cnt.beacons_rx++;
-        on_beacon(o, &b);
+        on_beacon(o, &b, p->rx_seq > 0 ? (link_est_air_t){p->link_seq, p->link_lost} : LINK_EST_UNCOUNTED);
         return;
     }
     case OTA_HELP_REQUEST: {

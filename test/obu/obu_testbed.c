@@ -31,16 +31,23 @@ static void on_tx(const lcm_recv_buf_t *rb, const char *ch, void *user)
     cp_ota_packet_t p;
     if (cp_ota_packet_t_decode(rb->data, 0, (int)rb->data_size, &p) < 0)
         return;
+    int src = TB_MAX_OBUS;
     for (int i = 0; i < tb->n; i++) {
-        if (tb->muted[i] && tb->obus[i]->ctx.id == p.src_id)
+        if (tb->obus[i]->ctx.id != p.src_id)
+            continue;
+        if (tb->muted[i])
             return;
+        src = i;
     }
+    int kind = cp_msg_kind(&tb->kinds, p.data, p.len);
     for (int i = 0; i < tb->n; i++) {
         int32_t dst = tb->obus[i]->ctx.id;
         if (dst == p.src_id)
             continue;
+        int64_t link_seq = ++tb->link[src][i][kind].decided, link_lost = tb->link[src][i][kind].lost;
         if (tb->drop && tb->drop(tb->drop_ctx, &p, dst)) {
             tb->dropped++;
+            tb->link[src][i][kind].lost++;
             continue;
         }
         char rx[CP_CHANNEL_MAX];
@@ -51,6 +58,8 @@ static void on_tx(const lcm_recv_buf_t *rb, const char *ch, void *user)
             continue;
         }
         p.rx_seq = ++tb->rx_seq[i];
+        p.link_seq = link_seq;
+        p.link_lost = link_lost;
         if (tb->bus_drop && tb->bus_drop(tb->bus_drop_ctx, &p, dst)) {
             tb->bus_dropped[i]++;
             continue;

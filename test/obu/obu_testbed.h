@@ -8,6 +8,7 @@
 #include <lcm/lcm.h>
 #include <stdint.h>
 
+#include "cp_msg_kind.h"
 #include "jpeg_codec.h"
 #include "obu.h"
 #include "stripes.h"
@@ -34,10 +35,17 @@ typedef struct {
     tb_drop_fn drop;
     void *drop_ctx;
     int64_t relayed, dropped;
-    /* Numbering as cp-chemu does (ota rx_seq per receiver), and a bus that
-     * loses numbered deliveries (bus_drop, as a full socket buffer would). */
+    /* Numbering as cp-chemu does (ota rx_seq per receiver; link_seq and
+     * link_lost per sender, receiver and inner type, lost: what `drop`
+     * dropped), and a bus that loses numbered deliveries (bus_drop, as a
+     * full socket buffer would). Senders that are not bench OBUs share the
+     * last row. */
     int number_rx;
     int64_t rx_seq[TB_MAX_OBUS];
+    cp_msg_kinds_t kinds;
+    struct {
+        int64_t decided, lost;
+    } link[TB_MAX_OBUS + 1][TB_MAX_OBUS][CP_MSG_KINDS];
     tb_drop_fn bus_drop;
     void *bus_drop_ctx;
     int64_t bus_dropped[TB_MAX_OBUS];

@@ -452,9 +452,9 @@ static void test_d2_link_est_extreme_sequences(void **state)
                 for (int k = 0; k < 3; k++) {
                     t += 100000000;
                     if (k == 0)
-                        link_est_start(&l, seq[k], t);
+                        link_est_start(&l, seq[k], t, LINK_EST_UNCOUNTED);
                     else
-                        link_est_observe(&le, &l, seq[k], t);
+                        link_est_observe(&le, &l, seq[k], t, LINK_EST_UNCOUNTED);
                     double per = link_est_per(&le, &l, 0.1);
                     assert_true(isfinite(per) && per >= 0.0 && per <= 1.0);
                     int exp_n = -1, rcv = -1;
@@ -904,6 +904,88 @@ static void test_bus_loss_counted_apart(void **state)
     assert_int_equal(bus->restarts, 1);
 }
 
+/* Helper 1's beacons to the ego: the air loses a quarter of them, the bus
+ * every third delivery (of any sender) to the ego. */
+static struct {
+    int64_t air, bus, delivered;
+    int64_t last_bus_seq;   /* beacon seq of the last one the bus dropped */
+    int64_t last_seq;       /* beacon seq of the last one that reached the ego */
+} h1_beacons;
+
+static int64_t beacon_seq_to_ego(const cp_ota_packet_t *p, int32_t dst)
+{
+    cp_beacon_t b;
+    if (dst != 0 || p->src_id != 1 || ota_kind(p->data, p->len) != OTA_BEACON ||
+        cp_beacon_t_decode(p->data, 0, p->len, &b) < 0)
+        return -1;
+    return b.seq;
+}
+
+static int air_loses_a_quarter_of_h1(void *ctx, const cp_ota_packet_t *p, int32_t dst)
+{
+    (void)ctx;
+    int64_t seq = beacon_seq_to_ego(p, dst);
+    if (seq < 0 || seq % 4 != 1)
+        return 0;
+    h1_beacons.air++;
+    return 1;
+}
+
+static int bus_loses_a_third(void *ctx, const cp_ota_packet_t *p, int32_t dst)
+{
+    (void)ctx;
+    int64_t seq = beacon_seq_to_ego(p, dst);
+    int drop = dst == 0 && p->rx_seq % 3 == 0;
+    if (seq >= 0) {
+        if (drop) {
+            h1_beacons.bus++;
+            h1_beacons.last_bus_seq = seq;
+        } else {
+            h1_beacons.delivered++;
+            h1_beacons.last_seq = seq;
+        }
+    }
+    return drop;
+}
+
+/* A beacon the bus lost is no evidence about the link: with cp-chemu's
+ * numbers in each envelope, the ego's estimate of helper 1 is the air's
+ * loss (a quarter), not the air's and the bus's together (half). */
+static void test_bus_loss_not_in_link_estimate(void **state)
+{
+    (void)state;
+    memset(&h1_beacons, 0, sizeof h1_beacons);
+    tb.number_rx = 1;
+    tb.drop = air_loses_a_quarter_of_h1;
+    tb.bus_drop = bus_loses_a_third;
+    run(30000, 0);
+    const nbr_entry_t *n = nbr_find(&ego.ctx.nb, 1);
+    assert_non_null(n);
+    const link_est_link_t *l = &n->link;
+    /* the bus's drops after the last delivered beacon are not yet seen */
+    int64_t bus_seen = h1_beacons.bus - (h1_beacons.last_bus_seq > h1_beacons.last_seq);
+    double air_rate = (double)h1_beacons.air / (double)(h1_beacons.air + h1_beacons.bus + h1_beacons.delivered);
+    double est = 1.0 - l->received_eff / l->expected_eff;
+    printf("helper 1's beacons to the ego: %lld delivered, %lld lost on the air, %lld on the bus; "
+           "%lld counted received by the radio; estimated loss %.3f (air %.3f)\n", (long long)h1_beacons.delivered,
+           (long long)h1_beacons.air, (long long)h1_beacons.bus, (long long)l->bus_lost, est, air_rate);
+    assert_true(h1_beacons.delivered >= 100 && h1_beacons.bus >= 30);
+    assert_int_equal(l->received, h1_beacons.delivered);
+    assert_int_equal(l->bus_lost, bus_seen);
+    assert_int_equal(l->unobserved, 0);
+    assert_int_equal(l->resets, 0);
+    assert_true(fabs(est - 0.25) < 0.08);
+    /* uncounted (no cp-chemu in between): every missed number is a loss */
+    cp_beacon_t b = n->last;
+    link_est_link_t raw = *l;
+    b.seq += 3;
+    link_est_observe(&ego.ctx.nb.est, &raw, b.seq, n->last_rx_ns + 300 * 1000000LL, LINK_EST_UNCOUNTED);
+    double f3 = pow(ego.ctx.nb.est.forget, 3.0);
+    assert_true(fabs(raw.expected_eff - (f3 * l->expected_eff + 3.0)) < 1e-9);
+    assert_true(fabs(raw.received_eff - (f3 * l->received_eff + 1.0)) < 1e-9);
+    assert_int_equal(raw.bus_lost, l->bus_lost);
+}
+
 /* The simulator's local channels to one OBU: the bus loses every 5th state
  * to the ego and every 3rd camera frame of helper 1. */
 static int local_losses(void *ctx, const char *channel, int64_t seq)
@@ -1000,6 +1082,7 @@ int main(int argc, char **argv)
         cmocka_unit_test_setup_teardown(test_d12_helper_restart_followed, setup_one, teardown),
         cmocka_unit_test_setup_teardown(test_d12_camera_restart_accepted, setup_one, teardown),
         cmocka_unit_test_setup_teardown(test_bus_loss_counted_apart, setup_one, teardown),
+        cmocka_unit_test_setup_teardown(test_bus_loss_not_in_link_estimate, setup_one, teardown),
         cmocka_unit_test_setup_teardown(test_local_channel_loss_counted, setup_one, teardown),
         cmocka_unit_test(test_d13_cross_daemon_limits),
     };

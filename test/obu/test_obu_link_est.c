@@ -31,9 +31,9 @@ static void test_prior_then_convergence(void **state)
         for (int seq = 0; seq < 5000; seq++)
             if (cp_rng_uniform(&rng) >= truth) {
                 if (started)
-                    link_est_observe(&le, &l, seq, seq);
+                    link_est_observe(&le, &l, seq, seq, LINK_EST_UNCOUNTED);
                 else
-                    link_est_start(&l, seq, seq);
+                    link_est_start(&l, seq, seq, LINK_EST_UNCOUNTED);
                 started = 1;
             }
         double per = link_est_per(&le, &l, prior);
@@ -51,9 +51,9 @@ static void feed(const link_est_t *le, link_est_link_t *l, int *started, cp_rng_
         if (cp_rng_uniform(rng) < loss)
             continue;
         if (*started)
-            link_est_observe(le, l, seq, seq);
+            link_est_observe(le, l, seq, seq, LINK_EST_UNCOUNTED);
         else
-            link_est_start(l, seq, seq);
+            link_est_start(l, seq, seq, LINK_EST_UNCOUNTED);
         *started = 1;
     }
 }
@@ -101,12 +101,12 @@ static void test_forgetting_weights(void **state)
     link_est_t le;
     link_est_init(&le, 0.0, 4.0);
     link_est_link_t l;
-    link_est_start(&l, 0, 0);
+    link_est_start(&l, 0, 0, LINK_EST_UNCOUNTED);
     assert_true(fabs(link_est_per(&le, &l, 0.9) - 0.0) < 1e-12);
-    link_est_observe(&le, &l, 2, 1);
+    link_est_observe(&le, &l, 2, 1, LINK_EST_UNCOUNTED);
     assert_true(fabs(link_est_per(&le, &l, 0.9) - 16.0 / 41.0) < 1e-12);
     for (int seq = 4; seq < 400; seq += 2)
-        link_est_observe(&le, &l, seq, seq);
+        link_est_observe(&le, &l, seq, seq, LINK_EST_UNCOUNTED);
     assert_true(fabs(l.expected_eff - 32.0 / 7.0) < 1e-9);
     assert_true(fabs(l.received_eff - 16.0 / 7.0) < 1e-9);
     assert_true(fabs(link_est_per(&le, &l, 0.9) - 0.5) < 1e-9);
@@ -118,11 +118,11 @@ static void test_reorder_and_duplicates(void **state)
     link_est_t le;
     link_est_init(&le, 0.0, 1e9);
     link_est_link_t l;
-    link_est_start(&l, 100, 0);
-    link_est_observe(&le, &l, 102, 1);
-    link_est_observe(&le, &l, 101, 2);     /* late: a delivery */
-    link_est_observe(&le, &l, 101, 3);     /* again: a duplicate */
-    link_est_observe(&le, &l, 104, 4);
+    link_est_start(&l, 100, 0, LINK_EST_UNCOUNTED);
+    link_est_observe(&le, &l, 102, 1, LINK_EST_UNCOUNTED);
+    link_est_observe(&le, &l, 101, 2, LINK_EST_UNCOUNTED);     /* late: a delivery */
+    link_est_observe(&le, &l, 101, 3, LINK_EST_UNCOUNTED);     /* again: a duplicate */
+    link_est_observe(&le, &l, 104, 4, LINK_EST_UNCOUNTED);
     int expected, received;
     link_est_counts(&l, &expected, &received);
     assert_int_equal(expected, 5);

@@ -27,10 +27,10 @@ static void test_one_entry_per_vehicle(void **state)
     static nbr_table_t t;
     nbr_init(&t, 0.0, 1e9);
     cp_beacon_t b = beacon(7, 10);
-    nbr_entry_t *a = nbr_observe(&t, &b, 100);
+    nbr_entry_t *a = nbr_observe(&t, &b, 100, LINK_EST_UNCOUNTED);
     b = beacon(7, 12);                      /* seq 11 lost */
     b.x = 99.0;
-    nbr_entry_t *a2 = nbr_observe(&t, &b, 200);
+    nbr_entry_t *a2 = nbr_observe(&t, &b, 200, LINK_EST_UNCOUNTED);
     assert_ptr_equal(a, a2);
     assert_true(a->last.x == 99.0);
     assert_int_equal(a->last_rx_ns, 200);
@@ -51,16 +51,16 @@ static void test_full_table_evicts_silent_longest(void **state)
     for (int id = 0; id < OBU_MAX_NEIGHBOURS; id++) {
         cp_beacon_t b = beacon(id, 0);
         /* vehicle 5 is heard first, then the rest; later all but 5 again */
-        assert_non_null(nbr_observe(&t, &b, id == 5 ? 1 : 10 + id));
+        assert_non_null(nbr_observe(&t, &b, id == 5 ? 1 : 10 + id, LINK_EST_UNCOUNTED));
     }
     for (int id = 0; id < OBU_MAX_NEIGHBOURS; id++)
         if (id != 5) {
             cp_beacon_t b = beacon(id, 1);
-            (void)nbr_observe(&t, &b, 1000 + id);
+            (void)nbr_observe(&t, &b, 1000 + id, LINK_EST_UNCOUNTED);
         }
     assert_int_equal(t.evictions, 0);
     cp_beacon_t nb = beacon(999, 500);
-    nbr_entry_t *e = nbr_observe(&t, &nb, 5000);
+    nbr_entry_t *e = nbr_observe(&t, &nb, 5000, LINK_EST_UNCOUNTED);
     assert_int_equal(t.evictions, 1);
     assert_int_equal(e->id, 999);
     assert_null(nbr_live(&t, 5, 5000, 1000000));   /* 5 was silent longest: gone */
