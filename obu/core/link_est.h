@@ -15,8 +15,9 @@
  * before it were not delivered (ota link_seq, link_lost). Of the numbers
  * missed between two beacons, those cp-chemu did not deliver are losses;
  * those it delivered and the local bus lost (a full socket buffer) were
- * received by the radio and count so (`bus_lost`); those that never reached
- * cp-chemu say nothing about the link and are left out (`unobserved`).
+ * received by the radio and count so (`bus_lost`); those it never decided
+ * for this receiver (lost on the bus before it, or sent before it knew
+ * both vehicles) say nothing about the link and are left out (`unobserved`).
  * Without the numbers (LINK_EST_UNCOUNTED) every missed number is a loss.
  *
  * One link_est_link_t per neighbour lives in that neighbour's entry of the
@@ -51,7 +52,7 @@ typedef struct {
     int64_t resets;        /* times the evidence started over (restart, implausible jump) */
     link_est_air_t air;    /* cp-chemu's numbers with last_seq (seq 0: uncounted) */
     int64_t bus_lost;      /* missed numbers the radio received: counted as received */
-    int64_t unobserved;    /* missed numbers that never reached cp-chemu: left out */
+    int64_t unobserved;    /* missed numbers cp-chemu never decided for us: left out */
 } link_est_link_t;
 
 /* The shortest beacon period cp-obu allows: no sender uses sequence numbers

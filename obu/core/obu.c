@@ -428,6 +428,15 @@ void obu_log_counters(const obu_t *o, int signal, int64_t lcm_errors)
             (long long)c->cam_rx.gaps, (long long)c->cam_rx.restarts, (long long)c->state_rx.lost,
             (long long)c->state_rx.gaps, (long long)c->state_rx.restarts);
     const nbr_table_t *nb = &o->ctx.nb;
+    int64_t bus_lost = 0, unobserved = 0;
+    for (int i = 0; i < OBU_MAX_NEIGHBOURS; i++) {
+        bus_lost += nb->e[i].link.bus_lost;
+        unobserved += nb->e[i].link.unobserved;
+    }
+    /* evidence of entries evicted earlier is gone: a lower bound then */
+    CP_INFO(OBU_EV_STOP, "OTA_RX numbers: %lld seen, last %lld; link evidence: %lld missed beacons the bus lost "
+            "(counted received), %lld cp-chemu never decided for us (left out)",
+            (long long)c->bus_rx.seen, (long long)c->bus_rx.last, (long long)bus_lost, (long long)unobserved);
     CP_INFO(OBU_EV_STOP, "beacons: %lld received; implausible: %lld not finite, %lld position, %lld speed, "
             "%lld lane, %lld tx power, %lld delay, %lld visual range, %lld demand, %lld ratio, %lld acceleration, "
             "%lld jump, %lld rate, %lld range; own state refused %lld; neighbours: %lld evicted, %lld refused, "

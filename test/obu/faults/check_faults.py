@@ -16,6 +16,14 @@ claim with the measured number, and 'N passed, M failed'; exit 1 on failure.
                     counts the bus's losses (gaps in ota rx_seq), none of
                     them before the pause, no more than were delivered
                     during it, and keeps deciding after
+  --bus-load        tools/bus_load.py doubled the bus's load for 10 s:
+                    the load was there (>= 0.9x the nominal again); every
+                    daemon reported its per-channel bus loss at the stop,
+                    with no numbering restart; an OBU's OTA_RX numbers add
+                    up (seen + lost = last) and match what cp-chemu
+                    delivered, and the ego's link evidence counts the
+                    bus's beacons as received (at most its OTA_RX loss); the
+                    ego decided every cycle of the load
   --stall NAME      NAME was paused (SIGSTOP) and resumed: FUSED output
                     catches up within 1 s of the resume; --rss0/--rss1 (kB)
                     bound its memory growth; cp-detect counts the camera
@@ -24,6 +32,7 @@ claim with the measured number, and 'N passed, M failed'; exit 1 on failure.
 import argparse
 import csv
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "..", "..", "tools"))
@@ -373,6 +382,79 @@ def check_bus_loss(ck, run_dir, run, name, evs):
              f"(<= {CYCLE_S + 1.0:.1f} s)")
 
 
+OBU_STOP = re.compile(r"lost on the bus \(in gaps; numbering restarts\): OTA_RX (\d+) \((\d+); (\d+)\), "
+                      r"camera (\d+) \((\d+); (\d+)\), vehicle state (\d+) \((\d+); (\d+)\)")
+OBU_NUMBERS = re.compile(r"OTA_RX numbers: (\d+) seen, last (\d+); link evidence: (\d+) missed beacons the bus "
+                         r"lost \(counted received\), (\d+) cp-chemu never decided for us")
+OBU_GAP = re.compile(r"(\d+) messages lost on the bus before OTA_RX seq (\d+)")
+
+
+def check_bus_load(ck, run_dir, run, evs):
+    import json
+
+    try:
+        rep = json.load(open(os.path.join(run_dir, "bus_load.json")))
+    except (OSError, ValueError) as e:
+        ck.check(False, f"bus_load.py wrote its report ({e})")
+        return
+    nom, pub = rep["nominal"], rep["published"]
+    ck.check(nom["bytes_per_s"] > 100e3, f"the bed's nominal load {nom['bytes_per_s'] / 1e3:.0f} kB/s, "
+                                         f"{nom['msgs_per_s']:.0f} msg/s (> 100 kB/s: it was running)")
+    ck.check(pub["s"] >= 9.0 and pub["bytes_per_s"] >= 0.9 * nom["bytes_per_s"]
+             and pub["msgs_per_s"] >= 0.9 * nom["msgs_per_s"] and pub["errors"] == 0,
+             f"as much again published: {pub['bytes_per_s'] / 1e3:.0f} kB/s, {pub['msgs_per_s']:.0f} msg/s for "
+             f"{pub['s']:.1f} s, {pub['errors']} errors (>= 0.9x nominal for >= 9 s)")
+    t0, t1 = pub["wall_begin"], pub["wall_end"]
+    total = {}
+    for k in range(4):
+        name = f"cp-obu.{k}"
+        log = open(os.path.join(run_dir, "logs", f"{name}.log"), errors="replace").read()
+        stop, num = OBU_STOP.search(log), OBU_NUMBERS.search(log)
+        ck.check(stop is not None and num is not None, f"{name} reported its bus loss and OTA_RX numbers at the stop")
+        if stop is None or num is None:
+            continue
+        lost, gaps, restarts, cam_lost, _, cam_restarts, st_lost, _, st_restarts = (int(x) for x in stop.groups())
+        seen, last, bus_beacons, unobserved = (int(x) for x in num.groups())
+        total[name] = (lost, cam_lost, st_lost)
+        ck.check(restarts == 0 and cam_restarts == 0 and st_restarts == 0,
+                 f"{name}: no numbering restart (OTA_RX {restarts}, camera {cam_restarts}, state {st_restarts})")
+        # cp-chemu numbers from 1 when the OBU appears: every number up to
+        # the last one it got was either seen or counted lost.
+        ck.check(seen + lost == last, f"{name}: OTA_RX {seen} seen + {lost} counted lost = last number {last}")
+        when = rx_seq_times(run_dir, k)
+        t_stop = next((t for t, e, d in evs if e == "shutdown" and d == name), None)
+        # what cp-chemu delivered to it by its stop (the logger's view; it
+        # may lose a few of its own under the load, never invent one)
+        by_stop = max((s for s, t in when.items() if t_stop is None or t <= t_stop), default=0)
+        ck.check(by_stop - 50 <= last <= max(when, default=0),
+                 f"{name}: last number {last} against {by_stop} cp-chemu delivered by its stop (the logger's view)")
+        warned = sum(int(n) for n, _ in OBU_GAP.findall(log))
+        ck.check(warned <= lost, f"{name}: {warned} lost in the gaps it warned of (rate-limited), "
+                                 f"at most the {lost} it counted")
+        ck.check(bus_beacons <= lost, f"{name}: {bus_beacons} missed beacons counted received by the radio, "
+                                      f"of {lost} deliveries the bus lost")
+        print(f"MEASURE bus_load {name} ota_rx_lost={lost} gaps={gaps} cam_lost={cam_lost} state_lost={st_lost} "
+              f"bus_beacons_counted_received={bus_beacons} unobserved={unobserved}")
+    chemu = open(os.path.join(run_dir, "logs", "cp-chemu.log"), errors="replace").read()
+    m = re.search(r"OTA_TX lost on the bus (\d+) \(in (\d+) gaps\), sequence restarts (\d+)", chemu)
+    ck.check(m is not None and int(m.group(3)) == 0,
+             f"cp-chemu reported its OTA_TX bus loss at the stop, no restart ({m.group(0) if m else 'none'})")
+    det = open(os.path.join(run_dir, "logs", "cp-detect.log"), errors="replace").read()
+    d = re.findall(r"final: .*lost on the bus: cam (\d+) helper (\d+) gt (\d+) cycle (\d+) "
+                   r"\(numbering restarts (\d+)\)", det)
+    ck.check(bool(d) and int(d[-1][4]) == 0, f"cp-detect reported its bus loss at the stop, no restart "
+                                             f"({d[-1] if d else 'none'})")
+    if m and d:
+        print(f"MEASURE bus_load cp-chemu ota_tx_lost={m.group(1)} gaps={m.group(2)}; cp-detect cam={d[-1][0]} "
+              f"helper={d[-1][1]} gt={d[-1][2]} cycle={d[-1][3]}; obus (ota_rx, camera, state)={total}")
+    # The ego's cycle reports by their own stamps: one per cycle through the
+    # load (its cycle is 1 s; one may straddle each end).
+    stamps = [c.utime / 1e6 for _, c in cycles(run)]
+    during = [s for s in stamps if t0 <= s <= t1]
+    ck.check(len(during) >= int(t1 - t0) - 1,
+             f"the ego decided {len(during)} cycles in the {t1 - t0:.1f} s of double load (>= {int(t1 - t0) - 1})")
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("run_dir")
@@ -380,6 +462,7 @@ def main():
     ap.add_argument("--restarts", action="store_true")
     ap.add_argument("--stall")
     ap.add_argument("--bus-loss")
+    ap.add_argument("--bus-load", action="store_true")
     ap.add_argument("--rss0", type=int, default=0)
     ap.add_argument("--rss1", type=int, default=0)
     a = ap.parse_args()
@@ -400,6 +483,8 @@ def main():
             check_stall_bus_loss(ck, a.run_dir, tp, tr)
     if a.bus_loss:
         check_bus_loss(ck, a.run_dir, run, a.bus_loss, evs)
+    if a.bus_load:
+        check_bus_load(ck, a.run_dir, run, evs)
     print(f"{ck.passed} passed, {ck.failed} failed")
     return 1 if ck.failed else 0
 

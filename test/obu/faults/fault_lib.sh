@@ -31,9 +31,11 @@ start_daemon() { # name cmd...
   PID[$name]=$!
   event start "$name"
 }
+EGO_LCM_URL=${EGO_LCM_URL:-}   # a test may give the ego its own LCM URL (socket options)
 start_obu() { # id role
   local extra=()
   [ "$2" = ego ] && extra=(--set help_mode=always)
+  [ "$2" = ego ] && [ -n "$EGO_LCM_URL" ] && extra+=(--lcm-url "$EGO_LCM_URL")
   start_daemon "cp-obu.$1" "$BIN/cp-obu" --id "$1" --role "$2" "${OBU_SETS[@]}" "${extra[@]}"
 }
 start_world() { start_daemon cp-world "$BIN/cp-world" --scenario "$SCENARIO" --live --seed 1 --duration 300; }
@@ -44,7 +46,7 @@ start_detect() { start_daemon cp-detect "$BIN/cp-detect" --ego-id 0 --set fuse_m
 
 bring_up() { # [detect]
   event begin bed
-  start_daemon lcm-logger lcm-logger -f -q -c '^(?!CAM_[1-9]).*' "$OUT/run.lcmlog"
+  start_daemon lcm-logger lcm-logger -f -q -c '^(?!CAM_[1-9]|BUS_LOAD).*' "$OUT/run.lcmlog"
   start_chemu
   [ "${1:-}" = detect ] && start_detect
   sleep 0.5
@@ -81,6 +83,7 @@ finish() { # checker args...: stops all, runs the checker, prints logs on failur
   local unclean=0
   for name in cp-world cp-obu.3 cp-obu.2 cp-obu.1 cp-obu.0 cp-detect cp-chemu lcm-logger; do
     [ -n "${PID[$name]:-}" ] || continue
+    event shutdown "$name"
     kill -INT "${PID[$name]}" 2>/dev/null
     local t=0
     while kill -0 "${PID[$name]}" 2>/dev/null && [ $t -lt 50 ]; do sleep 0.1; t=$((t+1)); done
