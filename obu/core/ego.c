@@ -190,17 +190,34 @@ static void note_grantee(ego_t *e, int32_t id)
             slot = i;                          /* free or expired */
     }
     if (slot >= 0) {
+        /* a grant is no sign of life: a newcomer counts from its beacons */
+        if (e->grantees[slot].id != id)
+            e->grantees[slot].heard_ns = 0;
         e->grantees[slot].id = id;
         e->grantees[slot].until_ns = until;
     }
 }
 
-static int granted(const ego_t *e, int32_t id)
+/* The entry of a helper granted lately (NULL if none): a granted helper's
+ * fragments and lists also say it is alive. */
+static int granted_index(const ego_t *e, int32_t id)
 {
     for (int i = 0; i < 2 * CP_MAX_HELPERS; i++)
         if (e->grantees[i].id == id && e->grantees[i].until_ns > e->o->now.mono_ns)
-            return 1;
-    return 0;
+            return i;
+    return -1;
+}
+
+static int granted(const ego_t *e, int32_t id)
+{
+    return granted_index(e, id) >= 0;
+}
+
+static void heard_from_grantee(ego_t *e, int32_t id)
+{
+    int i = granted_index(e, id);
+    if (i >= 0)
+        e->grantees[i].heard_ns = e->o->now.mono_ns;
 }
 
 void ego_on_fragment(ego_t *e, const cp_frame_fragment_t *f)
@@ -211,6 +228,7 @@ void ego_on_fragment(ego_t *e, const cp_frame_fragment_t *f)
                     f->src_id, (long long)e->fragments_ungranted);
         return;
     }
+    heard_from_grantee(e, f->src_id);
     reasm_status_t st = reasm_fragment(&e->fr->reasm, f, e->o->now.mono_ns);
     if (st == REASM_INVALID || st == REASM_CORRUPT)
         CP_WARN(OBU_EV_FRAGMENT_BAD, "fragment %d/%d of frame %lld from %d rejected: %s", f->frag_index,
@@ -237,6 +255,7 @@ void ego_on_object_list(ego_t *e, const cp_object_list_t *l)
         list_refused(e, l, "not a helper this ego granted");
         return;
     }
+    heard_from_grantee(e, l->src_id);
     objl_reason_t r = objl_check(l);
     if (r != OBJL_OK) {
         e->lists_refused[r]++;
@@ -469,6 +488,7 @@ static void start_cycle(ego_t *e)
     }
     e->report.request_id = e->request_id;
     e->report.needed_help = 1;
+    e->request_ns = o->now.mono_ns;
     e->phase = EGO_COLLECT;
     e->window_end_ns = o->now.mono_ns + o->cfg.ack_window_ms * CP_NS_PER_MS;
     CP_DEBUG(OBU_EV_REQUEST, "cycle %lld: request %lld", (long long)e->cycle, (long long)e->request_id);
@@ -619,12 +639,73 @@ static void decide(ego_t *e)
     report_decision(e, t0, t1, t2, t3);
 }
 
+/* When a helper of the decision in force was last heard from: its
+ * beacons, fragments and lists (-1: its grant has run out). */
+static int64_t last_heard(const ego_t *e, int32_t id)
+{
+    int g = granted_index(e, id);
+    if (g < 0)
+        return -1;
+    int64_t t = e->grantees[g].heard_ns;
+    const nbr_entry_t *n = nbr_find(&e->o->nb, id);
+    return n && n->last_rx_ns > t ? n->last_rx_ns : t;
+}
+
+/* A helper of the decision in force unheard for helper_lost_ms, while the
+ * request its Acks answered still binds the helpers (binding.h: two cycles
+ * and the window): its id, or -1. */
+static int32_t lost_helper(const ego_t *e, int64_t *silent_ns)
+{
+    const obu_ctx_t *o = e->o;
+    int64_t lost_ns = o->cfg.helper_lost_ms * CP_NS_PER_MS;
+    if (lost_ns <= 0 || e->phase != EGO_IDLE || o->now.mono_ns - e->request_ns >= 2 * o->cfg.cycle_ms * CP_NS_PER_MS)
+        return -1;
+    for (int k = 0; k < e->prev_n; k++) {
+        int64_t t = last_heard(e, e->prev_ids[k]);
+        if (t >= 0 && o->now.mono_ns - t > lost_ns) {
+            *silent_ns = o->now.mono_ns - t;
+            return e->prev_ids[k];
+        }
+    }
+    return -1;
+}
+
+/* A granted helper was lost (killed, out of range): re-decide at once from
+ * the other Acks of the request in force, as a cycle of its own (its own
+ * report and grant sequence, the same request), instead of waiting for the
+ * next request, which the channel may lose as well. */
+static void replace_lost(ego_t *e, int32_t id, int64_t silent_ns)
+{
+    obu_ctx_t *o = e->o;
+    for (int i = 0; i < e->n_acks; i++)
+        if (e->acks[i].id == id) {
+            e->acks[i] = e->acks[--e->n_acks];
+            break;
+        }
+    e->replacements++;
+    e->cycle++;
+    CP_INFO(OBU_EV_DECISION, "cycle %lld: helper %d unheard for %lld ms: deciding again from request %lld's "
+            "other %d Acks", (long long)e->cycle, id, (long long)(silent_ns / CP_NS_PER_MS),
+            (long long)e->request_id, e->n_acks);
+    memset(&e->report, 0, sizeof e->report);
+    e->report.seq = e->cycle;
+    e->report.deadline_us = (int32_t)o->cfg.deadline_us;
+    e->report.request_id = e->request_id;
+    e->report.needed_help = 1;
+    e->cycle_start_ns = o->now.mono_ns;
+    decide(e);
+}
+
 void ego_tick(ego_t *e)
 {
     const obu_ctx_t *o = e->o;
     reasm_poll(&e->fr->reasm, o->now.mono_ns);
     if (e->phase == EGO_COLLECT && o->now.mono_ns >= e->window_end_ns)
         decide(e);
+    int64_t silent_ns;
+    int32_t lost = lost_helper(e, &silent_ns);
+    if (lost >= 0)
+        replace_lost(e, lost, silent_ns);
     if (e->phase == EGO_IDLE && o->now.mono_ns >= e->next_cycle_ns)
         start_cycle(e);
 }
@@ -633,16 +714,25 @@ int64_t ego_next_wakeup(const ego_t *e)
 {
     int64_t t = e->phase == EGO_COLLECT ? e->window_end_ns : e->next_cycle_ns;
     int64_t r = reasm_next_deadline(&e->fr->reasm);
-    return r < t ? r : t;
+    if (r < t)
+        t = r;
+    /* when the first helper of the decision in force would count as lost */
+    int64_t lost_ns = e->o->cfg.helper_lost_ms * CP_NS_PER_MS;
+    for (int k = 0; lost_ns > 0 && e->phase == EGO_IDLE && k < e->prev_n; k++) {
+        int64_t h = last_heard(e, e->prev_ids[k]);
+        if (h >= 0 && h + lost_ns + 1 < t)
+            t = h + lost_ns + 1;
+    }
+    return t;
 }
 
 void ego_log_counters(const ego_t *e)
 {
     const reasm_t *r = &e->fr->reasm;
-    CP_INFO(OBU_EV_STOP, "ego: %lld cycles (%lld helped, %lld skipped, %lld kept last helpers), %lld misses, %lld slips, max decision %d us; "
+    CP_INFO(OBU_EV_STOP, "ego: %lld cycles (%lld helped, %lld skipped, %lld kept last helpers, %lld after a lost helper), %lld misses, %lld slips, max decision %d us; "
             "frames %lld (%lld whole, %lld partial); fragments accepted %lld dup %lld stale %lld invalid %lld corrupt %lld",
             (long long)e->cycle, (long long)e->cycles_helped, (long long)e->cycles_skipped,
-            (long long)e->decisions_kept,
+            (long long)e->decisions_kept, (long long)e->replacements,
             (long long)e->misses, (long long)e->slips, e->max_total_us, (long long)e->frames_published,
             (long long)e->frames_whole, (long long)e->frames_partial, (long long)r->accepted,
             (long long)r->duplicates, (long long)r->stale, (long long)r->invalid, (long long)r->corrupt);

@@ -45,6 +45,7 @@ typedef struct {
     ego_phase_t phase;
     int64_t cycle;              /* cycles started */
     int64_t request_id;
+    int64_t request_ns;         /* when it was sent */
     int64_t next_cycle_ns;
     int64_t cycle_start_ns;
     int64_t window_end_ns;
@@ -58,7 +59,9 @@ typedef struct {
     struct {
         int32_t id;
         int64_t until_ns;
+        int64_t heard_ns;       /* its last fragment or list (0: none yet) */
     } grantees[2 * CP_MAX_HELPERS];
+    int64_t replacements;       /* re-decisions after a granted helper was lost */
     int64_t fragments_ungranted;
     /* Object lists from the air (objects mode helpers), passed on to
      * cp-detect on HELPER_OBJECTS_<id> once checked. */

@@ -46,6 +46,7 @@ static cp_helper_frame_t last_frame;
 static uint8_t last_jpeg[512 * 1024];
 static int n_frames;
 static int drop_frags_of;        /* helper whose fragments 2 and 5 are dropped */
+static int drop_requests;        /* the air loses every help request */
 static jpeg_codec_t codec;
 static uint8_t got_rgb[W * H * 3], want_rgb[W * H * 3], want_jpeg[512 * 1024];
 
@@ -115,6 +116,8 @@ static int drop_fn(void *ctx, const cp_ota_packet_t *p, int32_t dst)
 {
     (void)ctx;
     (void)dst;
+    if (drop_requests && ota_kind(p->data, p->len) == OTA_HELP_REQUEST)
+        return 1;
     if (p->src_id != drop_frags_of || ota_kind(p->data, p->len) != OTA_FRAGMENT)
         return 0;
     static cp_frame_fragment_t f;
@@ -152,6 +155,7 @@ static void bed_up(void)
     bed_is_up = 1;
     n_cycles = n_frames = n_tx = 0;
     drop_frags_of = -1;
+    drop_requests = 0;
     memset(&last_cycle, 0, sizeof last_cycle);
     memset(&last_grant, 0, sizeof last_grant);
     assert_int_equal(tb_start(&tb, &ego, 0, OBU_ROLE_EGO, &cfg), 0);
@@ -463,6 +467,71 @@ static void test_left_out_helper_stops_and_is_replaced(void **state)
     assert_int_equal(last_cycle.misses, 0);
 }
 
+/* Kills (mutes) a granted helper right after the first decision, with
+ * every later request lost on the air, and runs the rest of the cycle.
+ * Returns the first grant after the kill naming two helpers (n_helpers 0:
+ * none) and when it went out; *gone is the killed helper. */
+static cp_grant_t lost_helper_run(int lost_ms, int *gone, int64_t *t_kill, int64_t *t_grant)
+{
+    cfg.helper_lost_ms = lost_ms;
+    cfg.silent_ms = 600;   /* the default: a helper lost 400 ms ago is still in the neighbour table */
+    bed_up();
+    first_decision();
+    *gone = last_cycle.selected_ids[0];
+    *t_kill = tb.mono_ns;
+    tb.muted[*gone] = 1;
+    drop_requests = 1;
+    cp_grant_t g;
+    memset(&g, 0, sizeof g);
+    *t_grant = -1;
+    for (int ms = 0; ms < 750; ms += 10) {   /* up to the next cycle's decision */
+        if (ms % 100 == 0)
+            publish_states();
+        tb_run(&tb, 10);
+        int64_t t = last_grant_time(0);
+        if (*t_grant < 0 && t > *t_kill && last_grant.n_helpers == 2) {
+            g = last_grant;
+            *t_grant = t;
+        }
+    }
+    return g;
+}
+
+/* A granted helper that falls silent is replaced within one cycle, from
+ * the other Acks of the request in force, though every later request is
+ * lost: helper_lost_ms after it was last heard, the ego decides again (a
+ * cycle and grant of their own under the same request) and the live
+ * helpers obey. With helper_lost_ms 0 it waits for a request, and none
+ * comes through within the cycle. */
+static void test_lost_helper_replaced_within_the_cycle(void **state)
+{
+    (void)state;
+    int gone;
+    int64_t t_kill, t_grant;
+    cp_grant_t g = lost_helper_run(400, &gone, &t_kill, &t_grant);
+    int64_t first_request = last_cycle.request_id;
+    printf("helper %d muted; replacement grant %.0f ms later: helpers %d, %d (request %lld)\n", gone,
+           (double)(t_grant - t_kill) / 1e6, g.helper_ids[0], g.helper_ids[1], (long long)g.request_id);
+    assert_true(t_grant > t_kill);
+    /* lost 400 ms after its last beacon (at most one period before the kill) */
+    assert_true(t_grant - t_kill >= 300 * CP_NS_PER_MS && t_grant - t_kill <= 420 * CP_NS_PER_MS);
+    assert_int_equal(g.n_helpers, 2);
+    for (int k = 0; k < 2; k++) {
+        assert_int_not_equal(g.helper_ids[k], gone);
+        assert_true(helper_by_id(g.helper_ids[k])->helper.granted);
+        assert_int_equal(helper_by_id(g.helper_ids[k])->helper.grant_seq, g.seq);
+    }
+    assert_int_equal(g.request_id, first_request);
+    assert_int_equal(g.seq, 2);                    /* a cycle of its own */
+    assert_int_equal(last_cycle.seq, 2);
+    assert_int_equal(ego.ego.replacements, 1);
+    teardown(state);
+    setup(state);
+    g = lost_helper_run(0, &gone, &t_kill, &t_grant);
+    assert_true(t_grant < 0);
+    assert_int_equal(ego.ego.replacements, 0);
+}
+
 /* While streaming, a helper's frames set its rhythm: every fragment of a
  * frame goes out in the step its camera frame arrives (a grant period
  * begins there), its beacons go with its frames (within
@@ -543,6 +612,7 @@ int main(int argc, char **argv)
         cmocka_unit_test_setup_teardown(test_helper_keeps_slot_budget, setup, teardown),
         cmocka_unit_test_setup_teardown(test_helper_stops_at_valid_until, setup, teardown),
         cmocka_unit_test_setup_teardown(test_left_out_helper_stops_and_is_replaced, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_lost_helper_replaced_within_the_cycle, setup, teardown),
         cmocka_unit_test_setup_teardown(test_streaming_goes_in_bursts, setup, teardown),
     };
     return cmocka_run_group_tests_name("obu_protocol", tests, NULL, NULL);
