@@ -147,7 +147,10 @@ class Rebuilt:
     that asked for help, following the ego's rules (obu/core/ego.c): every
     neighbour heard within silent_ms occludes; the volunteers that answered
     this request are the candidates, with the link estimates the cycle
-    report carries; positions relative to the ego on its heading."""
+    report carries; positions relative to the ego on its heading. A second
+    report under one request is a decision taken again after a granted
+    helper was lost: its candidates are the request's Acks less the helpers
+    the ego gave up as lost (those its report leaves out)."""
 
     def __init__(self, events, cfg):
         self.cfg = cfg
@@ -159,6 +162,7 @@ class Rebuilt:
         last, first_seen, acks = {}, {}, {}
         state = gt_vis = None
         req_id = None
+        decided = set()   # requests a report was already decided under
         out = []
         for t, kind, m in self.events:
             if kind == "beacon":
@@ -176,6 +180,9 @@ class Rebuilt:
                 if m.request_id != req_id:
                     continue
                 per = {m.candidate_ids[k]: m.per_est[k] for k in range(m.n_candidates)}
+                again = m.request_id in decided
+                decided.add(m.request_id)
+                live = {vid: a for vid, a in acks.items() if not again or vid in per}
                 vis = gt_vis if cfg["visibility_from_gt"] == "true" and gt_vis else float(cfg["visual_range_m"])
                 ch, sh = math.cos(state.heading_rad), math.sin(state.heading_rad)
                 vehicles = []
@@ -187,7 +194,7 @@ class Rebuilt:
                     v = {"id": vid, "x": dx * ch + dy * sh, "y": -dx * sh + dy * ch, "lane": b.lane,
                          "speed_mps": max(b.speed_mps, 0.0), "beta": float(per.get(vid, 0.0)),
                          "mean_delay_ms": max(b.mean_delay_ms, 0.0), "tx_power_dbm": b.tx_power_dbm,
-                         "demand_bits": max(b.demand_bits, 0), "candidate": vid in acks}
+                         "demand_bits": max(b.demand_bits, 0), "candidate": vid in live}
                     if b.visual_range_m > 0:
                         v["visibility_m"] = b.visual_range_m
                     vehicles.append(v)
@@ -198,7 +205,7 @@ class Rebuilt:
                         "rb": {"slots": int(cfg["rb_slots"]), "slot_bits": float(cfg["slot_bits"]), "slot_s": 0.001,
                                "period_s": int(cfg["grant_period_ms"]) / 1000.0},
                         "vehicles": vehicles}
-                out.append((m, inst, sorted(acks), per))
+                out.append((m, inst, sorted(live), per))
         return out
 
 

@@ -4,10 +4,11 @@ claim with the measured number, and 'N passed, M failed'; exit 1 on failure.
 
   --kill-helper H   helper H was SIGKILLed mid-stream: its partial frame
                     closes within frame_idle_ms + 50 ms of its last delivered
-                    fragment (by the logger's clock), no cycle after the
+                    fragment (by the logger's clock), a replacement is
+                    decided within one cycle of the kill, no cycle after the
                     kill selects fewer helpers than it heard Acks from (up to
                     M), and the first that heard M selects a full set
-                    without it, at most two short-heard cycles later
+                    without it
   --restarts        every restart (stop, then start of the same daemon) is
                     recovered within two cycles: a full selection and helper
                     frames flowing again (a cycle whose request or an Ack
@@ -120,6 +121,18 @@ def check_kill(ck, run_dir, run, helper, evs):
     for t, c in after[:3]:
         print(f"INFO cycle {c.seq} at +{t - tk:.2f} s: candidates "
               f"{list(c.candidate_ids[: c.n_candidates])} selected {list(c.selected_ids[: c.n_selected])}")
+    # Within one cycle: the first decision after the kill (by its own stamp)
+    # that leaves the killed helper out and selects as many live helpers as
+    # it had Acks from (up to M), at most a cycle after the kill. The ego
+    # decides again from the Acks in force helper_lost_ms after it last
+    # heard the helper, so a lost request cannot delay it.
+    nan = float("nan")
+    rep = [c.utime / 1e6 - tk for t, c in cycles(run) if c.needed_help and c.utime / 1e6 > tk and c.n_selected > 0
+           and helper not in c.selected_ids[: c.n_selected] and c.n_selected >= min(M, c.n_candidates)]
+    print(f"MEASURE kill_helper within_cycle_s={rep[0] if rep else nan:.3f}")
+    ck.check(bool(rep) and rep[0] <= CYCLE_S, f"a replacement for helper {helper} decided "
+                                             f"{rep[0] if rep else nan:.2f} s after its kill (within one cycle, "
+                                             f"{CYCLE_S:.1f} s)")
     ghost = [c.seq for t, c in after if helper in c.candidate_ids[: c.n_candidates]]
     ck.check(not ghost, f"the killed helper {helper} is no candidate after its kill (cycles {ghost})")
     # Every cycle selects as many helpers as it heard Acks from (up to M): a
@@ -237,7 +250,7 @@ def check_restarts(ck, run_dir, run, evs):
             # allowed on top, as in the kill check.
             lost = [c.request_id for tc, c in cyc
                     if up is not None and up <= tc < (t_rec or float("inf")) and c.request_id in channel_lost]
-            n_lost = len(lost)
+            n_lost = len(set(lost))   # a decision taken again shares its request
             limit = (2 + min(n_lost, 2)) * CYCLE_S + 1.0
             nan = float("nan")
             ck.check(rec is not None and rec <= limit and n_lost <= 2,

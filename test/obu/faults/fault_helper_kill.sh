@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Fault: the helper that is streaming is SIGKILLed mid-frame. Its partial
 # frame must close within frame_idle_ms (+ 50 ms of scheduling slack on the
-# loaded machine), and the first cycle that hears the Acks of two live
-# helpers must select them (check_faults.py --kill-helper).
+# loaded machine), a replacement must be decided within one cycle of the
+# kill, and the first cycle that hears the Acks of two live helpers must
+# select them (check_faults.py --kill-helper).
 . "$(dirname "$0")/fault_lib.sh"
 OBU_SETS+=(--set max_helpers=2)
 bring_up
