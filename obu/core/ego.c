@@ -624,6 +624,32 @@ static void report_decision(ego_t *e, int64_t t0, int64_t t1, int64_t t2, int64_
                             &e->res, e->kept_previous);
 }
 
+/* The request in force still binds the helpers: they hold a request for
+ * two cycles and a window after their Ack (helper.c), which came after it. */
+static int bound_live(const ego_t *e)
+{
+    const obu_ctx_t *o = e->o;
+    return e->bound_n_acks > 0 &&
+           o->now.mono_ns - e->bound_request_ns < (2 * o->cfg.cycle_ms + o->cfg.ack_window_ms) * CP_NS_PER_MS;
+}
+
+/* No Ack came to this cycle's request: the channel lost it, or every
+ * answer. That says nothing new about the helpers, so the decision is taken
+ * again from the Acks of the request in force rather than granting nobody. */
+static void fall_back_to_bound(ego_t *e)
+{
+    if (!bound_live(e))
+        return;
+    CP_INFO(OBU_EV_DECISION, "cycle %lld: no Ack to request %lld: deciding from request %lld's %d Acks",
+            (long long)e->cycle, (long long)e->request_id, (long long)e->bound_request_id, e->bound_n_acks);
+    e->request_id = e->bound_request_id;
+    e->request_ns = e->bound_request_ns;
+    e->n_acks = e->bound_n_acks;
+    memcpy(e->acks, e->bound_acks, sizeof(ego_ack_t) * (size_t)e->n_acks);
+    e->report.request_id = e->request_id;
+    e->decisions_on_bound++;
+}
+
 /* The decision after the Ack window: solve, grant, report, each phase
  * timed with the injected clock. */
 static void decide(ego_t *e)
@@ -631,12 +657,20 @@ static void decide(ego_t *e)
     const obu_ctx_t *o = e->o;
     e->phase = EGO_IDLE;
     e->report.collect_us = (int32_t)((o->now.mono_ns - e->cycle_start_ns) / CP_NS_PER_US);
+    if (e->n_acks == 0)
+        fall_back_to_bound(e);
     int64_t t0 = obu_clock_now(o), t1;
     decide_solve(e, t0, &t1);
     int64_t t2 = obu_clock_now(o);
     send_grant(e);
     int64_t t3 = obu_clock_now(o);
     report_decision(e, t0, t1, t2, t3);
+    if (e->n_acks > 0) {   /* the request in force from now on */
+        e->bound_request_id = e->request_id;
+        e->bound_request_ns = e->request_ns;
+        e->bound_n_acks = e->n_acks;
+        memcpy(e->bound_acks, e->acks, sizeof(ego_ack_t) * (size_t)e->n_acks);
+    }
 }
 
 /* When a helper of the decision in force was last heard from: its
@@ -652,13 +686,12 @@ static int64_t last_heard(const ego_t *e, int32_t id)
 }
 
 /* A helper of the decision in force unheard for helper_lost_ms, while the
- * request its Acks answered still binds the helpers (binding.h: two cycles
- * and the window): its id, or -1. */
+ * request in force still binds the helpers: its id, or -1. */
 static int32_t lost_helper(const ego_t *e, int64_t *silent_ns)
 {
     const obu_ctx_t *o = e->o;
     int64_t lost_ns = o->cfg.helper_lost_ms * CP_NS_PER_MS;
-    if (lost_ns <= 0 || e->phase != EGO_IDLE || o->now.mono_ns - e->request_ns >= 2 * o->cfg.cycle_ms * CP_NS_PER_MS)
+    if (lost_ns <= 0 || e->phase != EGO_IDLE || !bound_live(e))
         return -1;
     for (int k = 0; k < e->prev_n; k++) {
         int64_t t = last_heard(e, e->prev_ids[k]);
@@ -672,11 +705,15 @@ static int32_t lost_helper(const ego_t *e, int64_t *silent_ns)
 
 /* A granted helper was lost (killed, out of range): re-decide at once from
  * the other Acks of the request in force, as a cycle of its own (its own
- * report and grant sequence, the same request), instead of waiting for the
+ * report and grant sequence, that request), instead of waiting for the
  * next request, which the channel may lose as well. */
 static void replace_lost(ego_t *e, int32_t id, int64_t silent_ns)
 {
     obu_ctx_t *o = e->o;
+    e->request_id = e->bound_request_id;
+    e->request_ns = e->bound_request_ns;
+    e->n_acks = e->bound_n_acks;
+    memcpy(e->acks, e->bound_acks, sizeof(ego_ack_t) * (size_t)e->n_acks);
     for (int i = 0; i < e->n_acks; i++)
         if (e->acks[i].id == id) {
             e->acks[i] = e->acks[--e->n_acks];
@@ -729,10 +766,10 @@ int64_t ego_next_wakeup(const ego_t *e)
 void ego_log_counters(const ego_t *e)
 {
     const reasm_t *r = &e->fr->reasm;
-    CP_INFO(OBU_EV_STOP, "ego: %lld cycles (%lld helped, %lld skipped, %lld kept last helpers, %lld after a lost helper), %lld misses, %lld slips, max decision %d us; "
+    CP_INFO(OBU_EV_STOP, "ego: %lld cycles (%lld helped, %lld skipped, %lld kept last helpers, %lld after a lost helper, %lld on the last request's Acks), %lld misses, %lld slips, max decision %d us; "
             "frames %lld (%lld whole, %lld partial); fragments accepted %lld dup %lld stale %lld invalid %lld corrupt %lld",
             (long long)e->cycle, (long long)e->cycles_helped, (long long)e->cycles_skipped,
-            (long long)e->decisions_kept, (long long)e->replacements,
+            (long long)e->decisions_kept, (long long)e->replacements, (long long)e->decisions_on_bound,
             (long long)e->misses, (long long)e->slips, e->max_total_us, (long long)e->frames_published,
             (long long)e->frames_whole, (long long)e->frames_partial, (long long)r->accepted,
             (long long)r->duplicates, (long long)r->stale, (long long)r->invalid, (long long)r->corrupt);

@@ -62,6 +62,14 @@ typedef struct {
         int64_t heard_ns;       /* its last fragment or list (0: none yet) */
     } grantees[2 * CP_MAX_HELPERS];
     int64_t replacements;       /* re-decisions after a granted helper was lost */
+    /* The request the decision in force was taken under, and its Acks: a
+     * cycle that hears no Ack at all (its request lost) decides from these
+     * instead of granting nobody, while the helpers still hold that request
+     * (binding.h: two cycles and a window). */
+    int64_t bound_request_id, bound_request_ns;
+    int bound_n_acks;
+    ego_ack_t bound_acks[CP_MAX_CANDIDATES];
+    int64_t decisions_on_bound; /* cycles decided so */
     int64_t fragments_ungranted;
     /* Object lists from the air (objects mode helpers), passed on to
      * cp-detect on HELPER_OBJECTS_<id> once checked. */

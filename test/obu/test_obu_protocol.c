@@ -532,6 +532,39 @@ static void test_lost_helper_replaced_within_the_cycle(void **state)
     assert_int_equal(ego.ego.replacements, 0);
 }
 
+/* A request the air loses everywhere changes nothing: the cycle hears no
+ * Ack and decides from the Acks of the request in force (the helpers hold
+ * it for two cycles and a window), so its helpers keep streaming instead of
+ * being granted nothing; the next request that gets through is decided
+ * from its own Acks. */
+static void test_lost_request_keeps_the_decision(void **state)
+{
+    (void)state;
+    bed_up();
+    first_decision();
+    const int32_t a = last_cycle.selected_ids[0], b = last_cycle.selected_ids[1];
+    const int64_t first_request = last_cycle.request_id;
+    for (int cycle = 2; cycle <= 3; cycle++) {
+        drop_requests = cycle == 2;
+        for (int ms = 0; ms < 1000; ms += 100) {
+            publish_states();
+            tb_run(&tb, 100);
+        }
+        printf("cycle %lld: %d candidates, selected %d (request %s)\n", (long long)last_cycle.seq,
+               last_cycle.n_candidates, last_cycle.n_selected,
+               last_cycle.request_id == first_request ? "the first" : "another");
+        assert_int_equal(last_cycle.seq, cycle);
+        assert_int_equal(last_grant.seq, cycle);
+        assert_true((last_grant.request_id == first_request) == (cycle == 2));
+        assert_int_equal(last_grant.n_helpers, 2);
+        assert_true((last_grant.helper_ids[0] == a && last_grant.helper_ids[1] == b) ||
+                    (last_grant.helper_ids[0] == b && last_grant.helper_ids[1] == a));
+        assert_true(helper_by_id(a)->helper.granted && helper_by_id(b)->helper.granted);
+        assert_int_equal(helper_by_id(a)->helper.grant_seq, cycle);
+    }
+    assert_int_equal(ego.ego.decisions_on_bound, 1);
+}
+
 /* While streaming, a helper's frames set its rhythm: every fragment of a
  * frame goes out in the step its camera frame arrives (a grant period
  * begins there), its beacons go with its frames (within
@@ -613,6 +646,7 @@ int main(int argc, char **argv)
         cmocka_unit_test_setup_teardown(test_helper_stops_at_valid_until, setup, teardown),
         cmocka_unit_test_setup_teardown(test_left_out_helper_stops_and_is_replaced, setup, teardown),
         cmocka_unit_test_setup_teardown(test_lost_helper_replaced_within_the_cycle, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_lost_request_keeps_the_decision, setup, teardown),
         cmocka_unit_test_setup_teardown(test_streaming_goes_in_bursts, setup, teardown),
     };
     return cmocka_run_group_tests_name("obu_protocol", tests, NULL, NULL);
