@@ -633,6 +633,15 @@ static int bound_live(const ego_t *e)
            o->now.mono_ns - e->bound_request_ns < (2 * o->cfg.cycle_ms + o->cfg.ack_window_ms) * CP_NS_PER_MS;
 }
 
+/* The request in force and its Acks become the ones to decide from. */
+static void use_bound_acks(ego_t *e)
+{
+    e->request_id = e->bound_request_id;
+    e->request_ns = e->bound_request_ns;
+    e->n_acks = e->bound_n_acks;
+    memcpy(e->acks, e->bound_acks, sizeof(ego_ack_t) * (size_t)e->n_acks);
+}
+
 /* No Ack came to this cycle's request: the channel lost it, or every
  * answer. That says nothing new about the helpers, so the decision is taken
  * again from the Acks of the request in force rather than granting nobody. */
@@ -642,10 +651,7 @@ static void fall_back_to_bound(ego_t *e)
         return;
     CP_INFO(OBU_EV_DECISION, "cycle %lld: no Ack to request %lld: deciding from request %lld's %d Acks",
             (long long)e->cycle, (long long)e->request_id, (long long)e->bound_request_id, e->bound_n_acks);
-    e->request_id = e->bound_request_id;
-    e->request_ns = e->bound_request_ns;
-    e->n_acks = e->bound_n_acks;
-    memcpy(e->acks, e->bound_acks, sizeof(ego_ack_t) * (size_t)e->n_acks);
+    use_bound_acks(e);
     e->report.request_id = e->request_id;
     e->decisions_on_bound++;
 }
@@ -710,10 +716,7 @@ static int32_t lost_helper(const ego_t *e, int64_t *silent_ns)
 static void replace_lost(ego_t *e, int32_t id, int64_t silent_ns)
 {
     obu_ctx_t *o = e->o;
-    e->request_id = e->bound_request_id;
-    e->request_ns = e->bound_request_ns;
-    e->n_acks = e->bound_n_acks;
-    memcpy(e->acks, e->bound_acks, sizeof(ego_ack_t) * (size_t)e->n_acks);
+    use_bound_acks(e);
     for (int i = 0; i < e->n_acks; i++)
         if (e->acks[i].id == id) {
             e->acks[i] = e->acks[--e->n_acks];
