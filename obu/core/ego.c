@@ -663,7 +663,7 @@ static void decide(ego_t *e)
     const obu_ctx_t *o = e->o;
     e->phase = EGO_IDLE;
     e->report.collect_us = (int32_t)((o->now.mono_ns - e->cycle_start_ns) / CP_NS_PER_US);
-    if (e->n_acks == 0)
+    if (e->n_acks == 0 && o->cfg.request_fallback)
         fall_back_to_bound(e);
     int64_t t0 = obu_clock_now(o), t1;
     decide_solve(e, t0, &t1);

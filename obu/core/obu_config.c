@@ -54,6 +54,7 @@ const cp_cfg_entry_t obu_config_table[] = {
     {"link_memory", CP_CFG_DOUBLE, F(link_memory), 1, 100000, "200", "ego: beacons the loss evidence remembers (forgetting)"},
     {"frame_timeout_ms", CP_CFG_INT, F(frame_timeout_ms), 10, 10000, "1200", "ego: reassembly timeout"},
     {"frame_idle_ms", CP_CFG_INT, F(frame_idle_ms), 10, 10000, "250", "ego: close a frame no fragment reached for this long"},
+    {"request_fallback", CP_CFG_BOOL, F(request_fallback), 0, 0, "true", "ego: a cycle that hears no Ack decides from the Acks of the request in force (false: it grants nobody)"},
     {"helper_lost_ms", CP_CFG_INT, F(helper_lost_ms), 0, 60000, "400", "ego: a granted helper heard from (beacon, fragment, list) this long ago is lost: re-decide at once from the cycle's other Acks (0: wait for the next cycle)"},
     {"out_jpeg_quality", CP_CFG_INT, F(out_jpeg_quality), 10, 100, "90", "ego: quality of reassembled frames"},
     {"instance_dir", CP_CFG_STRING, F(instance_dir), 0, 0, "", "ego: write each cycle's instance and decision (JSON) here"},

@@ -61,6 +61,7 @@ typedef struct {
     long long frame_timeout_ms;  /* reassembly timeout after the first fragment */
     long long frame_idle_ms;     /* close a frame no fragment reached for this long */
     long long helper_lost_ms;    /* a granted helper unheard this long is replaced at once (0: off) */
+    int request_fallback;        /* no Ack heard: decide from the request in force */
     long long out_jpeg_quality;  /* re-encoding of reassembled frames */
     char instance_dir[CP_CFG_STRING_MAX]; /* dump each cycle's instance here ("" = off) */
     /* selection objective and the need mode's inputs (docs/selection.md section 11) */

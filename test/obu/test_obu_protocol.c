@@ -536,7 +536,7 @@ static void test_lost_helper_replaced_within_the_cycle(void **state)
  * Ack and decides from the Acks of the request in force (the helpers hold
  * it for two cycles and a window), so its helpers keep streaming instead of
  * being granted nothing; the next request that gets through is decided
- * from its own Acks. */
+ * from its own Acks. With request_fallback off, nobody is granted. */
 static void test_lost_request_keeps_the_decision(void **state)
 {
     (void)state;
@@ -563,6 +563,17 @@ static void test_lost_request_keeps_the_decision(void **state)
         assert_int_equal(helper_by_id(a)->helper.grant_seq, cycle);
     }
     assert_int_equal(ego.ego.decisions_on_bound, 1);
+    /* request_fallback off: the cycle whose request was lost grants nobody */
+    teardown(state);
+    setup(state);
+    cfg.request_fallback = 0;
+    bed_up();
+    first_decision();
+    drop_requests = 1;
+    tb_run(&tb, 1000);
+    assert_int_equal(last_cycle.seq, 2);
+    assert_int_equal(last_grant.n_helpers, 0);
+    assert_int_equal(ego.ego.decisions_on_bound, 0);
 }
 
 /* While streaming, a helper's frames set its rhythm: every fragment of a
