@@ -210,6 +210,14 @@ DetectNode::Source *DetectNode::source(int vehicle_id, bool create, cp_mono_ns_t
     return take;
 }
 
+DetectNode::Source *DetectNode::take_source(int vehicle_id, cp_mono_ns_t now, const char *what)
+{
+    Source *s = source(vehicle_id, true, now);
+    if (!s && stats_.sources_full++ == 0)
+        CP_WARN(EV_SOURCES_FULL, "more than %d sources: %s of vehicle %d ignored", kMaxSources, what, vehicle_id);
+    return s;
+}
+
 bool DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
                               std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now)
 {
@@ -227,12 +235,9 @@ bool DetectNode::accept_frame(int vehicle_id, bool helper, const void *jpeg, int
                 static_cast<long long>(frame_id), vehicle_id, w, h, kMaxImageSide, kMaxImageSide, kMaxImagePixels);
         return false;
     }
-    Source *s = source(vehicle_id, true, now);
-    if (!s) {
-        if (stats_.sources_full++ == 0)
-            CP_WARN(EV_SOURCES_FULL, "more than %d sources: frames of vehicle %d ignored", kMaxSources, vehicle_id);
+    Source *s = take_source(vehicle_id, now, "frames");
+    if (!s)
         return false;
-    }
     s->last_ns = now;
     if (s->list) {   /* a helper back to frames: its list is not fused with a camera it lacks */
         s->list = false;
@@ -383,13 +388,8 @@ void DetectNode::on_helper_objects(const void *buf, int len, cp_mono_ns_t now)
         ++stats_.lists_old;   /* out of order: its newer list stays */
         return;
     }
-    if (!s)
-        s = source(l.src_id, true, now);
-    if (!s) {
-        if (stats_.sources_full++ == 0)
-            CP_WARN(EV_SOURCES_FULL, "more than %d sources: lists of vehicle %d ignored", kMaxSources, l.src_id);
+    if (!s && !(s = take_source(l.src_id, now, "lists")))
         return;
-    }
     s->last_ns = now;
     /* A list source never has a pending frame: one it had gives way. */
     Slot &slot = slots_[static_cast<std::size_t>(s - sources_.data())];

@@ -145,6 +145,9 @@ private:
     struct Slot;
     struct Source;
     Source *source(int vehicle_id, bool create, cp_mono_ns_t now = 0);
+    /* source(vehicle_id, true, now), counting and warning (once) when every
+     * source is taken; what: "frames" or "lists", for the warning. */
+    Source *take_source(int vehicle_id, cp_mono_ns_t now, const char *what);
     bool accept_frame(int vehicle_id, bool helper, const void *jpeg, int jpeg_size, std::int64_t frame_id,
                       std::int64_t capture_utime, float missing, const void *camera_model, cp_mono_ns_t now);
     void publish_detections(const Source &s, const Slot &slot, const Detections &d, const StageTimes &t);
