@@ -716,12 +716,14 @@ static int32_t lost_helper(const ego_t *e, int64_t *silent_ns)
 static void replace_lost(ego_t *e, int32_t id, int64_t silent_ns)
 {
     obu_ctx_t *o = e->o;
-    use_bound_acks(e);
-    for (int i = 0; i < e->n_acks; i++)
-        if (e->acks[i].id == id) {
-            e->acks[i] = e->acks[--e->n_acks];
+    /* out of the request in force for good, so that no decision under it
+     * (this one, or a fall-back when it leaves no Ack) takes it back */
+    for (int i = 0; i < e->bound_n_acks; i++)
+        if (e->bound_acks[i].id == id) {
+            e->bound_acks[i] = e->bound_acks[--e->bound_n_acks];
             break;
         }
+    use_bound_acks(e);
     e->replacements++;
     e->cycle++;
     CP_INFO(OBU_EV_DECISION, "cycle %lld: helper %d unheard for %lld ms: deciding again from request %lld's "

@@ -532,6 +532,31 @@ static void test_lost_helper_replaced_within_the_cycle(void **state)
     assert_int_equal(ego.ego.replacements, 0);
 }
 
+/* Every helper falls silent: each is given up once, the decisions end with
+ * nobody granted, and none is taken back by a fall-back to the request in
+ * force (a storm of re-decisions, one a tick, was a CI failure). */
+static void test_all_helpers_lost_settles(void **state)
+{
+    (void)state;
+    cfg.helper_lost_ms = 400;
+    cfg.silent_ms = 600;
+    bed_up();
+    first_decision();
+    const int before = n_cycles;
+    for (int id = 1; id <= 3; id++)
+        tb.muted[id] = 1;
+    for (int ms = 0; ms < 700; ms += 100) {   /* to just before the next cycle */
+        publish_states();
+        tb_run(&tb, 100);
+    }
+    printf("all helpers silent: %lld replacements, %d cycle reports, last grant %d helpers\n",
+           (long long)ego.ego.replacements, n_cycles - before, last_grant.n_helpers);
+    assert_true(ego.ego.replacements >= 1 && ego.ego.replacements <= 3);
+    assert_int_equal(n_cycles - before, ego.ego.replacements);
+    assert_int_equal(last_grant.n_helpers, 0);
+    assert_int_equal(ego.ego.prev_n, 0);
+}
+
 /* A request the air loses everywhere changes nothing: the cycle hears no
  * Ack and decides from the Acks of the request in force (the helpers hold
  * it for two cycles and a window), so its helpers keep streaming instead of
@@ -658,6 +683,7 @@ int main(int argc, char **argv)
         cmocka_unit_test_setup_teardown(test_left_out_helper_stops_and_is_replaced, setup, teardown),
         cmocka_unit_test_setup_teardown(test_lost_helper_replaced_within_the_cycle, setup, teardown),
         cmocka_unit_test_setup_teardown(test_lost_request_keeps_the_decision, setup, teardown),
+        cmocka_unit_test_setup_teardown(test_all_helpers_lost_settles, setup, teardown),
         cmocka_unit_test_setup_teardown(test_streaming_goes_in_bursts, setup, teardown),
     };
     return cmocka_run_group_tests_name("obu_protocol", tests, NULL, NULL);
