@@ -435,6 +435,15 @@ static void publish_report(ego_t *e)
                      e->report_buf, sizeof e->report_buf);
 }
 
+/* A new cycle: its number and an empty report for it. */
+static void begin_report(ego_t *e)
+{
+    e->cycle++;
+    memset(&e->report, 0, sizeof e->report);
+    e->report.seq = e->cycle;
+    e->report.deadline_us = (int32_t)e->o->cfg.deadline_us;
+}
+
 static void start_cycle(ego_t *e)
 {
     obu_ctx_t *o = e->o;
@@ -446,10 +455,7 @@ static void start_cycle(ego_t *e)
         e->slips++;
         e->next_cycle_ns += (late / period) * period;
     }
-    e->cycle++;
-    memset(&e->report, 0, sizeof e->report);
-    e->report.seq = e->cycle;
-    e->report.deadline_us = (int32_t)o->cfg.deadline_us;
+    begin_report(e);
     if (!o->have_self) {
         CP_WARN(OBU_EV_NO_STATE, "cycle %lld: no own vehicle state yet, not asking", (long long)e->cycle);
         publish_report(e);
@@ -725,13 +731,10 @@ static void replace_lost(ego_t *e, int32_t id, int64_t silent_ns)
         }
     use_bound_acks(e);
     e->replacements++;
-    e->cycle++;
+    begin_report(e);
     CP_INFO(OBU_EV_DECISION, "cycle %lld: helper %d unheard for %lld ms: deciding again from request %lld's "
             "other %d Acks", (long long)e->cycle, id, (long long)(silent_ns / CP_NS_PER_MS),
             (long long)e->request_id, e->n_acks);
-    memset(&e->report, 0, sizeof e->report);
-    e->report.seq = e->cycle;
-    e->report.deadline_us = (int32_t)o->cfg.deadline_us;
     e->report.request_id = e->request_id;
     e->report.needed_help = 1;
     e->cycle_start_ns = o->now.mono_ns;

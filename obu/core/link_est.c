@@ -31,7 +31,7 @@ void link_est_start(link_est_link_t *l, int64_t seq, int64_t now_ns, link_est_ai
     l->unobserved = 0;
 }
 
-static void restart(link_est_link_t *l, int64_t seq, int64_t now_ns, link_est_air_t air)
+void link_est_restart(link_est_link_t *l, int64_t seq, int64_t now_ns, link_est_air_t air)
 {
     int64_t resets = l->resets + 1, bus_lost = l->bus_lost, unobserved = l->unobserved;
     link_est_start(l, seq, now_ns, air);
@@ -75,7 +75,7 @@ void link_est_observe(const link_est_t *le, link_est_link_t *l, int64_t seq, int
         uint64_t step = (uint64_t)seq - (uint64_t)l->last_seq;
         uint64_t plausible = (uint64_t)(elapsed / le->min_period_ns) + OBU_SEQ_WINDOW;
         if (step > plausible) {
-            restart(l, seq, now_ns, air);
+            link_est_restart(l, seq, now_ns, air);
             return;
         }
         int shift = (int)step;   /* bounded by the elapsed time above */
@@ -94,7 +94,7 @@ void link_est_observe(const link_est_t *le, link_est_link_t *l, int64_t seq, int
     } else {
         uint64_t back = (uint64_t)l->last_seq - (uint64_t)seq;
         if (back >= OBU_SEQ_WINDOW) {   /* further back than reordering reaches: a restart */
-            restart(l, seq, now_ns, air);
+            link_est_restart(l, seq, now_ns, air);
             return;
         }
         uint64_t bit = (uint64_t)1 << back;

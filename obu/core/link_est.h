@@ -70,6 +70,9 @@ void link_est_init(link_est_t *le, double prior_weight, double memory);
 /* Starts a link's evidence at its first beacon (or over, after a reset);
  * air: cp-chemu's numbers that came with it, or LINK_EST_UNCOUNTED. */
 void link_est_start(link_est_link_t *l, int64_t seq, int64_t now_ns, link_est_air_t air);
+/* Starts the evidence over at seq (a sequence reset: a restart, a forged
+ * number), counting the reset and keeping the bus counters. */
+void link_est_restart(link_est_link_t *l, int64_t seq, int64_t now_ns, link_est_air_t air);
 /* Records a further received beacon of a started link. Any int64 sequence
  * number is handled without overflow: a jump forward by more than the
  * sender can have used since the link was last heard, or back past the

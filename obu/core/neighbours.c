@@ -66,10 +66,7 @@ nbr_entry_t *nbr_observe(nbr_table_t *t, const cp_beacon_t *b, int64_t now_ns, l
         n->beacons = 0;
     } else if (b->seq < n->last.seq && b->utime > n->last.utime) {
         t->restarts++;                       /* numbered from the start again, sent later */
-        int64_t resets = n->link.resets + 1, unobserved = n->link.unobserved;
-        link_est_start(&n->link, b->seq, now_ns, air);
-        n->link.resets = resets;
-        n->link.unobserved = unobserved;
+        link_est_restart(&n->link, b->seq, now_ns, air);
     } else {
         link_est_observe(&t->est, &n->link, b->seq, now_ns, air);
     }

@@ -44,6 +44,14 @@ M = 2
 FRAME_IDLE_S = 0.250
 CLOSE_SLACK_S = 0.050
 
+OBU_STOP = re.compile(r"lost on the bus \(in gaps; numbering restarts\): OTA_RX (\d+) \((\d+); (\d+)\), "
+                      r"camera (\d+) \((\d+); (\d+)\), vehicle state (\d+) \((\d+); (\d+)\)")
+OBU_NUMBERS = re.compile(r"OTA_RX numbers: (\d+) seen, last (\d+); link evidence: (\d+) missed beacons the bus "
+                         r"lost \(counted received\), (\d+) cp-chemu never decided for us")
+OBU_GAP = re.compile(r"(\d+) messages lost on the bus before OTA_RX seq (\d+)")
+DETECT_STOP = re.compile(r"final: .*lost on the bus: cam (\d+) helper (\d+) gt (\d+) cycle (\d+) "
+                         r"\(numbering restarts (\d+)\)")
+
 
 class Checks:
     def __init__(self):
@@ -267,11 +275,8 @@ def check_stall_bus_loss(ck, run_dir, tp, tr):
     socket buffer full): it counts that from their numbering, never more
     than was published during the stop (plus half a second's worth queued
     around it), and no restart."""
-    import re
-
     log = open(os.path.join(run_dir, "logs", "cp-detect.log"), errors="replace").read()
-    m = re.findall(r"final: .*lost on the bus: cam (\d+) helper (\d+) gt (\d+) cycle (\d+) "
-                   r"\(numbering restarts (\d+)\)", log)
+    m = DETECT_STOP.findall(log)
     ck.check(bool(m), "cp-detect reported its bus loss at the stop")
     if not m:
         return
@@ -343,13 +348,10 @@ def channel_times(run_dir, channel):
 
 
 def check_bus_loss(ck, run_dir, run, name, evs):
-    import re
-
     tp = next(t for t, e, d in evs if e == "pause" and d == name)
     tr = next(t for t, e, d in evs if e == "resume" and d == name)
     log = open(os.path.join(run_dir, "logs", f"{name}.log"), errors="replace").read()
-    stop = re.search(r"lost on the bus \(in gaps; numbering restarts\): OTA_RX (\d+) \((\d+); (\d+)\), "
-                     r"camera (\d+) \((\d+); (\d+)\), vehicle state (\d+) \((\d+); (\d+)\)", log)
+    stop = OBU_STOP.search(log)
     ck.check(stop is not None, f"{name} reported its bus loss at the stop")
     if stop is None:
         return
@@ -383,7 +385,7 @@ def check_bus_loss(ck, run_dir, run, name, evs):
     # stop, or, before it, skipped only numbers cp-chemu did deliver (the
     # logger saw them: the ego's own socket lost them on this loaded
     # machine, as one CI run showed: 1 delivery 3.1 s before the stop).
-    warned = [(int(n), int(s)) for n, s in re.findall(r"(\d+) messages lost on the bus before OTA_RX seq (\d+)", log)]
+    warned = [(int(n), int(s)) for n, s in OBU_GAP.findall(log)]
     early = [(n, s) for n, s in warned if s in when and when[s] < tp]
     unexplained = [(n, s) for n, s in early if not all(s - k in when for k in range(1, n + 1))]
     ck.check(bool(warned) and not unexplained and len(early) <= 3,
@@ -393,13 +395,6 @@ def check_bus_loss(ck, run_dir, run, name, evs):
     ck.check(bool(after) and after[0] - tr <= CYCLE_S + 1.0,
              f"the ego reported a cycle {after[0] - tr if after else float('nan'):.2f} s after its resume "
              f"(<= {CYCLE_S + 1.0:.1f} s)")
-
-
-OBU_STOP = re.compile(r"lost on the bus \(in gaps; numbering restarts\): OTA_RX (\d+) \((\d+); (\d+)\), "
-                      r"camera (\d+) \((\d+); (\d+)\), vehicle state (\d+) \((\d+); (\d+)\)")
-OBU_NUMBERS = re.compile(r"OTA_RX numbers: (\d+) seen, last (\d+); link evidence: (\d+) missed beacons the bus "
-                         r"lost \(counted received\), (\d+) cp-chemu never decided for us")
-OBU_GAP = re.compile(r"(\d+) messages lost on the bus before OTA_RX seq (\d+)")
 
 
 def check_bus_load(ck, run_dir, run, evs):
@@ -453,8 +448,7 @@ def check_bus_load(ck, run_dir, run, evs):
     ck.check(m is not None and int(m.group(3)) == 0,
              f"cp-chemu reported its OTA_TX bus loss at the stop, no restart ({m.group(0) if m else 'none'})")
     det = open(os.path.join(run_dir, "logs", "cp-detect.log"), errors="replace").read()
-    d = re.findall(r"final: .*lost on the bus: cam (\d+) helper (\d+) gt (\d+) cycle (\d+) "
-                   r"\(numbering restarts (\d+)\)", det)
+    d = DETECT_STOP.findall(det)
     ck.check(bool(d) and int(d[-1][4]) == 0, f"cp-detect reported its bus loss at the stop, no restart "
                                              f"({d[-1] if d else 'none'})")
     if m and d:
